@@ -1,0 +1,53 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.25)
+project(pelletdem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PELLETDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PELLETDEM_BUILD_TESTS "Build the test suite" ON)
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(PelletdemWarnings)
+include(PelletdemEmbed)
+
+# One output layout for the build tree and the install tree:
+#   bin/pelletdem, lib/libpelletdem_core.so, lib/pelletdem/plugins/*.so
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(PELLETDEM_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/pelletdem/plugins)
+set(PELLETDEM_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/pelletdem/plugins)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+if(PELLETDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp
+  HINTS ${CMAKE_CURRENT_SOURCE_DIR}/.deps/valijson/usr/include REQUIRED)
+
+add_subdirectory(core)
+include(PelletdemPlugin)
+add_subdirectory(plugins)
+add_subdirectory(apps)
+
+if(PELLETDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,32 @@
+pelletdem_embed_text(scenario_schema_src ${PROJECT_SOURCE_DIR}/schemas/scenario.schema.json pelletdem_schema_scenario)
+
+add_library(pelletdem_core SHARED
+  src/contact_batch.cpp
+  src/integrator.cpp
+  src/materials.cpp
+  src/neighbor_list.cpp
+  src/packing_csv.cpp
+  src/particle_store.cpp
+  src/plugin_api.cpp
+  src/plugin_registry.cpp
+  src/run_driver.cpp
+  src/scenario.cpp
+  src/schema_validation.cpp
+  src/simulation.cpp
+  src/timestep.cpp
+  src/vtk_writer.cpp
+  ${scenario_schema_src})
+add_library(pelletdem::core ALIAS pelletdem_core)
+set_target_properties(pelletdem_core PROPERTIES
+  CXX_VISIBILITY_PRESET default VISIBILITY_INLINES_HIDDEN OFF
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME core)
+target_include_directories(pelletdem_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(pelletdem_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
+target_compile_definitions(pelletdem_core PUBLIC BOOST_DLL_USE_STD_FS)
+target_link_libraries(pelletdem_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers ${CMAKE_DL_LIBS}
+  PRIVATE spdlog::spdlog Boost::filesystem)
+pelletdem_target_warnings(pelletdem_core)

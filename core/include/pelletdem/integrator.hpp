@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Velocity-Verlet (kick–drift–kick) integration of translation and rotation,
+/// spec §1.2. Spheres have isotropic inertia, so I·dw/dt = T (no gyroscopic
+/// term). Kinematic particles have zero inverse mass and inertia, so kicks
+/// leave their prescribed v, w unchanged while the drift still moves them.
+#include "pelletdem/particle_store.hpp"
+
+namespace pelletdem {
+
+/// v += dt/(2m)·F, w += dt/(2I)·T, then x += dt·v.
+void kick_drift(ParticleStore& particles, double dt);
+/// v += dt/(2m)·F, w += dt/(2I)·T.
+void kick(ParticleStore& particles, double dt);
+
+}  // namespace pelletdem

@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Verlet neighbour list built from a cell list, with a skin. Pairs are kept
+/// sorted by (i, j); contact history lives beside each pair and is carried
+/// over to the new list at every rebuild, so it survives rebuilds.
+#include <cstdint>
+#include <vector>
+
+#include "pelletdem/particle_store.hpp"
+
+namespace pelletdem {
+
+class NeighborList {
+ public:
+  std::vector<Index> first;              ///< i < j
+  std::vector<Index> second;
+  std::vector<Vec3> tangential_spring;   ///< contact history per pair (zero while apart)
+  std::vector<Vec3> rolling_spring;
+
+  void set_skin(double skin) { skin_ = skin; }
+  double skin() const { return skin_; }
+  std::size_t size() const { return first.size(); }
+  std::uint64_t rebuild_count() const { return rebuilds_; }
+
+  /// True if some particle moved more than half the skin since the last build.
+  bool needs_rebuild(const ParticleStore& particles) const;
+  /// Rebuilds from a cell list; pairs whose key is in `excluded` (sorted keys, e.g. bonded pairs) are skipped.
+  void rebuild(const ParticleStore& particles, const std::vector<std::uint64_t>& excluded);
+
+  static std::uint64_t key(Index i, Index j) { return (static_cast<std::uint64_t>(i) << 32) | j; }
+
+ private:
+  double skin_ = 0.0;
+  std::uint64_t rebuilds_ = 0;
+  std::vector<Vec3> reference_position_;
+};
+
+}  // namespace pelletdem

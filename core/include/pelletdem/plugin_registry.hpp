@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Loads plugin libraries (Boost.DLL), checks their ABI stamp, and makes model
+/// objects by kind and name. Every object it makes holds a reference to its
+/// library, so libraries outlive every object made from them.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pelletdem/plugin_api.hpp"
+
+namespace boost::dll {
+class shared_library;
+}
+
+namespace pelletdem {
+
+/// An object made by a plugin, owning a share of its library.
+template <class T>
+class PluginHandle {
+ public:
+  PluginHandle() = default;
+  PluginHandle(std::shared_ptr<boost::dll::shared_library> lib, std::unique_ptr<T> object)
+      : library_(std::move(lib)), object_(std::move(object)) {}
+  PluginHandle(PluginHandle&&) noexcept = default;
+  PluginHandle& operator=(PluginHandle&& other) noexcept {
+    object_ = std::move(other.object_);  // destroy our object before dropping our library
+    library_ = std::move(other.library_);
+    return *this;
+  }
+  ~PluginHandle() { object_.reset(); }
+  T* operator->() const { return object_.get(); }
+  T& operator*() const { return *object_; }
+  T* get() const { return object_.get(); }
+  explicit operator bool() const { return static_cast<bool>(object_); }
+
+ private:
+  std::shared_ptr<boost::dll::shared_library> library_;  // declared first: destroyed last
+  std::unique_ptr<T> object_;
+};
+
+struct PluginInfo {
+  PluginKind kind;
+  std::string name;
+  std::string version;
+  std::string summary;
+  std::string parameter_schema;
+  std::filesystem::path file;
+};
+
+class PluginRegistry {
+ public:
+  PluginRegistry();
+  ~PluginRegistry();
+  PluginRegistry(const PluginRegistry&) = delete;
+  PluginRegistry& operator=(const PluginRegistry&) = delete;
+
+  /// Loads one plugin library. Throws PluginError naming the file if it is
+  /// missing, not a pelletdem plugin, or built for another ABI.
+  void load_file(const std::filesystem::path& file);
+  /// Loads every `*.so` in a directory. Failures are collected in `load_failures()`, not thrown.
+  void load_directory(const std::filesystem::path& dir);
+  /// Built-in directory (next to the core library) and every entry of PELLETDEM_PLUGIN_PATH.
+  void load_default_locations();
+
+  const std::vector<PluginInfo>& plugins() const { return infos_; }
+  const std::vector<std::string>& load_failures() const { return failures_; }
+  const PluginInfo* find(PluginKind kind, const std::string& name) const;
+  /// Names of every plugin of a kind, comma separated (for error messages).
+  std::string names(PluginKind kind) const;
+
+  /// Makes an object; throws PluginError if no plugin of that kind and name is loaded.
+  template <class T>
+  PluginHandle<T> create(PluginKind kind, const std::string& name) const {
+    auto [lib, raw] = create_raw(kind, name);
+    return PluginHandle<T>(std::move(lib), std::unique_ptr<T>(static_cast<T*>(raw)));
+  }
+
+  static std::filesystem::path builtin_directory();
+
+ private:
+  struct Loaded;
+  std::pair<std::shared_ptr<boost::dll::shared_library>, PluginObject*> create_raw(
+      PluginKind kind, const std::string& name) const;
+
+  std::vector<std::shared_ptr<boost::dll::shared_library>> libraries_;
+  std::vector<PluginInfo> infos_;
+  std::vector<const PluginEntry*> entries_;  // parallel to infos_
+  std::vector<std::size_t> library_of_;      // parallel to infos_
+  std::vector<std::string> failures_;
+};
+
+}  // namespace pelletdem

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Runs a built simulation to its stop criterion and writes the outputs:
+/// forces.csv (geometry force time series), a VTK particle series, and
+/// summary.json — written last, through a temporary file and a rename, so an
+/// interrupted run never leaves a summary that looks complete.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "pelletdem/scenario.hpp"
+
+namespace pelletdem {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  bool quiet = false;
+  int threads = 1;
+  double progress_interval_s = 2.0;  ///< wall seconds between progress lines
+};
+
+/// Returns the summary (also written to out_dir/summary.json). On instability the summary
+/// says so (status "unstable", step, cause) and the RunError is rethrown.
+nlohmann::json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions& options);
+
+/// Writes JSON through `<file>.tmp` and an atomic rename.
+void write_json_atomically(const std::filesystem::path& file, const nlohmann::json& value);
+
+}  // namespace pelletdem

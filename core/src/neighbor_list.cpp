@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/neighbor_list.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace pelletdem {
+
+bool NeighborList::needs_rebuild(const ParticleStore& p) const {
+  if (reference_position_.size() != p.size()) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if ((p.position[i] - reference_position_[i]).squaredNorm() > limit2) return true;
+  }
+  return false;
+}
+
+void NeighborList::rebuild(const ParticleStore& p, const std::vector<std::uint64_t>& excluded) {
+  const std::size_t n = p.size();
+  std::vector<Index> new_first;
+  std::vector<Index> new_second;
+  new_first.reserve(first.size() + 16);
+  new_second.reserve(second.size() + 16);
+
+  if (n > 1) {
+    Vec3 lo = p.position[0];
+    Vec3 hi = p.position[0];
+    double r_max = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      lo = lo.cwiseMin(p.position[i]);
+      hi = hi.cwiseMax(p.position[i]);
+      r_max = std::max(r_max, p.radius[i]);
+    }
+    // Cells at least as wide as the largest interaction range; capped in number so a
+    // sparse, spread-out system does not allocate a huge grid.
+    double cell = 2.0 * r_max + skin_;
+    const Vec3 extent = (hi - lo).cwiseMax(1e-300);
+    const double max_cells = 8.0 * static_cast<double>(n) + 64.0;
+    while ((extent / cell).array().floor().cwiseMax(1.0).prod() > max_cells) cell *= 1.5;
+    std::array<std::int64_t, 3> dims{};
+    for (int a = 0; a < 3; ++a) {
+      dims[static_cast<std::size_t>(a)] = std::max<std::int64_t>(1, static_cast<std::int64_t>(extent[a] / cell));
+    }
+    const auto cell_coord = [&](const Vec3& x, int a) {
+      const auto c = static_cast<std::int64_t>((x[a] - lo[a]) / cell);
+      return std::clamp<std::int64_t>(c, 0, dims[static_cast<std::size_t>(a)] - 1);
+    };
+    const std::int64_t total = dims[0] * dims[1] * dims[2];
+    std::vector<std::int64_t> cell_of(n);
+    std::vector<std::size_t> start(static_cast<std::size_t>(total) + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& x = p.position[i];
+      cell_of[i] = (cell_coord(x, 2) * dims[1] + cell_coord(x, 1)) * dims[0] + cell_coord(x, 0);
+      ++start[static_cast<std::size_t>(cell_of[i]) + 1];
+    }
+    for (std::size_t c = 0; c < static_cast<std::size_t>(total); ++c) start[c + 1] += start[c];
+    std::vector<Index> members(n);
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) members[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<Index>(i);
+
+    std::vector<Index> candidates;
+    for (std::size_t i = 0; i < n; ++i) {
+      candidates.clear();
+      const Vec3& xi = p.position[i];
+      const std::int64_t cx = cell_coord(xi, 0), cy = cell_coord(xi, 1), cz = cell_coord(xi, 2);
+      for (std::int64_t z = std::max<std::int64_t>(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z) {
+        for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y) {
+          for (std::int64_t x = std::max<std::int64_t>(0, cx - 1); x <= std::min(dims[0] - 1, cx + 1); ++x) {
+            const auto c = static_cast<std::size_t>((z * dims[1] + y) * dims[0] + x);
+            for (std::size_t k = start[c]; k < start[c + 1]; ++k) {
+              const Index j = members[k];
+              if (j <= i) continue;
+              const double range = p.radius[i] + p.radius[j] + skin_;
+              if ((p.position[j] - xi).squaredNorm() < range * range) candidates.push_back(j);
+            }
+          }
+        }
+      }
+      std::sort(candidates.begin(), candidates.end());
+      for (Index j : candidates) {
+        if (!excluded.empty() &&
+            std::binary_search(excluded.begin(), excluded.end(), key(static_cast<Index>(i), j))) {
+          continue;
+        }
+        new_first.push_back(static_cast<Index>(i));
+        new_second.push_back(j);
+      }
+    }
+  }
+
+  // Carry history over: both lists are sorted by key, so a merge finds every surviving pair.
+  std::vector<Vec3> new_spring(new_first.size(), Vec3::Zero());
+  std::vector<Vec3> new_rolling(new_first.size(), Vec3::Zero());
+  std::size_t old_k = 0;
+  for (std::size_t k = 0; k < new_first.size(); ++k) {
+    const std::uint64_t target = key(new_first[k], new_second[k]);
+    while (old_k < first.size() && key(first[old_k], second[old_k]) < target) ++old_k;
+    if (old_k < first.size() && key(first[old_k], second[old_k]) == target) {
+      new_spring[k] = tangential_spring[old_k];
+      new_rolling[k] = rolling_spring[old_k];
+    }
+  }
+  first = std::move(new_first);
+  second = std::move(new_second);
+  tangential_spring = std::move(new_spring);
+  rolling_spring = std::move(new_rolling);
+  reference_position_ = p.position;
+  ++rebuilds_;
+}
+
+}  // namespace pelletdem

@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/run_driver.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "pelletdem/error.hpp"
+#include "pelletdem/timestep.hpp"
+#include "pelletdem/vtk_writer.hpp"
+
+namespace pelletdem {
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+Json vec_json(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+/// Removes what a previous run left, so nothing stale can pass for this run's result.
+void clear_previous_outputs(const fs::path& dir) {
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = name == "summary.json" || name == "summary.json.tmp" || name == "forces.csv" ||
+                      name == "particles.pvd" || (name.rfind("particles_", 0) == 0 && entry.path().extension() == ".vtp");
+    if (ours) fs::remove(entry.path());
+  }
+}
+
+struct StopCriteria {
+  double end_time = std::numeric_limits<double>::infinity();
+  double max_steps = std::numeric_limits<double>::infinity();
+  double max_wall_time = std::numeric_limits<double>::infinity();
+  double fraction(const Simulation& s) const {
+    return std::max(s.time() / end_time, static_cast<double>(s.steps()) / max_steps);
+  }
+};
+
+class ForceSeries {
+ public:
+  ForceSeries(const fs::path& file, const Simulation& sim) : out_(file) {
+    out_.precision(12);
+    out_ << "time_s,step";
+    for (const auto& g : sim.geometry) {
+      out_ << ',' << g.name << "_fx_N," << g.name << "_fy_N," << g.name << "_fz_N," << g.name << "_max_overlap_m,"
+           << g.name << "_position_x_m," << g.name << "_position_y_m," << g.name << "_position_z_m," << g.name
+           << "_contacts";
+    }
+    out_ << '\n';
+  }
+  void write(const Simulation& sim) {
+    out_ << sim.time() << ',' << sim.steps();
+    for (const auto& g : sim.geometry) {
+      const Vec3 a = g.object->anchor();
+      out_ << ',' << g.reaction_force.x() << ',' << g.reaction_force.y() << ',' << g.reaction_force.z() << ','
+           << g.max_overlap << ',' << a.x() << ',' << a.y() << ',' << a.z() << ',' << g.contacts;
+    }
+    out_ << '\n';
+  }
+  void flush() { out_.flush(); }
+
+ private:
+  std::ofstream out_;
+};
+
+Json make_summary(const Scenario& scenario, const Simulation& sim, double wall, const RunOptions& options,
+                  const std::string& status, const std::string& stop_reason) {
+  Json plugins = Json::array();
+  const auto add_plugin = [&](const PluginInfo& i) {
+    plugins.push_back({{"kind", to_string(i.kind)}, {"name", i.name}, {"version", i.version}, {"file", i.file.string()}});
+  };
+  add_plugin(sim.contact_info);
+  Json geometry = Json::array();
+  for (const auto& g : sim.geometry) {
+    add_plugin(g.info);
+    geometry.push_back({{"name", g.name},
+                        {"model", g.info.name},
+                        {"anchor_position_m", vec_json(g.object->anchor())},
+                        {"reaction_force_N", vec_json(g.reaction_force)},
+                        {"max_overlap_m", g.max_overlap},
+                        {"contacts", g.contacts}});
+  }
+  const auto& ph = sim.phase_times();
+  return Json{{"scenario", scenario.name()},
+              {"status", status},
+              {"stop_reason", stop_reason},
+              {"particles", sim.particles.size()},
+              {"contacts", sim.pair_contacts().size() + sim.wall_contacts().size()},
+              {"particle_contacts", sim.pair_contacts().size()},
+              {"geometry_contacts", sim.wall_contacts().size()},
+              {"steps", sim.steps()},
+              {"dt_s", sim.dt},
+              {"dt_rayleigh_s", rayleigh_timestep(sim.particles, sim.materials)},
+              {"simulated_time_s", sim.time()},
+              {"wall_time_s", wall},
+              {"steps_per_second", wall > 0 ? static_cast<double>(sim.steps()) / wall : 0.0},
+              {"threads", options.threads},
+              {"neighbor_rebuilds", sim.neighbors.rebuild_count()},
+              {"phase_time_s", {{"neighbor", ph.neighbor}, {"contacts", ph.contacts}, {"integration", ph.integration}}},
+              {"kinetic_energy_J", sim.kinetic_energy()},
+              {"linear_momentum_kg_m_per_s", vec_json(sim.linear_momentum())},
+              {"plugins", plugins},
+              {"geometry", geometry},
+              {"seed", scenario.document["seed"]}};
+}
+
+}  // namespace
+
+void write_json_atomically(const fs::path& file, const Json& value) {
+  const fs::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << value.dump(2) << '\n';
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, file);
+}
+
+Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions& options) {
+  const Json& doc = scenario.document;
+  StopCriteria stop;
+  if (doc["stop"].contains("end_time")) stop.end_time = doc["stop"]["end_time"].get<double>();
+  if (doc["stop"].contains("max_steps")) stop.max_steps = doc["stop"]["max_steps"].get<double>();
+  if (doc["stop"].contains("max_wall_time")) stop.max_wall_time = doc["stop"]["max_wall_time"].get<double>();
+  const double planned_steps = std::min(stop.max_steps, std::ceil(stop.end_time / sim.dt));
+  if (!std::isfinite(planned_steps)) throw InputError("/stop", "needs end_time or max_steps");
+  if (options.threads > 1) {
+    spdlog::warn("--threads {}: this kernel version runs single-threaded; results are unaffected", options.threads);
+  }
+
+  fs::create_directories(options.out_dir);
+  clear_previous_outputs(options.out_dir);
+  ForceSeries forces(options.out_dir / "forces.csv", sim);
+  VtkSeries vtk(options.out_dir);
+  const auto vtk_frames = doc["output"]["vtk_frames"].get<std::uint64_t>();
+  const auto force_rows = doc["output"]["force_samples"].get<std::uint64_t>();
+  const auto every = [&](std::uint64_t count) {
+    return count == 0 ? std::numeric_limits<std::uint64_t>::max()
+                      : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(planned_steps) / count);
+  };
+  const std::uint64_t vtk_every = every(vtk_frames);
+  const std::uint64_t force_every = every(force_rows);
+
+  if (!options.quiet) {
+    spdlog::info("{}: {} particles, {} geometries, dt = {:.4g} s (Rayleigh {:.4g} s), about {:.0f} steps",
+                 scenario.name(), sim.particles.size(), sim.geometry.size(), sim.dt,
+                 rayleigh_timestep(sim.particles, sim.materials), planned_steps);
+  }
+  const auto t0 = Clock::now();
+  auto last_report = t0;
+  std::uint64_t last_steps = 0;
+  std::string status = "completed";
+  std::string stop_reason;
+  bool warned_contact_step = false;
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  if (vtk_frames > 0) vtk.write_frame(sim.time(), sim.particles);
+  forces.write(sim);
+  try {
+    for (;;) {
+      if (sim.time() >= stop.end_time * (1.0 - 1e-12)) {
+        stop_reason = "end_time";
+        break;
+      }
+      if (static_cast<double>(sim.steps()) >= stop.max_steps) {
+        stop_reason = "max_steps";
+        break;
+      }
+      sim.step();
+      const std::uint64_t n = sim.steps();
+      if (n % force_every == 0) forces.write(sim);
+      if (n % vtk_every == 0) vtk.write_frame(sim.time(), sim.particles);
+      if (n % 256 == 0) {
+        if (!warned_contact_step && sim.dt > 0.3 * sim.contact_period_bound()) {
+          spdlog::warn("step {}: dt = {:.4g} s exceeds 0.3 of the shortest Hertz contact period bound {:.4g} s",
+                       n, sim.dt, sim.contact_period_bound());
+          warned_contact_step = true;
+        }
+        const auto now = Clock::now();
+        const double since = std::chrono::duration<double>(now - last_report).count();
+        if (elapsed() > stop.max_wall_time) {
+          status = "wall_time_limit";
+          stop_reason = "max_wall_time";
+          break;
+        }
+        if (!options.quiet && since >= options.progress_interval_s) {
+          const double rate = static_cast<double>(n - last_steps) / since;
+          const double frac = std::min(1.0, stop.fraction(sim));
+          const double eta = rate > 0 ? (planned_steps - static_cast<double>(n)) / rate : 0.0;
+          spdlog::info("{:5.1f} % | step {} | t = {:.4g} s | {:.0f} steps/s | ETA {:.0f} s", 100.0 * frac, n,
+                       sim.time(), rate, eta);
+          last_report = now;
+          last_steps = n;
+        }
+      }
+    }
+    sim.check_health();
+  } catch (const RunError& e) {
+    forces.flush();
+    Json summary = make_summary(scenario, sim, elapsed(), options, "unstable", "error");
+    summary["error"] = {{"step", e.step()}, {"cause", e.cause()}};
+    write_json_atomically(options.out_dir / "summary.json", summary);
+    throw;
+  }
+  forces.write(sim);
+  forces.flush();
+  if (vtk_frames > 0 && sim.steps() % vtk_every != 0) vtk.write_frame(sim.time(), sim.particles);
+  Json summary = make_summary(scenario, sim, elapsed(), options, status, stop_reason);
+  summary["vtk_frames"] = vtk.frames();
+  write_json_atomically(options.out_dir / "summary.json", summary);
+  return summary;
+}
+
+}  // namespace pelletdem

@@ -1,0 +1,275 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/scenario.hpp"
+
+#include <fstream>
+#include <set>
+
+#include "pelletdem/error.hpp"
+#include "pelletdem/packing_csv.hpp"
+#include "pelletdem/packing_generator.hpp"
+#include "pelletdem/schema_validation.hpp"
+#include "pelletdem/timestep.hpp"
+
+extern const char pelletdem_schema_scenario[];
+
+namespace pelletdem {
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+Vec3 to_vec3(const Json& a) { return Vec3(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()); }
+
+/// Validates `/…/params` of a model reference against the plugin's schema and fills defaults.
+void validate_model(Json& ref, PluginKind kind, const std::string& pointer, const PluginRegistry& registry) {
+  const std::string name = ref.at("model").get<std::string>();
+  const PluginInfo* info = registry.find(kind, name);
+  if (!info) {
+    throw InputError(pointer + "/model", std::string("unknown ") + to_string(kind) + " model '" + name +
+                                             "' (loaded: " + registry.names(kind) + ")");
+  }
+  if (!ref.contains("params")) ref["params"] = Json::object();
+  const Json schema = parse_schema_text(info->parameter_schema.c_str(), name);
+  validate_against_schema(schema, ref["params"], pointer + "/params");
+  apply_schema_defaults(schema, ref["params"]);
+}
+
+void require_material(const Json& doc, const std::string& name, const std::string& pointer) {
+  if (!doc.at("materials").contains(name)) {
+    throw InputError(pointer, "unknown material '" + name + "' (define it under /materials)");
+  }
+}
+
+/// Runs a plugin's configure(), adding the scenario pointer to the plugin's own InputError.
+template <class Fn>
+void configure_with_pointer(const std::string& pointer, Fn&& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    throw InputError(pointer + e.pointer(), e.rule());
+  }
+}
+
+void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& registry) {
+  Json& particles = doc["particles"];
+  const int sources = static_cast<int>(particles.contains("inline")) + static_cast<int>(particles.contains("file")) +
+                      static_cast<int>(particles.contains("generator"));
+  if (sources != 1) throw InputError("/particles", "exactly one of 'inline', 'file', 'generator' is required");
+  require_material(doc, particles.at("material").get<std::string>(), "/particles/material");
+
+  std::set<std::string> particle_materials{particles.at("material").get<std::string>()};
+  if (particles.contains("inline")) {
+    for (std::size_t k = 0; k < particles["inline"].size(); ++k) {
+      const Json& p = particles["inline"][k];
+      if (p.contains("material")) {
+        const std::string ptr = "/particles/inline/" + std::to_string(k) + "/material";
+        require_material(doc, p["material"].get<std::string>(), ptr);
+        particle_materials.insert(p["material"].get<std::string>());
+      }
+    }
+  }
+  if (particles.contains("file")) {
+    const fs::path path = base_dir / particles["file"]["path"].get<std::string>();
+    if (!fs::is_regular_file(path)) throw InputError("/particles/file/path", "file not found: " + path.string());
+  }
+  if (particles.contains("generator")) {
+    validate_model(particles["generator"], PluginKind::packing, "/particles/generator", registry);
+  }
+
+  validate_model(doc["contact"], PluginKind::contact, "/contact", registry);
+  if (!doc["bond"].is_null()) {
+    if (!doc["bond"].contains("model") || !doc["bond"]["model"].is_string()) {
+      throw InputError("/bond/model", "is required (a bond model name) unless /bond is null");
+    }
+    validate_model(doc["bond"], PluginKind::bond, "/bond", registry);
+  }
+
+  std::set<std::string> geometry_names;
+  std::set<std::string> geometry_materials;
+  for (std::size_t k = 0; k < doc["geometry"].size(); ++k) {
+    Json& g = doc["geometry"][k];
+    const std::string ptr = "/geometry/" + std::to_string(k);
+    if (!geometry_names.insert(g["name"].get<std::string>()).second) {
+      throw InputError(ptr + "/name", "duplicate geometry name '" + g["name"].get<std::string>() + "'");
+    }
+    require_material(doc, g["material"].get<std::string>(), ptr + "/material");
+    geometry_materials.insert(g["material"].get<std::string>());
+    validate_model(g, PluginKind::geometry, ptr, registry);
+  }
+
+  std::set<std::pair<std::string, std::string>> defined;
+  for (std::size_t k = 0; k < doc["interactions"].size(); ++k) {
+    const Json& m = doc["interactions"][k]["materials"];
+    const std::string a = m[0].get<std::string>(), b = m[1].get<std::string>();
+    const std::string ptr = "/interactions/" + std::to_string(k) + "/materials";
+    require_material(doc, a, ptr + "/0");
+    require_material(doc, b, ptr + "/1");
+    if (!defined.insert(std::minmax(a, b)).second) {
+      throw InputError(ptr, "duplicate interaction between '" + a + "' and '" + b + "'");
+    }
+  }
+  const auto require_pair = [&](const std::string& a, const std::string& b) {
+    if (!defined.count(std::minmax(a, b))) {
+      throw InputError("/interactions", "missing interaction between materials '" + a + "' and '" + b + "'");
+    }
+  };
+  for (const auto& a : particle_materials) {
+    for (const auto& b : particle_materials) require_pair(a, b);
+    for (const auto& g : geometry_materials) require_pair(a, g);
+  }
+
+  const Json& ts = doc["time_step"];
+  if (ts["mode"] == "fixed" && !ts.contains("value")) {
+    throw InputError("/time_step/value", "is required when /time_step/mode is 'fixed'");
+  }
+  if (ts["mode"] == "auto" && ts.contains("value")) {
+    throw InputError("/time_step/value", "only allowed when /time_step/mode is 'fixed'");
+  }
+  if (doc.contains("domain")) {
+    const Vec3 lo = to_vec3(doc["domain"]["min"]), hi = to_vec3(doc["domain"]["max"]);
+    if (!((lo.array() < hi.array()).all())) throw InputError("/domain/max", "must exceed /domain/min in every component");
+  }
+}
+
+}  // namespace
+
+const Json& scenario_schema() {
+  static const Json schema = parse_schema_text(pelletdem_schema_scenario, "scenario");
+  return schema;
+}
+
+Scenario load_scenario(Json document, const fs::path& base_dir, PluginRegistry& registry) {
+  validate_against_schema(scenario_schema(), document);
+  apply_schema_defaults(scenario_schema(), document);
+  for (std::size_t k = 0; k < document["plugins"].size(); ++k) {
+    const fs::path file = base_dir / document["plugins"][k].get<std::string>();
+    try {
+      registry.load_file(file);
+    } catch (const PluginError& e) {
+      throw InputError("/plugins/" + std::to_string(k), e.what());
+    }
+  }
+  check_semantics(document, base_dir, registry);
+  return Scenario{std::move(document), base_dir};
+}
+
+Scenario load_scenario_file(const fs::path& file, PluginRegistry& registry) {
+  std::ifstream in(file);
+  if (!in) throw InputError("/", "cannot open scenario file " + file.string());
+  Json doc;
+  try {
+    doc = Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw InputError("/", file.filename().string() + " is not valid JSON: " + e.what());
+  }
+  return load_scenario(std::move(doc), fs::absolute(file).parent_path(), registry);
+}
+
+std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const PluginRegistry& registry) {
+  const Json& doc = scenario.document;
+  auto sim = std::make_unique<Simulation>();
+
+  for (const auto& [name, m] : doc["materials"].items()) {
+    sim->materials.add(Material{name, m["youngs_modulus"].get<double>(), m["poisson_ratio"].get<double>(),
+                                m["density"].get<double>()});
+  }
+  const auto material_index = [&](const Json& name) { return *sim->materials.find(name.get<std::string>()); };
+  for (const auto& it : doc["interactions"]) {
+    sim->materials.set_interaction(material_index(it["materials"][0]), material_index(it["materials"][1]),
+                                   InteractionProperties{it["friction"].get<double>(), it["rolling_friction"].get<double>(),
+                                                         it["restitution"].get<double>()});
+  }
+
+  // Particles.
+  const Json& pj = doc["particles"];
+  const Index default_material = material_index(pj["material"]);
+  std::vector<ParticleInit> inits;
+  if (pj.contains("inline")) {
+    for (const auto& p : pj["inline"]) {
+      ParticleInit init;
+      init.position = to_vec3(p["position"]);
+      init.radius = p["radius"].get<double>();
+      init.velocity = to_vec3(p["velocity"]);
+      init.angular_velocity = to_vec3(p["angular_velocity"]);
+      init.kinematic = p["kinematic"].get<bool>();
+      init.material = p.contains("material") ? material_index(p["material"]) : default_material;
+      inits.push_back(init);
+    }
+  } else {
+    std::vector<Sphere> spheres;
+    if (pj.contains("file")) {
+      std::optional<double> tol;
+      if (pj["file"].contains("overlap_tolerance")) tol = pj["file"]["overlap_tolerance"].get<double>();
+      spheres = read_packing_csv(scenario.base_dir / pj["file"]["path"].get<std::string>(), "/particles/file/path", tol);
+    } else {
+      auto gen = registry.create<PackingGenerator>(PluginKind::packing, pj["generator"]["model"].get<std::string>());
+      configure_with_pointer("/particles/generator/params", [&] { gen->configure(pj["generator"]["params"]); });
+      spheres = gen->generate(doc["seed"].get<std::uint64_t>());
+      if (spheres.empty()) throw InputError("/particles/generator", "the generator produced no spheres");
+    }
+    for (const auto& s : spheres) inits.push_back(ParticleInit{s.position, s.radius, Vec3::Zero(), Vec3::Zero(), default_material, false});
+  }
+  sim->particles.reserve(inits.size());
+  for (const auto& init : inits) sim->particles.add(init, sim->materials[init.material].density);
+
+  // Models and geometry.
+  sim->contact_info = *registry.find(PluginKind::contact, doc["contact"]["model"].get<std::string>());
+  sim->contact_model = registry.create<ContactModel>(PluginKind::contact, sim->contact_info.name);
+  configure_with_pointer("/contact/params", [&] { sim->contact_model->configure(doc["contact"]["params"]); });
+  for (std::size_t k = 0; k < doc["geometry"].size(); ++k) {
+    const Json& g = doc["geometry"][k];
+    GeometryEntry entry;
+    entry.name = g["name"].get<std::string>();
+    entry.info = *registry.find(PluginKind::geometry, g["model"].get<std::string>());
+    entry.material = material_index(g["material"]);
+    entry.object = registry.create<Geometry>(PluginKind::geometry, entry.info.name);
+    configure_with_pointer("/geometry/" + std::to_string(k) + "/params", [&] { entry.object->configure(g["params"]); });
+    sim->geometry.push_back(std::move(entry));
+  }
+  if (!doc["bond"].is_null()) {
+    throw InputError("/bond", "bonded runs are not supported by this kernel version yet");
+  }
+
+  sim->gravity = to_vec3(doc["gravity"]);
+  double r_min = sim->particles.radius[0];
+  for (double r : sim->particles.radius) r_min = std::min(r_min, r);
+  sim->neighbors.set_skin(doc["neighbor"]["skin_fraction"].get<double>() * r_min);
+
+  // Time step (spec §1.3).
+  const Json& ts = doc["time_step"];
+  const double dt_rayleigh = rayleigh_timestep(sim->particles, sim->materials);
+  if (ts["mode"] == "fixed") {
+    sim->dt = ts["value"].get<double>();
+    if (sim->dt > dt_rayleigh) {
+      throw InputError("/time_step/value", "time step " + std::to_string(sim->dt) + " s exceeds the stable limit " +
+                                               std::to_string(dt_rayleigh) + " s (Rayleigh time step, paper Eq. 20)");
+    }
+  } else {
+    sim->dt = ts["rayleigh_fraction"].get<double>() * dt_rayleigh;
+  }
+
+  // Domain: given, or the initial extent of particles and geometry anchors enlarged by its size on every side.
+  if (doc.contains("domain")) {
+    sim->domain_min = to_vec3(doc["domain"]["min"]);
+    sim->domain_max = to_vec3(doc["domain"]["max"]);
+  } else {
+    Vec3 lo = sim->particles.position[0], hi = lo;
+    double r_max = 0.0;
+    for (std::size_t i = 0; i < sim->particles.size(); ++i) {
+      lo = lo.cwiseMin(sim->particles.position[i]);
+      hi = hi.cwiseMax(sim->particles.position[i]);
+      r_max = std::max(r_max, sim->particles.radius[i]);
+    }
+    for (const auto& g : sim->geometry) {
+      lo = lo.cwiseMin(g.object->anchor());
+      hi = hi.cwiseMax(g.object->anchor());
+    }
+    const double size = std::max((hi - lo).maxCoeff(), 10.0 * r_max);
+    sim->domain_min = lo - Vec3::Constant(size);
+    sim->domain_max = hi + Vec3::Constant(size);
+  }
+  sim->initialize();
+  return sim;
+}
+
+}  // namespace pelletdem

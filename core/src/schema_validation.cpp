@@ -1,0 +1,202 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/schema_validation.hpp"
+
+#include <sstream>
+#include <valijson/adapters/nlohmann_json_adapter.hpp>
+#include <valijson/schema.hpp>
+#include <valijson/schema_parser.hpp>
+#include <valijson/validator.hpp>
+#include <vector>
+
+#include "pelletdem/error.hpp"
+
+namespace pelletdem {
+namespace {
+
+using Json = nlohmann::json;
+
+/// valijson context entries look like "<root>", "[name]" or "[3]".
+std::vector<std::string> context_tokens(const std::vector<std::string>& context) {
+  std::vector<std::string> out;
+  for (const auto& c : context) {
+    if (c.size() >= 2 && c.front() == '[' && c.back() == ']') {
+      std::string t = c.substr(1, c.size() - 2);
+      if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
+      out.push_back(t);
+    }
+  }
+  return out;
+}
+
+std::string to_pointer(const std::vector<std::string>& tokens) {
+  std::string p;
+  for (const auto& t : tokens) p += "/" + t;
+  return p;
+}
+
+const Json* resolve(const Json& root, const Json* node) {
+  for (int guard = 0; node && node->is_object() && node->contains("$ref") && guard < 16; ++guard) {
+    const std::string ref = (*node)["$ref"].get<std::string>();
+    if (ref.rfind("#/", 0) != 0) return node;
+    node = &root.at(Json::json_pointer(ref.substr(1)));
+  }
+  return node;
+}
+
+/// The schema that governs the instance at `tokens` (following properties, additionalProperties, items).
+const Json* schema_at(const Json& root, const std::vector<std::string>& tokens) {
+  const Json* node = resolve(root, &root);
+  for (const auto& t : tokens) {
+    if (!node || !node->is_object()) return nullptr;
+    if (node->contains("properties") && (*node)["properties"].contains(t)) {
+      node = &(*node)["properties"][t];
+    } else if (node->contains("items") && (*node)["items"].is_object()) {
+      node = &(*node)["items"];
+    } else if (node->contains("additionalProperties") && (*node)["additionalProperties"].is_object()) {
+      node = &(*node)["additionalProperties"];
+    } else {
+      return nullptr;
+    }
+    node = resolve(root, node);
+  }
+  return node;
+}
+
+std::string number_text(const Json& v) {
+  std::ostringstream s;
+  s << v.get<double>();
+  return s.str();
+}
+
+std::string range_rule(const Json& node) {
+  const bool has_lo = node.contains("minimum") || node.contains("exclusiveMinimum");
+  const bool has_hi = node.contains("maximum") || node.contains("exclusiveMaximum");
+  const bool lo_open = node.contains("exclusiveMinimum");
+  const bool hi_open = node.contains("exclusiveMaximum");
+  const std::string lo = has_lo ? number_text(node.at(lo_open ? "exclusiveMinimum" : "minimum")) : "";
+  const std::string hi = has_hi ? number_text(node.at(hi_open ? "exclusiveMaximum" : "maximum")) : "";
+  if (has_lo && has_hi) return "must be in " + std::string(lo_open ? "(" : "[") + lo + ", " + hi + (hi_open ? ")" : "]");
+  if (has_lo) return std::string("must be ") + (lo_open ? "> " : ">= ") + lo;
+  if (has_hi) return std::string("must be ") + (hi_open ? "< " : "<= ") + hi;
+  return "is out of range";
+}
+
+std::string quoted_name(const std::string& description) {
+  const auto end = description.rfind('\'');
+  if (end == std::string::npos || end == 0) return {};
+  const auto begin = description.rfind('\'', end - 1);
+  if (begin == std::string::npos) return {};
+  return description.substr(begin + 1, end - begin - 1);
+}
+
+bool is_wrapper(const std::string& d) {
+  return d.rfind("Failed to validate", 0) == 0 || d.find("child schema") != std::string::npos;
+}
+
+/// Turns one valijson error into (pointer, rule).
+std::pair<std::string, std::string> describe(const Json& schema, std::vector<std::string> tokens,
+                                             const std::string& d) {
+  if (d.find("Missing required property") != std::string::npos) {
+    tokens.push_back(quoted_name(d));
+    return {to_pointer(tokens), "is required"};
+  }
+  if (d.find("could not be validated using 'properties'") != std::string::npos) {
+    tokens.push_back(quoted_name(d));
+    return {to_pointer(tokens), "unknown key"};
+  }
+  const Json* node = schema_at(schema, tokens);
+  if (node && node->is_object()) {
+    if (d.find("'type' constraint") != std::string::npos && node->contains("type")) {
+      const Json& t = (*node)["type"];
+      return {to_pointer(tokens), "must be of type " + (t.is_string() ? t.get<std::string>() : t.dump())};
+    }
+    if (d.find("enum") != std::string::npos && node->contains("enum")) {
+      return {to_pointer(tokens), "must be one of " + (*node)["enum"].dump()};
+    }
+    if (d.find("Expected number") != std::string::npos) return {to_pointer(tokens), range_rule(*node)};
+    if (d.find("Array should contain") != std::string::npos) {
+      const auto lo = node->value("minItems", 0);
+      const auto hi = node->value("maxItems", -1);
+      if (lo == hi) return {to_pointer(tokens), "must have exactly " + std::to_string(lo) + " items"};
+      return {to_pointer(tokens), "must have " + std::to_string(lo) + (hi >= 0 ? " to " + std::to_string(hi) : " or more") + " items"};
+    }
+    if (d.find("String should be no fewer") != std::string::npos) return {to_pointer(tokens), "must not be empty"};
+    if (d.find("Object should have no fewer") != std::string::npos) return {to_pointer(tokens), "must not be empty"};
+  }
+  return {to_pointer(tokens), d};
+}
+
+}  // namespace
+
+void validate_against_schema(const Json& schema, const Json& instance, const std::string& pointer_prefix) {
+  valijson::Schema compiled;
+  valijson::SchemaParser parser;
+  valijson::adapters::NlohmannJsonAdapter schema_adapter(schema);
+  parser.populateSchema(schema_adapter, compiled);
+  valijson::Validator validator;
+  valijson::ValidationResults results;
+  valijson::adapters::NlohmannJsonAdapter target(instance);
+  if (validator.validate(compiled, target, &results)) return;
+
+  // Report the most specific error: the deepest context that is not a wrapper message.
+  valijson::ValidationResults::Error error;
+  std::vector<std::string> best_tokens;
+  std::string best_description;
+  bool found = false;
+  bool found_specific = false;
+  while (results.popError(error)) {
+    const auto tokens = context_tokens(error.context);
+    const bool specific = !is_wrapper(error.description);
+    if (found_specific && !specific) continue;
+    if (!found || (specific && !found_specific) || tokens.size() > best_tokens.size()) {
+      found_specific = found_specific || specific;
+      best_tokens = tokens;
+      best_description = error.description;
+      found = true;
+    }
+  }
+  if (!found) throw InputError(pointer_prefix.empty() ? "/" : pointer_prefix, "does not match the schema");
+  auto [pointer, rule] = describe(schema, best_tokens, best_description);
+  const std::string full = pointer_prefix + pointer;
+  throw InputError(full.empty() ? "/" : full, rule);
+}
+
+void apply_schema_defaults(const Json& schema, Json& instance) {
+  struct Filler {
+    const Json& root;
+    void fill(const Json* node, Json& value) const {
+      node = resolve(root, node);
+      if (!node || !node->is_object()) return;
+      if (value.is_object() && node->contains("properties")) {
+        for (const auto& [key, sub] : (*node)["properties"].items()) {
+          const Json* s = resolve(root, &sub);
+          // A "default" may sit beside a "$ref" (draft 7 ignores siblings for validation, not for us).
+          const Json* with_default = sub.is_object() && sub.contains("default") ? &sub : s;
+          if (!value.contains(key) && with_default->is_object() && with_default->contains("default")) {
+            value[key] = (*with_default)["default"];
+          }
+          if (value.contains(key)) fill(s, value[key]);
+        }
+      }
+      if (value.is_object() && node->contains("additionalProperties") && (*node)["additionalProperties"].is_object()) {
+        for (auto& [key, sub] : value.items()) {
+          if (!(node->contains("properties") && (*node)["properties"].contains(key))) fill(&(*node)["additionalProperties"], sub);
+        }
+      }
+      if (value.is_array() && node->contains("items") && (*node)["items"].is_object()) {
+        for (auto& item : value) fill(&(*node)["items"], item);
+      }
+    }
+  };
+  Filler{schema}.fill(&schema, instance);
+}
+
+Json parse_schema_text(const char* text, const std::string& name) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw std::logic_error("embedded schema '" + name + "' is not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace pelletdem

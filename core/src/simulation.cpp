@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/simulation.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "pelletdem/error.hpp"
+#include "pelletdem/integrator.hpp"
+
+namespace pelletdem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string format_vec(const Vec3& v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return s.str();
+}
+
+}  // namespace
+
+ContactContext Simulation::context(double history_dt) const {
+  return ContactContext{particles, materials, wall_material_, history_dt};
+}
+
+void Simulation::initialize() {
+  wall_material_.clear();
+  for (auto& g : geometry) {
+    wall_material_.push_back(g.material);
+    g.spring.assign(particles.size(), Vec3::Zero());
+    g.rolling.assign(particles.size(), Vec3::Zero());
+    g.touched.assign(particles.size(), 0);
+  }
+  contact_model->prepare(materials);
+  neighbors.rebuild(particles, excluded_pairs_);
+  // Loads of the initial state for the first half kick; no spring increment (dt = 0).
+  compute_loads(0.0);
+  check_health();
+}
+
+void Simulation::step() {
+  auto t0 = Clock::now();
+  kick_drift(particles, dt);
+  for (auto& g : geometry) g.object->advance(dt);
+  phases_.integration += seconds_since(t0);
+
+  t0 = Clock::now();
+  if (neighbors.needs_rebuild(particles)) neighbors.rebuild(particles, excluded_pairs_);
+  phases_.neighbor += seconds_since(t0);
+
+  compute_loads(dt);
+
+  t0 = Clock::now();
+  kick(particles, dt);
+  phases_.integration += seconds_since(t0);
+  time_ += dt;
+  ++steps_;
+  if (steps_ % 16 == 0) check_health();
+}
+
+void Simulation::compute_loads(double history_dt) {
+  auto t0 = Clock::now();
+  particles.zero_loads();
+  if (gravity.squaredNorm() > 0.0) {
+    for (std::size_t i = 0; i < particles.size(); ++i) particles.force[i] = particles.mass[i] * gravity;
+  }
+  ++evaluation_;
+  gather_pairs();
+  gather_walls();
+  contact_model->evaluate(context(history_dt), pairs_, walls_);
+  scatter();
+  phases_.contacts += seconds_since(t0);
+}
+
+void Simulation::gather_pairs() {
+  pairs_.clear();
+  pair_source_.clear();
+  const auto& x = particles.position;
+  const auto& r = particles.radius;
+  for (std::size_t k = 0; k < neighbors.size(); ++k) {
+    const Index i = neighbors.first[k];
+    const Index j = neighbors.second[k];
+    const Vec3 dx = x[j] - x[i];
+    const double reach = r[i] + r[j];
+    const double d2 = dx.squaredNorm();
+    if (d2 >= reach * reach) {
+      // Contact ended (or never began): history starts afresh at the next touch.
+      neighbors.tangential_spring[k].setZero();
+      neighbors.rolling_spring[k].setZero();
+      continue;
+    }
+    const double d = std::sqrt(d2);
+    pairs_.push(i, j, dx / d, d, reach - d, neighbors.tangential_spring[k], neighbors.rolling_spring[k]);
+    pair_source_.push_back(static_cast<std::uint32_t>(k));
+  }
+}
+
+void Simulation::gather_walls() {
+  walls_.clear();
+  for (std::size_t w = 0; w < geometry.size(); ++w) {
+    geometry[w].object->detect(particles, static_cast<Index>(w), walls_);
+  }
+  walls_.tangential_spring.resize(walls_.size());
+  walls_.rolling_spring.resize(walls_.size());
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    GeometryEntry& g = geometry[walls_.wall[k]];
+    const Index p = walls_.particle[k];
+    const bool continuing = g.touched[p] + 1 == evaluation_;
+    walls_.tangential_spring[k] = continuing ? g.spring[p] : Vec3::Zero();
+    walls_.rolling_spring[k] = continuing ? g.rolling[p] : Vec3::Zero();
+    g.touched[p] = evaluation_;
+  }
+}
+
+void Simulation::scatter() {
+  auto& f = particles.force;
+  auto& t = particles.torque;
+  // Fixed order (neighbour-list order, then geometry order): no atomics, reproducible sums.
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const Index i = pairs_.first[k];
+    const Index j = pairs_.second[k];
+    f[i] += pairs_.force_on_first[k];
+    f[j] -= pairs_.force_on_first[k];
+    t[i] += pairs_.torque_on_first[k];
+    t[j] += pairs_.torque_on_second[k];
+    const std::uint32_t slot = pair_source_[k];
+    neighbors.tangential_spring[slot] = pairs_.tangential_spring[k];
+    neighbors.rolling_spring[slot] = pairs_.rolling_spring[k];
+  }
+  for (auto& g : geometry) {
+    g.reaction_force.setZero();
+    g.max_overlap = 0.0;
+    g.contacts = 0;
+  }
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const Index p = walls_.particle[k];
+    GeometryEntry& g = geometry[walls_.wall[k]];
+    f[p] += walls_.force_on_particle[k];
+    t[p] += walls_.torque_on_particle[k];
+    g.reaction_force -= walls_.force_on_particle[k];
+    g.max_overlap = std::max(g.max_overlap, walls_.overlap[k]);
+    ++g.contacts;
+    g.spring[p] = walls_.tangential_spring[k];
+    g.rolling[p] = walls_.rolling_spring[k];
+  }
+}
+
+void Simulation::check_health() const {
+  const auto& p = particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool finite = p.position[i].allFinite() && p.velocity[i].allFinite() && p.angular_velocity[i].allFinite();
+    const std::string who = "particle " + std::to_string(p.id[i]);
+    if (!finite) throw RunError(steps_, who + " has a non-finite position or velocity (numerical instability)");
+    if ((p.position[i].array() < domain_min.array()).any() || (p.position[i].array() > domain_max.array()).any()) {
+      throw RunError(steps_, who + " left the domain " + format_vec(domain_min) + "-" + format_vec(domain_max) +
+                                 " at " + format_vec(p.position[i]));
+    }
+    if (dt > 0.0 && p.velocity[i].norm() * dt > 0.5 * p.radius[i]) {
+      throw RunError(steps_, who + " moves more than half its radius per step (speed " +
+                                 std::to_string(p.velocity[i].norm()) +
+                                 " m/s): unstable, reduce the time step");
+    }
+  }
+}
+
+double Simulation::contact_period_bound() const {
+  return contact_model->contact_period_bound(context(dt), pairs_, walls_);
+}
+
+double Simulation::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    e += 0.5 * particles.mass[i] * particles.velocity[i].squaredNorm() +
+         0.5 * particles.inertia[i] * particles.angular_velocity[i].squaredNorm();
+  }
+  return e;
+}
+
+Vec3 Simulation::linear_momentum() const {
+  Vec3 m = Vec3::Zero();
+  for (std::size_t i = 0; i < particles.size(); ++i) m += particles.mass[i] * particles.velocity[i];
+  return m;
+}
+
+Vec3 Simulation::angular_momentum() const {
+  Vec3 l = Vec3::Zero();
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    l += particles.mass[i] * particles.position[i].cross(particles.velocity[i]) +
+         particles.inertia[i] * particles.angular_velocity[i];
+  }
+  return l;
+}
+
+}  // namespace pelletdem

@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/vtk_writer.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace pelletdem {
+namespace {
+
+void vector_array(std::ofstream& out, const char* name, const std::vector<Vec3>& v) {
+  out << "        <DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& x : v) out << "          " << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
+  out << "        </DataArray>\n";
+}
+
+}  // namespace
+
+void write_particles_vtp(const std::filesystem::path& file, const ParticleStore& p) {
+  std::ofstream out(file);
+  out.precision(9);
+  const std::size_t n = p.size();
+  out << "<?xml version=\"1.0\"?>\n"
+      << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+      << "  <PolyData>\n"
+      << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+      << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+      << "      <Points>\n";
+  vector_array(out, "position", p.position);
+  out << "      </Points>\n"
+      << "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n"
+      << "        <DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
+  for (auto id : p.id) out << "          " << id << '\n';
+  out << "        </DataArray>\n"
+      << "        <DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
+  for (double r : p.radius) out << "          " << r << '\n';
+  out << "        </DataArray>\n";
+  vector_array(out, "velocity", p.velocity);
+  vector_array(out, "angular_velocity", p.angular_velocity);
+  vector_array(out, "force", p.force);
+  out << "      </PointData>\n"
+      << "      <Verts>\n"
+      << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out << "          " << i << '\n';
+  out << "        </DataArray>\n"
+      << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out << "          " << i + 1 << '\n';
+  out << "        </DataArray>\n"
+      << "      </Verts>\n"
+      << "    </Piece>\n"
+      << "  </PolyData>\n"
+      << "</VTKFile>\n";
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+void VtkSeries::write_frame(double time, const ParticleStore& particles) {
+  char name[64];
+  std::snprintf(name, sizeof name, "particles_%06zu.vtp", entries_.size());
+  write_particles_vtp(dir_ / name, particles);
+  entries_.emplace_back(time, name);
+  std::ofstream pvd(dir_ / "particles.pvd");
+  pvd.precision(12);
+  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+  for (const auto& [t, file] : entries_) {
+    pvd << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << file << "\"/>\n";
+  }
+  pvd << "  </Collection>\n</VTKFile>\n";
+}
+
+}  // namespace pelletdem

@@ -1,0 +1,3 @@
+add_subdirectory(contact/hertz_mindlin)
+add_subdirectory(geometry/plane)
+add_subdirectory(packing/lattice)

@@ -1,0 +1,246 @@
+// SPDX-License-Identifier: MIT
+//
+// Hertz–Mindlin (no slip) contact, as documented for EDEM (DEM Solutions /
+// Altair, "Hertz-Mindlin (no slip)"), following Mindlin (1949) and Tsuji,
+// Tanaka & Ishida (1992); pelletdem spec §2.
+//
+//   1/E* = (1−ν_i²)/E_i + (1−ν_j²)/E_j        1/R* = 1/r_i + 1/r_j
+//   1/G* = 2(2−ν_i)(1+ν_i)/E_i + 2(2−ν_j)(1+ν_j)/E_j        1/m* = 1/m_i + 1/m_j
+//   β    = ln e / sqrt(ln² e + π²)
+//
+// Normal (δ_n = r_i + r_j − d > 0, v_n = v_c·n > 0 while approaching):
+//   F_n = (4/3) E* sqrt(R*) δ_n^{3/2} + c_n v_n,   S_n = 2 E* sqrt(R* δ_n),
+//   c_n = −2 sqrt(5/6) β sqrt(S_n m*)            (load on j: +F_n n; on i: −F_n n)
+//
+// Tangential (history δ_t, re-projected on the tangent plane keeping its length):
+//   δ_t += v_t Δt,  S_t = 8 G* sqrt(R* δ_n),  F_s = −S_t δ_t,  F_d = −c_t v_t,
+//   c_t = −2 sqrt(5/6) β sqrt(S_t m*);  if |F_s| > μ_s max(F_n, 0): δ_t scaled
+//   back to the cap, F_d = 0 (sliding).                         F_t = F_s + F_d (on i)
+//
+// Rolling friction (spec §2.4):
+//   CDT (EDEM standard, default): τ_i = −μ_r F_n R_i ŵ_i with each particle's own
+//     ω and lever arm R_i = r_i − δ_n/2, limited to |τ_i| ≤ I_i|ω_i|/Δt.
+//   EPSD (Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206:269–282, "type C"):
+//     k_r = 2.25 S_n μ_r² R_r²,  M_k ← proj(M_k) − k_r Δθ_r,  |M_k| ≤ μ_r R_r F_n,
+//     M_d = −η_r 2 sqrt(I_r k_r) ω_rel,t while not fully mobilised.
+//
+// Plates: R* = r_i, m* = m_i, the wall's E and ν enter E*, G*; v_c subtracts the
+// wall velocity.
+#include "hertz_mindlin.hpp"
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+namespace pelletdem::hertz_mindlin {
+namespace {
+
+const double kSqrt56 = std::sqrt(5.0 / 6.0);
+
+double beta_from_restitution(double e) {
+  const double l = std::log(e);
+  return l / std::sqrt(l * l + kPi * kPi);
+}
+
+/// Keeps the spring in the plane normal to n and its length unchanged (spec §2.3 step 1).
+Vec3 reproject(const Vec3& spring, const Vec3& n) {
+  const double len2 = spring.squaredNorm();
+  if (len2 == 0.0) return spring;
+  Vec3 s = spring - spring.dot(n) * n;
+  const double s2 = s.squaredNorm();
+  if (s2 == 0.0) return Vec3::Zero();
+  return s * std::sqrt(len2 / s2);
+}
+
+/// Everything the normal and tangential parts share for one contact.
+struct Kinematics {
+  Vec3 n;         // unit normal from the first body to the second
+  double delta;   // overlap
+  double r_eff;   // R*
+  double m_eff;   // m*
+  Vec3 v_c;       // relative velocity of the first body w.r.t. the second at the contact point
+};
+
+struct Loads {
+  Vec3 force_on_first;  // N
+  double f_n;           // scalar normal force (repulsive positive)
+  double s_n;           // tangent normal stiffness
+};
+
+/// Normal and tangential force on the first body; updates the tangential spring.
+Loads normal_and_tangential(const Kinematics& k, const PairConstants& c, const Parameters& p, double dt,
+                            Vec3& spring) {
+  const double sqrt_rd = std::sqrt(k.r_eff * k.delta);
+  const double s_n = 2.0 * c.e_star * sqrt_rd;
+  const double v_n = k.v_c.dot(k.n);
+  const double c_n = -2.0 * kSqrt56 * c.beta * std::sqrt(s_n * k.m_eff);
+  double f_n = (2.0 / 3.0) * s_n * k.delta + c_n * v_n;
+  if (p.clip_attractive_normal) f_n = std::max(f_n, 0.0);
+
+  const Vec3 v_t = k.v_c - v_n * k.n;
+  spring = reproject(spring, k.n) + v_t * dt;
+  const double s_t = 8.0 * c.g_star * sqrt_rd;
+  Vec3 f_s = -s_t * spring;
+  Vec3 f_d = (2.0 * kSqrt56 * c.beta * std::sqrt(s_t * k.m_eff)) * v_t;  // −c_t v_t
+  const double cap = c.mu_s * std::max(f_n, 0.0);
+  const double f_s_norm = f_s.norm();
+  if (f_s_norm > cap) {
+    spring *= (f_s_norm > 0.0 ? cap / f_s_norm : 0.0);
+    f_s = -s_t * spring;
+    f_d.setZero();
+  }
+  return Loads{-f_n * k.n + f_s + f_d, f_n, s_n};
+}
+
+/// CDT rolling torque on one particle from its own angular velocity.
+Vec3 cdt_torque(double mu_r, double f_n, double lever, const Vec3& w, double inertia, double dt,
+                bool limit) {
+  const double w_norm = w.norm();
+  if (w_norm < 1e-12 || mu_r == 0.0) return Vec3::Zero();
+  double magnitude = mu_r * std::max(f_n, 0.0) * lever;
+  if (limit && dt > 0.0) magnitude = std::min(magnitude, inertia * w_norm / dt);
+  return (-magnitude / w_norm) * w;
+}
+
+/// EPSD rolling torque on the first body; updates the rolling spring.
+Vec3 epsd_torque(double mu_r, double f_n, double s_n, double r_roll, double i_roll, const Vec3& n,
+                 const Vec3& w_rel, double dt, double eta, Vec3& moment) {
+  const double k_r = 2.25 * s_n * mu_r * mu_r * r_roll * r_roll;
+  Vec3 w_t = w_rel - w_rel.dot(n) * n;
+  moment = reproject(moment, n) - k_r * dt * w_t;
+  const double m_max = mu_r * r_roll * std::max(f_n, 0.0);
+  const double m_norm = moment.norm();
+  if (m_norm >= m_max) {
+    moment *= (m_norm > 0.0 ? m_max / m_norm : 0.0);
+    return moment;  // fully mobilised: no damping
+  }
+  const double c_r = eta * 2.0 * std::sqrt(i_roll * k_r);
+  return moment - c_r * w_t;
+}
+
+PairConstants pair_constants(const Material& a, const Material& b, const InteractionProperties& ip) {
+  PairConstants c;
+  c.e_star = 1.0 / ((1.0 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
+                    (1.0 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
+  c.g_star = 1.0 / (2.0 * (2.0 - a.poisson_ratio) * (1.0 + a.poisson_ratio) / a.youngs_modulus +
+                    2.0 * (2.0 - b.poisson_ratio) * (1.0 + b.poisson_ratio) / b.youngs_modulus);
+  c.beta = beta_from_restitution(ip.restitution);
+  c.mu_s = ip.friction;
+  c.mu_r = ip.rolling_friction;
+  return c;
+}
+
+}  // namespace
+
+void HertzMindlin::configure(const nlohmann::json& params) {
+  params_.rolling = params.at("rolling_model").get<std::string>() == "epsd" ? RollingModel::epsd : RollingModel::cdt;
+  params_.clip_attractive_normal = params.at("clip_attractive_normal").get<bool>();
+  params_.limit_rolling_torque = params.at("limit_rolling_torque").get<bool>();
+  params_.rolling_damping_ratio = params.at("rolling_damping_ratio").get<double>();
+}
+
+void HertzMindlin::prepare(const MaterialTable& materials) {
+  n_materials_ = materials.size();
+  table_.assign(n_materials_ * n_materials_, PairConstants{});
+  for (Index a = 0; a < n_materials_; ++a) {
+    for (Index b = 0; b < n_materials_; ++b) {
+      if (materials.has_interaction(a, b)) {
+        table_[a * n_materials_ + b] = pair_constants(materials[a], materials[b], materials.interaction(a, b));
+      }
+    }
+  }
+}
+
+void HertzMindlin::evaluate(const ContactContext& ctx, PairContactBatch& pairs, WallContactBatch& walls) {
+  evaluate_pairs(ctx, pairs);
+  evaluate_walls(ctx, walls);
+}
+
+void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b) const {
+  const ParticleStore& p = ctx.particles;
+  b.resize_outputs();
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const Index i = b.first[k];
+    const Index j = b.second[k];
+    const PairConstants& c = constants(p.material[i], p.material[j]);
+    const Vec3& n = b.normal[k];
+    const double delta = b.overlap[k];
+    const double lever_i = p.radius[i] - 0.5 * delta;
+    const double lever_j = p.radius[j] - 0.5 * delta;
+    const Vec3 v_c = (p.velocity[i] + p.angular_velocity[i].cross(lever_i * n)) -
+                     (p.velocity[j] + p.angular_velocity[j].cross(-lever_j * n));
+    const Kinematics kin{n, delta, p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]),
+                         p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]), v_c};
+    const Loads loads = normal_and_tangential(kin, c, params_, ctx.dt, b.tangential_spring[k]);
+    const Vec3 f_t = loads.force_on_first + loads.f_n * n;  // tangential part only
+    b.force_on_first[k] = loads.force_on_first;
+    Vec3 t_i = (lever_i * n).cross(f_t);
+    Vec3 t_j = (lever_j * n).cross(f_t);  // (x_c − x_j) × (−F_t) with x_c − x_j = −R_j n
+    if (params_.rolling == RollingModel::cdt) {
+      t_i += cdt_torque(c.mu_r, loads.f_n, lever_i, p.angular_velocity[i], p.inertia[i], ctx.dt,
+                        params_.limit_rolling_torque);
+      t_j += cdt_torque(c.mu_r, loads.f_n, lever_j, p.angular_velocity[j], p.inertia[j], ctx.dt,
+                        params_.limit_rolling_torque);
+    } else if (c.mu_r > 0.0) {
+      const double r_roll = kin.r_eff;
+      const double i_roll = 1.0 / (1.0 / (p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i]) +
+                                   1.0 / (p.inertia[j] + p.mass[j] * p.radius[j] * p.radius[j]));
+      const Vec3 m = epsd_torque(c.mu_r, loads.f_n, loads.s_n, r_roll, i_roll, n,
+                                 p.angular_velocity[i] - p.angular_velocity[j], ctx.dt,
+                                 params_.rolling_damping_ratio, b.rolling_spring[k]);
+      t_i += m;
+      t_j -= m;
+    }
+    b.torque_on_first[k] = t_i;
+    b.torque_on_second[k] = t_j;
+  }
+}
+
+void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b) const {
+  const ParticleStore& p = ctx.particles;
+  b.resize_outputs();
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const Index i = b.particle[k];
+    const PairConstants& c = constants(p.material[i], ctx.wall_material[b.wall[k]]);
+    const Vec3& n = b.normal[k];
+    const double delta = b.overlap[k];
+    const double lever = p.radius[i] - 0.5 * delta;
+    const Vec3 v_c = p.velocity[i] + p.angular_velocity[i].cross(lever * n) - b.wall_velocity[k];
+    const Kinematics kin{n, delta, p.radius[i], p.mass[i], v_c};
+    const Loads loads = normal_and_tangential(kin, c, params_, ctx.dt, b.tangential_spring[k]);
+    const Vec3 f_t = loads.force_on_first + loads.f_n * n;
+    b.force_on_particle[k] = loads.force_on_first;
+    Vec3 t = (lever * n).cross(f_t);
+    if (params_.rolling == RollingModel::cdt) {
+      t += cdt_torque(c.mu_r, loads.f_n, lever, p.angular_velocity[i], p.inertia[i], ctx.dt,
+                      params_.limit_rolling_torque);
+    } else if (c.mu_r > 0.0) {
+      t += epsd_torque(c.mu_r, loads.f_n, loads.s_n, p.radius[i],
+                       p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i], n, p.angular_velocity[i],
+                       ctx.dt, params_.rolling_damping_ratio, b.rolling_spring[k]);
+    }
+    b.torque_on_particle[k] = t;
+  }
+}
+
+double HertzMindlin::contact_period_bound(const ContactContext& ctx, const PairContactBatch& pairs,
+                                          const WallContactBatch& walls) const {
+  const ParticleStore& p = ctx.particles;
+  double bound = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const Index i = pairs.first[k], j = pairs.second[k];
+    const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+    const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    const double s_n = 2.0 * constants(p.material[i], p.material[j]).e_star * std::sqrt(r_eff * pairs.overlap[k]);
+    bound = std::min(bound, 2.0 * std::sqrt(m_eff / s_n));
+  }
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const Index i = walls.particle[k];
+    const double s_n = 2.0 * constants(p.material[i], ctx.wall_material[walls.wall[k]]).e_star *
+                       std::sqrt(p.radius[i] * walls.overlap[k]);
+    bound = std::min(bound, 2.0 * std::sqrt(p.mass[i] / s_n));
+  }
+  return bound;
+}
+
+}  // namespace pelletdem::hertz_mindlin

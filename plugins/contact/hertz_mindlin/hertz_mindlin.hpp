@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Hertz–Mindlin (no slip) contact law with restitution damping, a history
+/// tangential spring with a Coulomb cap, and rolling friction, for unbonded
+/// particle–particle and particle–plate contacts. Equations in hertz_mindlin.cpp.
+#include <pelletdem/contact_model.hpp>
+#include <vector>
+
+namespace pelletdem::hertz_mindlin {
+
+enum class RollingModel { cdt, epsd };
+
+struct Parameters {
+  RollingModel rolling = RollingModel::cdt;
+  bool clip_attractive_normal = false;
+  bool limit_rolling_torque = true;     ///< CDT: |τ| ≤ I|w|/Δt (stop, never reverse, in one step)
+  double rolling_damping_ratio = 0.3;   ///< EPSD η_r
+};
+
+/// Constants of one material pair, computed once in prepare().
+struct PairConstants {
+  double e_star = 0.0;   ///< effective Young's modulus E*, Pa
+  double g_star = 0.0;   ///< effective shear modulus G*, Pa
+  double beta = 0.0;     ///< ln(e)/sqrt(ln²e + π²), ≤ 0
+  double mu_s = 0.0;
+  double mu_r = 0.0;
+};
+
+class HertzMindlin final : public ContactModel {
+ public:
+  void configure(const nlohmann::json& params) override;
+  void prepare(const MaterialTable& materials) override;
+  void evaluate(const ContactContext& ctx, PairContactBatch& pairs, WallContactBatch& walls) override;
+  double contact_period_bound(const ContactContext& ctx, const PairContactBatch& pairs,
+                              const WallContactBatch& walls) const override;
+
+  const Parameters& parameters() const { return params_; }
+  const PairConstants& constants(Index a, Index b) const { return table_[a * n_materials_ + b]; }
+
+ private:
+  void evaluate_pairs(const ContactContext& ctx, PairContactBatch& pairs) const;
+  void evaluate_walls(const ContactContext& ctx, WallContactBatch& walls) const;
+
+  Parameters params_;
+  std::size_t n_materials_ = 0;
+  std::vector<PairConstants> table_;
+};
+
+}  // namespace pelletdem::hertz_mindlin
