@@ -1,1 +1,32 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
 
+# Test-only plugin libraries for the loader tests (never installed).
+add_subdirectory(fixtures)
+
+add_executable(pelletdem_tests
+  test_main.cpp
+  test_support.cpp
+  test_hertz_mindlin.cpp
+  test_restitution.cpp
+  test_tangential.cpp
+  test_rolling.cpp
+  test_momentum.cpp
+  test_neighbor_list.cpp
+  test_schema_validation.cpp
+  test_plugin_loading.cpp
+  test_packing_csv.cpp)
+target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
+target_compile_definitions(pelletdem_tests PRIVATE
+  PELLETDEM_TEST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
+  PELLETDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PELLETDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+set_target_properties(pelletdem_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
+pelletdem_target_warnings(pelletdem_tests)
+add_dependencies(pelletdem_tests pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_test_fixtures)
+catch_discover_tests(pelletdem_tests)
+
+# End-to-end CLI checks (the binary as a user runs it).
+add_test(NAME cli_end_to_end
+  COMMAND ${CMAKE_COMMAND} -E env bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.sh
+          $<TARGET_FILE:pelletdem> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_out)

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+#include "test_support.hpp"
+
+namespace pelletdem::test {
+
+PluginRegistry& builtin_registry() {
+  static PluginRegistry registry;
+  static const bool loaded = (registry.load_directory(PluginRegistry::builtin_directory()), true);
+  (void)loaded;
+  return registry;
+}
+
+nlohmann::json sphere(const Vec3& x, double r, const Vec3& v, const Vec3& w, bool kinematic) {
+  return {{"position", {x.x(), x.y(), x.z()}},
+          {"radius", r},
+          {"velocity", {v.x(), v.y(), v.z()}},
+          {"angular_velocity", {w.x(), w.y(), w.z()}},
+          {"kinematic", kinematic}};
+}
+
+nlohmann::json minimal_scenario() {
+  return nlohmann::json::parse(R"({
+    "name": "minimal",
+    "materials": {
+      "grain": {"youngs_modulus": 15e9, "poisson_ratio": 0.25, "density": 2500},
+      "plate": {"youngs_modulus": 7.6e9, "poisson_ratio": 0.3, "density": 7850}
+    },
+    "interactions": [
+      {"materials": ["grain", "grain"], "friction": 0.5, "rolling_friction": 0.0, "restitution": 0.5},
+      {"materials": ["grain", "plate"], "friction": 0.5, "rolling_friction": 0.0, "restitution": 0.5}
+    ],
+    "particles": {"material": "grain", "inline": [
+      {"position": [0, 0, 0], "radius": 1e-3},
+      {"position": [3e-3, 0, 0], "radius": 1e-3}
+    ]},
+    "contact": {"model": "hertz_mindlin"},
+    "stop": {"max_steps": 10}
+  })");
+}
+
+std::unique_ptr<Simulation> build(const nlohmann::json& doc) {
+  auto scenario = load_scenario(doc, ".", builtin_registry());
+  return build_simulation(scenario, builtin_registry());
+}
+
+}  // namespace pelletdem::test
