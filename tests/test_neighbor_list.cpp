@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+// Neighbour list: the cell-list build finds exactly the brute-force pairs within
+// r_i + r_j + skin, excludes listed pairs, and carries contact history over rebuilds.
+#include <catch2/catch.hpp>
+#include <pelletdem/neighbor_list.hpp>
+#include <pelletdem/random.hpp>
+#include <set>
+
+using namespace pelletdem;
+
+namespace {
+
+ParticleStore random_cloud(std::size_t n, std::uint64_t seed) {
+  ParticleStore p;
+  Rng rng(seed);
+  for (std::size_t i = 0; i < n; ++i) {
+    ParticleInit init;
+    init.position = Vec3(rng.uniform(0, 0.01), rng.uniform(0, 0.004), rng.uniform(0, 0.02));
+    init.radius = rng.uniform(0.2e-3, 0.35e-3);
+    p.add(init, 1000.0);
+  }
+  return p;
+}
+
+std::set<std::uint64_t> brute_force(const ParticleStore& p, double skin) {
+  std::set<std::uint64_t> out;
+  for (Index i = 0; i < p.size(); ++i) {
+    for (Index j = i + 1; j < p.size(); ++j) {
+      const double range = p.radius[i] + p.radius[j] + skin;
+      if ((p.position[j] - p.position[i]).squaredNorm() < range * range) out.insert(NeighborList::key(i, j));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Neighbour list equals brute force", "[neighbor]") {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    auto p = random_cloud(1500, seed);
+    NeighborList list;
+    list.set_skin(0.1e-3);
+    list.rebuild(p, {});
+    std::set<std::uint64_t> found;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      REQUIRE(list.first[k] < list.second[k]);
+      if (k > 0) REQUIRE(NeighborList::key(list.first[k - 1], list.second[k - 1]) < NeighborList::key(list.first[k], list.second[k]));
+      found.insert(NeighborList::key(list.first[k], list.second[k]));
+    }
+    const auto expected = brute_force(p, 0.1e-3);
+    CHECK(found.size() > 100);
+    CHECK(found == expected);
+  }
+}
+
+TEST_CASE("Neighbour list skips excluded pairs and keeps history across rebuilds", "[neighbor]") {
+  auto p = random_cloud(800, 9);
+  NeighborList list;
+  list.set_skin(0.1e-3);
+  list.rebuild(p, {});
+  REQUIRE(list.size() > 10);
+  const std::uint64_t excluded = NeighborList::key(list.first[0], list.second[0]);
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    list.tangential_spring[k] = Vec3(static_cast<double>(k), 1.0, 2.0);
+    list.rolling_spring[k] = Vec3(0.0, static_cast<double>(k), 3.0);
+  }
+  std::vector<std::pair<std::uint64_t, double>> before;
+  for (std::size_t k = 0; k < list.size(); ++k) before.emplace_back(NeighborList::key(list.first[k], list.second[k]), static_cast<double>(k));
+
+  CHECK_FALSE(list.needs_rebuild(p));
+  p.position[5] += Vec3(0.06e-3, 0, 0);  // more than skin/2
+  CHECK(list.needs_rebuild(p));
+  list.rebuild(p, {excluded});
+  std::size_t carried = 0;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const auto key = NeighborList::key(list.first[k], list.second[k]);
+    REQUIRE(key != excluded);
+    auto it = std::lower_bound(before.begin(), before.end(), std::make_pair(key, -1.0));
+    if (it != before.end() && it->first == key) {
+      CHECK(list.tangential_spring[k] == Vec3(it->second, 1.0, 2.0));
+      CHECK(list.rolling_spring[k] == Vec3(0.0, it->second, 3.0));
+      ++carried;
+    } else {
+      CHECK(list.tangential_spring[k] == Vec3::Zero());
+    }
+  }
+  CHECK(carried + 3 >= before.size());
+}

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+// T13 (CDT rolling friction) and T14 (EPSD rolling spring) of spec §8.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "test_support.hpp"
+
+using namespace pelletdem;
+using test::sphere;
+
+namespace {
+
+nlohmann::json plate_scenario(double mu_s, double mu_r, double restitution) {
+  auto doc = test::minimal_scenario();
+  doc["interactions"][1] = {{"materials", {"grain", "plate"}}, {"friction", mu_s}, {"rolling_friction", mu_r},
+                            {"restitution", restitution}};
+  doc["geometry"] = {{{"name", "plate"}, {"model", "plane"}, {"material", "plate"},
+                      {"params", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}}};
+  return doc;
+}
+
+const double kR = 1e-3;
+const double kEstarWall = 1.0 / ((1.0 - 0.25 * 0.25) / 15e9 + (1.0 - 0.3 * 0.3) / 7.6e9);
+
+double static_overlap(double force) {
+  return std::pow(3.0 * force / (4.0 * kEstarWall * std::sqrt(kR)), 2.0 / 3.0);
+}
+
+}  // namespace
+
+TEST_CASE("T13 constant directional torque decelerates a spinning sphere uniformly", "[hertz][rolling][T13]") {
+  const double force = 1.0, mu_r = 0.1, w0 = 100.0;
+  auto doc = plate_scenario(0.0, mu_r, 0.5);
+  const double mass = 2500.0 * 4.0 / 3.0 * kPi * kR * kR * kR;
+  const double inertia = 0.4 * mass * kR * kR;
+  const double delta = static_overlap(force);
+  doc["particles"]["inline"] = {sphere(Vec3(0, 0, kR - delta), kR, Vec3::Zero(), Vec3(w0, 0, 0))};
+  doc["gravity"] = {0.0, 0.0, -force / mass};  // constant body force F = 1 N
+  doc["time_step"] = {{"mode", "fixed"}, {"value", 1e-9}};
+  auto sim = test::build(doc);
+
+  const double lever = kR - 0.5 * delta;
+  const double t_stop = inertia * w0 / (mu_r * force * lever);
+  double t_half = -1.0, t_stopped = -1.0, min_w = 1e300;
+  while (sim->time() < 1.2 * t_stop) {
+    sim->step();
+    const double w = sim->particles.angular_velocity[0].x();
+    if (t_half < 0 && w <= 0.5 * w0) t_half = sim->time();
+    if (t_stopped < 0 && w <= 1e-3 * w0) t_stopped = sim->time();
+    if (t_stopped > 0) min_w = std::min(min_w, w);
+  }
+  INFO("analytic stop " << t_stop << " s, measured " << t_stopped << " s, half-speed at " << t_half);
+  CHECK(t_half == Approx(0.5 * t_stop).epsilon(0.005));
+  CHECK(t_stopped == Approx(t_stop * (1.0 - 1e-3)).epsilon(0.005));
+  CHECK(min_w >= -1e-12 * w0);  // no reversal (beyond rounding)
+  CHECK(std::abs(sim->particles.angular_velocity[0].x()) < 1e-3 * w0);
+}
+
+TEST_CASE("T14 EPSD rolling spring: M = k_r θ, then the plateau μ_r R_r F_n", "[hertz][rolling][T14]") {
+  const double mu_r = 0.1, delta = 1e-6, w = 10.0, dt = 1e-7;
+  auto doc = plate_scenario(0.0, mu_r, 0.5);
+  doc["contact"]["params"] = {{"rolling_model", "epsd"}, {"rolling_damping_ratio", 0.0}};
+  doc["particles"]["inline"] = {sphere(Vec3(0, 0, kR - delta), kR, Vec3::Zero(), Vec3(w, 0, 0), true)};
+  doc["time_step"] = {{"mode", "fixed"}, {"value", dt}};
+  auto sim = test::build(doc);
+
+  const double s_n = 2.0 * kEstarWall * std::sqrt(kR * delta);
+  const double k_r = 2.25 * s_n * mu_r * mu_r * kR * kR;
+  const double f_n = 4.0 / 3.0 * kEstarWall * std::sqrt(kR) * std::pow(delta, 1.5);
+  const double m_max = mu_r * kR * f_n;
+  double worst_elastic = 0.0, worst_plateau = 0.0;
+  bool plateau = false;
+  for (int n = 1; n <= 4000; ++n) {
+    sim->step();
+    const double m = -sim->particles.torque[0].x();
+    const double elastic = k_r * w * dt * n;
+    if (elastic < m_max * (1.0 - 1e-9)) {
+      worst_elastic = std::max(worst_elastic, std::abs(m - elastic) / elastic);
+    } else if (elastic > m_max * (1.0 + 1e-9)) {
+      plateau = true;
+      worst_plateau = std::max(worst_plateau, std::abs(m - m_max) / m_max);
+    }
+  }
+  INFO("elastic max rel error " << worst_elastic << ", plateau " << worst_plateau);
+  CHECK(plateau);
+  CHECK(worst_elastic < 1e-9);
+  CHECK(worst_plateau < 1e-9);
+}
