@@ -1,6 +1,8 @@
 pelletdem_embed_text(scenario_schema_src ${PROJECT_SOURCE_DIR}/schemas/scenario.schema.json pelletdem_schema_scenario)
 
 add_library(pelletdem_core SHARED
+  src/bond_creation.cpp
+  src/bond_store.cpp
   src/contact_batch.cpp
   src/integrator.cpp
   src/materials.cpp

@@ -15,7 +15,11 @@ add_executable(pelletdem_tests
   test_neighbor_list.cpp
   test_schema_validation.cpp
   test_plugin_loading.cpp
-  test_packing_csv.cpp)
+  test_packing_csv.cpp
+  test_bond_elastic.cpp
+  test_bond_breakage.cpp
+  test_bond_dynamics.cpp
+  test_bond_creation.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
 target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_TEST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
@@ -23,7 +27,7 @@ target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
 set_target_properties(pelletdem_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
 pelletdem_target_warnings(pelletdem_tests)
-add_dependencies(pelletdem_tests pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_test_fixtures)
+add_dependencies(pelletdem_tests pelletdem_timoshenko_beam pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_test_fixtures)
 catch_discover_tests(pelletdem_tests)
 
 # End-to-end CLI checks (the binary as a user runs it).

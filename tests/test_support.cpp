@@ -38,6 +38,16 @@ nlohmann::json minimal_scenario() {
   })");
 }
 
+nlohmann::json bonded_scenario(const nlohmann::json& spheres, double crm, const nlohmann::json& params) {
+  auto doc = minimal_scenario();
+  doc["particles"]["inline"] = spheres;
+  nlohmann::json p = {{"youngs_modulus", 0.55e9}, {"poisson_ratio", 0.3}, {"breakage", false}};
+  for (const auto& [k, v] : params.items()) p[k] = v;
+  doc["bond"] = {{"model", "timoshenko_beam"}, {"contact_radius_multiplier", crm}, {"params", p}};
+  doc["interactions"][0]["rolling_friction"] = 0.0;
+  return doc;
+}
+
 std::unique_ptr<Simulation> build(const nlohmann::json& doc) {
   auto scenario = load_scenario(doc, ".", builtin_registry());
   return build_simulation(scenario, builtin_registry());

@@ -15,6 +15,26 @@ PluginRegistry& builtin_registry();
 /// Hertz–Mindlin, a plate material "plate" (E = 7.6 GPa, ν = 0.3), no geometry, 10 steps.
 nlohmann::json minimal_scenario();
 
+/// Spheres bonded by the Timoshenko beam (spec §8 defaults: E_b = 0.55 GPa, ν_b = 0.3,
+/// f_s = 10/9, no damping, breakage off unless `params` says otherwise), gravity off.
+nlohmann::json bonded_scenario(const nlohmann::json& spheres, double crm = 1.0001,
+                               const nlohmann::json& params = nlohmann::json::object());
+
+/// Touching-chain constants of spec §8: r = 0.2 mm, L = 0.4 mm, r_b = r.
+struct TouchingChain {
+  static constexpr double r = 0.2e-3;
+  static constexpr double length = 0.4e-3;
+  static constexpr double youngs = 0.55e9;
+  static constexpr double poisson = 0.3;
+  static double area() { return kPi * r * r; }
+  static double inertia() { return 0.25 * kPi * r * r * r * r; }
+  static double polar() { return 2.0 * inertia(); }
+  static double shear_modulus() { return youngs / (2.0 * (1.0 + poisson)); }
+  static double phi() { return 12.0 * youngs * inertia() * (10.0 / 9.0) / (shear_modulus() * area() * length * length); }
+  static double mass() { return 2500.0 * 4.0 / 3.0 * kPi * r * r * r; }
+  static double axial_stiffness() { return youngs * area() / length; }
+};
+
 /// Validates and builds a simulation from a document.
 std::unique_ptr<Simulation> build(const nlohmann::json& doc);
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/format.hpp"
 #include "pelletdem/neighbor_list.hpp"
 
 namespace pelletdem {
@@ -90,7 +91,7 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
       const double overlap = store.radius[i] + store.radius[j] - (store.position[j] - store.position[i]).norm();
       if (overlap > *overlap_tolerance * std::min(store.radius[i], store.radius[j])) {
         throw InputError(pointer, name + ": spheres " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
-                                      " (data rows) overlap by " + std::to_string(overlap) + " m, more than the tolerance");
+                                      " (data rows) overlap by " + format_number(overlap) + " m, more than the tolerance");
       }
     }
   }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include "pelletdem/error.hpp"
 #include "pelletdem/timestep.hpp"
@@ -26,7 +27,9 @@ void clear_previous_outputs(const fs::path& dir) {
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
     const bool ours = name == "summary.json" || name == "summary.json.tmp" || name == "forces.csv" ||
-                      name == "particles.pvd" || (name.rfind("particles_", 0) == 0 && entry.path().extension() == ".vtp");
+                      name == "particles.pvd" || name == "bonds.pvd" || name == "breaks.csv" ||
+                      ((name.rfind("particles_", 0) == 0 || name.rfind("bonds_", 0) == 0) &&
+                       entry.path().extension() == ".vtp");
     if (ours) fs::remove(entry.path());
   }
 }
@@ -67,6 +70,52 @@ class ForceSeries {
   std::ofstream out_;
 };
 
+/// breaks.csv: one row per broken bond, appended as bonds break.
+class BreakLog {
+ public:
+  explicit BreakLog(const fs::path& file) : out_(file) {
+    out_.precision(12);
+    out_ << "time_s,step,particle_a,particle_b,midpoint_x_m,midpoint_y_m,midpoint_z_m,modes,sigma_t_Pa,sigma_c_Pa,"
+            "tau_Pa,limit_t_Pa,limit_c_Pa,limit_s_Pa,released_energy_J\n";
+  }
+  void write_new(const Simulation& sim) {
+    for (; written_ < sim.breaks.size(); ++written_) {
+      const BreakRecord& r = sim.breaks[written_];
+      const BreakEvent& e = r.event;
+      std::string modes;
+      if (e.modes & kTension) modes += "tension";
+      if (e.modes & kCompression) modes += std::string(modes.empty() ? "" : "|") + "compression";
+      if (e.modes & kShear) modes += std::string(modes.empty() ? "" : "|") + "shear";
+      out_ << r.time << ',' << r.step << ',' << r.id_first << ',' << r.id_second << ',' << r.midpoint.x() << ','
+           << r.midpoint.y() << ',' << r.midpoint.z() << ',' << modes << ',' << e.sigma_t << ',' << e.sigma_c << ','
+           << e.tau << ',' << e.limit_t << ',' << e.limit_c << ',' << e.limit_s << ',' << e.released_energy << '\n';
+    }
+  }
+  void flush() { out_.flush(); }
+
+ private:
+  std::ofstream out_;
+  std::size_t written_ = 0;
+};
+
+Json bond_summary(const Simulation& sim) {
+  if (!sim.bond_model) return nullptr;
+  const auto modes = sim.breaks_by_mode();
+  const double n = static_cast<double>(sim.particles.size());
+  const double cn = sim.bonds_created() ? static_cast<double>(sim.bonds_initial()) / n : 0.0;
+  return Json{{"model", sim.bond_info.name},
+              {"created", sim.bonds_created()},
+              {"contact_radius_multiplier", sim.bond_creation.contact_radius_multiplier},
+              {"bonds_initial", sim.bonds_initial()},
+              {"coordination_number", cn},
+              {"coordination_number_z", 2.0 * cn},
+              {"bonds_intact", sim.bonds_created() ? sim.bonds_intact() : 0},
+              {"bonds_broken", sim.breaks.size()},
+              {"bonds_broken_by_mode", {{"tension", modes[0]}, {"compression", modes[1]}, {"shear", modes[2]}}},
+              {"bond_energy_J", sim.bond_energy()},
+              {"dt_bond_limit_s", sim.dt_bond_limit()}};
+}
+
 Json make_summary(const Scenario& scenario, const Simulation& sim, double wall, const RunOptions& options,
                   const std::string& status, const std::string& stop_reason) {
   Json plugins = Json::array();
@@ -74,6 +123,7 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall, 
     plugins.push_back({{"kind", to_string(i.kind)}, {"name", i.name}, {"version", i.version}, {"file", i.file.string()}});
   };
   add_plugin(sim.contact_info);
+  if (sim.bond_model) add_plugin(sim.bond_info);
   Json geometry = Json::array();
   for (const auto& g : sim.geometry) {
     add_plugin(g.info);
@@ -100,12 +150,14 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall, 
               {"steps_per_second", wall > 0 ? static_cast<double>(sim.steps()) / wall : 0.0},
               {"threads", options.threads},
               {"neighbor_rebuilds", sim.neighbors.rebuild_count()},
-              {"phase_time_s", {{"neighbor", ph.neighbor}, {"contacts", ph.contacts}, {"integration", ph.integration}}},
+              {"phase_time_s",
+               {{"neighbor", ph.neighbor}, {"contacts", ph.contacts}, {"bonds", ph.bonds}, {"integration", ph.integration}}},
               {"kinetic_energy_J", sim.kinetic_energy()},
               {"linear_momentum_kg_m_per_s", vec_json(sim.linear_momentum())},
               {"plugins", plugins},
               {"geometry", geometry},
-              {"seed", scenario.document["seed"]}};
+              {"seed", scenario.document["seed"]},
+              {"bonds", bond_summary(sim)}};
 }
 
 }  // namespace
@@ -137,6 +189,9 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   clear_previous_outputs(options.out_dir);
   ForceSeries forces(options.out_dir / "forces.csv", sim);
   VtkSeries vtk(options.out_dir);
+  std::optional<BreakLog> break_log;
+  if (sim.bond_model) break_log.emplace(options.out_dir / "breaks.csv");
+  const auto bond_frame = [&]() -> const BondStore* { return sim.bonds_created() ? &sim.bonds : nullptr; };
   const auto vtk_frames = doc["output"]["vtk_frames"].get<std::uint64_t>();
   const auto force_rows = doc["output"]["force_samples"].get<std::uint64_t>();
   const auto every = [&](std::uint64_t count) {
@@ -158,7 +213,7 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   std::string stop_reason;
   bool warned_contact_step = false;
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  if (vtk_frames > 0) vtk.write_frame(sim.time(), sim.particles);
+  if (vtk_frames > 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
   forces.write(sim);
   try {
     for (;;) {
@@ -173,7 +228,8 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
       sim.step();
       const std::uint64_t n = sim.steps();
       if (n % force_every == 0) forces.write(sim);
-      if (n % vtk_every == 0) vtk.write_frame(sim.time(), sim.particles);
+      if (break_log) break_log->write_new(sim);
+      if (n % vtk_every == 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
       if (n % 256 == 0) {
         if (!warned_contact_step && sim.dt > 0.3 * sim.contact_period_bound()) {
           spdlog::warn("step {}: dt = {:.4g} s exceeds 0.3 of the shortest Hertz contact period bound {:.4g} s",
@@ -201,6 +257,10 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
     sim.check_health();
   } catch (const RunError& e) {
     forces.flush();
+    if (break_log) {
+      break_log->write_new(sim);
+      break_log->flush();
+    }
     Json summary = make_summary(scenario, sim, elapsed(), options, "unstable", "error");
     summary["error"] = {{"step", e.step()}, {"cause", e.cause()}};
     write_json_atomically(options.out_dir / "summary.json", summary);
@@ -208,7 +268,11 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   }
   forces.write(sim);
   forces.flush();
-  if (vtk_frames > 0 && sim.steps() % vtk_every != 0) vtk.write_frame(sim.time(), sim.particles);
+  if (break_log) {
+    break_log->write_new(sim);
+    break_log->flush();
+  }
+  if (vtk_frames > 0 && sim.steps() % vtk_every != 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
   Json summary = make_summary(scenario, sim, elapsed(), options, status, stop_reason);
   summary["vtk_frames"] = vtk.frames();
   write_json_atomically(options.out_dir / "summary.json", summary);

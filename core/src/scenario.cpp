@@ -5,6 +5,7 @@
 #include <set>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/format.hpp"
 #include "pelletdem/packing_csv.hpp"
 #include "pelletdem/packing_generator.hpp"
 #include "pelletdem/schema_validation.hpp"
@@ -185,7 +186,17 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
   const Index default_material = material_index(pj["material"]);
   std::vector<ParticleInit> inits;
   if (pj.contains("inline")) {
-    for (const auto& p : pj["inline"]) {
+    const auto& list = pj["inline"];
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const auto& p = list[k];
+      if (p.contains("applied_force")) {
+        sim->applied_force.resize(list.size(), Vec3::Zero());
+        sim->applied_force[k] = to_vec3(p["applied_force"]);
+      }
+      if (p.contains("applied_torque")) {
+        sim->applied_torque.resize(list.size(), Vec3::Zero());
+        sim->applied_torque[k] = to_vec3(p["applied_torque"]);
+      }
       ParticleInit init;
       init.position = to_vec3(p["position"]);
       init.radius = p["radius"].get<double>();
@@ -226,8 +237,15 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
     configure_with_pointer("/geometry/" + std::to_string(k) + "/params", [&] { entry.object->configure(g["params"]); });
     sim->geometry.push_back(std::move(entry));
   }
+  sim->seed = doc["seed"].get<std::uint64_t>();
+  sim->local_damping = doc["damping"]["local_nonviscous"].get<double>();
   if (!doc["bond"].is_null()) {
-    throw InputError("/bond", "bonded runs are not supported by this kernel version yet");
+    const Json& b = doc["bond"];
+    sim->bond_info = *registry.find(PluginKind::bond, b["model"].get<std::string>());
+    sim->bond_model = registry.create<BondModel>(PluginKind::bond, sim->bond_info.name);
+    configure_with_pointer("/bond/params", [&] { sim->bond_model->configure(b["params"]); });
+    sim->bond_creation.contact_radius_multiplier = b["contact_radius_multiplier"].get<double>();
+    sim->bond_creation.time = b["creation_time"].get<double>();
   }
 
   sim->gravity = to_vec3(doc["gravity"]);
@@ -238,14 +256,24 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
   // Time step (spec §1.3).
   const Json& ts = doc["time_step"];
   const double dt_rayleigh = rayleigh_timestep(sim->particles, sim->materials);
-  if (ts["mode"] == "fixed") {
+  sim->fixed_dt = ts["mode"] == "fixed";
+  sim->bond_fraction = ts["bond_fraction"].get<double>();
+  if (sim->fixed_dt) {
     sim->dt = ts["value"].get<double>();
     if (sim->dt > dt_rayleigh) {
-      throw InputError("/time_step/value", "time step " + std::to_string(sim->dt) + " s exceeds the stable limit " +
-                                               std::to_string(dt_rayleigh) + " s (Rayleigh time step, paper Eq. 20)");
+      throw InputError("/time_step/value", "time step " + format_number(sim->dt) + " s exceeds the stable limit " +
+                                               format_number(dt_rayleigh) + " s (Rayleigh time step, paper Eq. 20)");
     }
   } else {
     sim->dt = ts["rayleigh_fraction"].get<double>() * dt_rayleigh;
+  }
+  // Bonds formed at t = 0 enter the time step now (auto: reduced; fixed: refused if too large).
+  if (sim->bond_model && sim->bond_creation.time <= 0.0) {
+    try {
+      sim->create_bonds();
+    } catch (const RunError& e) {
+      throw InputError("/time_step/value", e.cause());
+    }
   }
 
   // Domain: given, or the initial extent of particles and geometry anchors enlarged by its size on every side.

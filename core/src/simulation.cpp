@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
+#include "pelletdem/bond_creation.hpp"
 #include "pelletdem/error.hpp"
+#include "pelletdem/format.hpp"
 #include "pelletdem/integrator.hpp"
 
 namespace pelletdem {
@@ -39,6 +42,7 @@ void Simulation::initialize() {
     g.touched.assign(particles.size(), 0);
   }
   contact_model->prepare(materials);
+  if (bond_model && bond_creation.time <= 0.0) create_bonds();
   neighbors.rebuild(particles, excluded_pairs_);
   // Loads of the initial state for the first half kick; no spring increment (dt = 0).
   compute_loads(0.0);
@@ -51,6 +55,7 @@ void Simulation::step() {
   for (auto& g : geometry) g.object->advance(dt);
   phases_.integration += seconds_since(t0);
 
+  if (bond_model && !bonds_created_ && time_ + dt >= bond_creation.time) create_bonds();
   t0 = Clock::now();
   if (neighbors.needs_rebuild(particles)) neighbors.rebuild(particles, excluded_pairs_);
   phases_.neighbor += seconds_since(t0);
@@ -71,12 +76,93 @@ void Simulation::compute_loads(double history_dt) {
   if (gravity.squaredNorm() > 0.0) {
     for (std::size_t i = 0; i < particles.size(); ++i) particles.force[i] = particles.mass[i] * gravity;
   }
+  for (std::size_t i = 0; i < applied_force.size(); ++i) particles.force[i] += applied_force[i];
+  for (std::size_t i = 0; i < applied_torque.size(); ++i) particles.torque[i] += applied_torque[i];
   ++evaluation_;
   gather_pairs();
   gather_walls();
   contact_model->evaluate(context(history_dt), pairs_, walls_);
   scatter();
   phases_.contacts += seconds_since(t0);
+  if (bonds_created_) {
+    t0 = Clock::now();
+    compute_bonds(history_dt);
+    phases_.bonds += seconds_since(t0);
+  }
+  if (local_damping > 0.0) apply_local_damping();
+}
+
+void Simulation::create_bonds() {
+  if (bonds_created_) return;
+  bonds = BondStore{};
+  for (const auto& [i, j] : find_bond_pairs(particles, bond_creation.contact_radius_multiplier)) {
+    // α is the particle with the lower stable id.
+    if (particles.id[i] < particles.id[j]) bonds.add(i, j); else bonds.add(j, i);
+  }
+  bond_model->initialize(particles, bonds, seed);
+  excluded_pairs_.clear();
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    excluded_pairs_.push_back(NeighborList::key(std::min(bonds.first[b], bonds.second[b]),
+                                                std::max(bonds.first[b], bonds.second[b])));
+  }
+  std::sort(excluded_pairs_.begin(), excluded_pairs_.end());
+  bonds_initial_ = bonds.size();
+  bonds_created_ = true;
+  neighbors.invalidate();
+  dt_bond_limit_ = bonds.size() > 0 ? bond_model->critical_timestep(particles, bonds)
+                                    : std::numeric_limits<double>::infinity();
+  if (fixed_dt && dt > dt_bond_limit_) {
+    throw RunError(steps_, "time step " + format_number(dt) + " s exceeds the bond stability limit " +
+                               format_number(dt_bond_limit_) + " s");
+  }
+  if (!fixed_dt) dt = std::min(dt, bond_fraction * dt_bond_limit_);
+}
+
+void Simulation::compute_bonds(double history_dt) {
+  new_breaks_.clear();
+  bond_model->evaluate(BondContext{particles, history_dt}, bonds, new_breaks_);
+  auto& f = particles.force;
+  auto& t = particles.torque;
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (!bonds.intact[b]) continue;
+    const Index i = bonds.first[b], j = bonds.second[b];
+    f[i] += bonds.force_on_first[b];
+    t[i] += bonds.torque_on_first[b];
+    f[j] += bonds.force_on_second[b];
+    t[j] += bonds.torque_on_second[b];
+  }
+  for (const BreakEvent& e : new_breaks_) {
+    const Index i = bonds.first[e.bond], j = bonds.second[e.bond];
+    breaks.push_back(BreakRecord{e, time_ + history_dt, steps_ + (history_dt > 0.0 ? 1 : 0), particles.id[i],
+                                 particles.id[j], 0.5 * (particles.position[i] + particles.position[j])});
+    // From the next step the pair is an ordinary contact pair with fresh history.
+    const auto key = NeighborList::key(std::min(i, j), std::max(i, j));
+    const auto it = std::lower_bound(excluded_pairs_.begin(), excluded_pairs_.end(), key);
+    if (it != excluded_pairs_.end() && *it == key) excluded_pairs_.erase(it);
+  }
+  if (!new_breaks_.empty()) neighbors.invalidate();
+}
+
+void Simulation::apply_local_damping() {
+  // Cundall local non-viscous damping: F ← F − α|F|sign(v) per component (same for T with w).
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const double v = particles.velocity[i][a];
+      const double w = particles.angular_velocity[i][a];
+      if (v != 0.0) particles.force[i][a] -= local_damping * std::abs(particles.force[i][a]) * (v > 0 ? 1.0 : -1.0);
+      if (w != 0.0) particles.torque[i][a] -= local_damping * std::abs(particles.torque[i][a]) * (w > 0 ? 1.0 : -1.0);
+    }
+  }
+}
+
+std::array<std::size_t, 3> Simulation::breaks_by_mode() const {
+  std::array<std::size_t, 3> n{0, 0, 0};
+  for (const auto& r : breaks) {
+    if (r.event.modes & kTension) ++n[0];
+    if (r.event.modes & kCompression) ++n[1];
+    if (r.event.modes & kShear) ++n[2];
+  }
+  return n;
 }
 
 void Simulation::gather_pairs() {
@@ -164,7 +250,7 @@ void Simulation::check_health() const {
     }
     if (dt > 0.0 && p.velocity[i].norm() * dt > 0.5 * p.radius[i]) {
       throw RunError(steps_, who + " moves more than half its radius per step (speed " +
-                                 std::to_string(p.velocity[i].norm()) +
+                                 format_number(p.velocity[i].norm()) +
                                  " m/s): unstable, reduce the time step");
     }
   }

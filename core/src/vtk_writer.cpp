@@ -53,18 +53,71 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
-void VtkSeries::write_frame(double time, const ParticleStore& particles) {
+void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p, const BondStore& bonds) {
+  std::ofstream out(file);
+  out.precision(9);
+  const std::size_t n = bonds.size();
+  out << "<?xml version=\"1.0\"?>\n"
+      << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+      << "  <PolyData>\n"
+      << "    <Piece NumberOfPoints=\"" << p.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"" << n
+      << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+      << "      <Points>\n";
+  vector_array(out, "position", p.position);
+  out << "      </Points>\n"
+      << "      <CellData Scalars=\"state\">\n"
+      << "        <DataArray type=\"Int32\" Name=\"state\" format=\"ascii\">\n";
+  for (std::size_t b = 0; b < n; ++b) out << "          " << static_cast<int>(bonds.intact[b]) << '\n';
+  out << "        </DataArray>\n";
+  const auto scalar = [&](const char* name, const std::vector<double>& v) {
+    out << "        <DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
+    for (double x : v) out << "          " << x << '\n';
+    out << "        </DataArray>\n";
+  };
+  scalar("ratio_tension", bonds.ratio_tension);
+  scalar("ratio_compression", bonds.ratio_compression);
+  scalar("ratio_shear", bonds.ratio_shear);
+  out << "      </CellData>\n"
+      << "      <Lines>\n"
+      << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t b = 0; b < n; ++b) out << "          " << bonds.first[b] << ' ' << bonds.second[b] << '\n';
+  out << "        </DataArray>\n"
+      << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t b = 0; b < n; ++b) out << "          " << 2 * (b + 1) << '\n';
+  out << "        </DataArray>\n"
+      << "      </Lines>\n"
+      << "    </Piece>\n"
+      << "  </PolyData>\n"
+      << "</VTKFile>\n";
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+namespace {
+
+void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<double, std::string>>& entries) {
+  std::ofstream pvd(file);
+  pvd.precision(12);
+  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+  for (const auto& [t, name] : entries) {
+    pvd << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << name << "\"/>\n";
+  }
+  pvd << "  </Collection>\n</VTKFile>\n";
+}
+
+}  // namespace
+
+void VtkSeries::write_frame(double time, const ParticleStore& particles, const BondStore* bonds) {
   char name[64];
   std::snprintf(name, sizeof name, "particles_%06zu.vtp", entries_.size());
   write_particles_vtp(dir_ / name, particles);
   entries_.emplace_back(time, name);
-  std::ofstream pvd(dir_ / "particles.pvd");
-  pvd.precision(12);
-  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
-  for (const auto& [t, file] : entries_) {
-    pvd << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << file << "\"/>\n";
+  write_pvd(dir_ / "particles.pvd", entries_);
+  if (bonds != nullptr) {
+    std::snprintf(name, sizeof name, "bonds_%06zu.vtp", bond_entries_.size());
+    write_bonds_vtp(dir_ / name, particles, *bonds);
+    bond_entries_.emplace_back(time, name);
+    write_pvd(dir_ / "bonds.pvd", bond_entries_);
   }
-  pvd << "  </Collection>\n</VTKFile>\n";
 }
 
 }  // namespace pelletdem

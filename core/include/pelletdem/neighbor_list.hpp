@@ -22,6 +22,8 @@ class NeighborList {
   std::size_t size() const { return first.size(); }
   std::uint64_t rebuild_count() const { return rebuilds_; }
 
+  /// Forces a rebuild at the next check (e.g. after a bond broke).
+  void invalidate() { reference_position_.clear(); }
   /// True if some particle moved more than half the skin since the last build.
   bool needs_rebuild(const ParticleStore& particles) const;
   /// Rebuilds from a cell list; pairs whose key is in `excluded` (sorted keys, e.g. bonded pairs) are skipped.

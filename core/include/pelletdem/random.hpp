@@ -10,9 +10,29 @@
 
 namespace pelletdem {
 
-class Rng {
+/// SplitMix64 (Steele, Lea & Flood 2014): a tiny engine for per-item streams keyed by a hash.
+class SplitMix64 {
  public:
-  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  using result_type = std::uint64_t;
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t operator()() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+/// Mixes a value into a running hash (SplitMix64 finaliser).
+inline std::uint64_t hash_combine(std::uint64_t h, std::uint64_t v) { return SplitMix64(h ^ v)(); }
+
+template <class Engine>
+class BasicRng {
+ public:
+  explicit BasicRng(std::uint64_t seed) : engine_(seed) {}
   /// Uniform in [0, 1) with 53 random bits.
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
@@ -28,7 +48,12 @@ class Rng {
   std::uint64_t next() { return engine_(); }
 
  private:
-  std::mt19937_64 engine_;
+  Engine engine_;
 };
+
+/// Sequential stream from the scenario seed.
+using Rng = BasicRng<std::mt19937_64>;
+/// Short stream keyed by a hash (e.g. of a bond's geometry), independent of processing order.
+using KeyedRng = BasicRng<SplitMix64>;
 
 }  // namespace pelletdem

@@ -3,10 +3,13 @@
 /// The simulation kernel: owns the particle store, the neighbour list with
 /// contact history, the geometry and the models, and runs the step loop
 /// (velocity Verlet, spec §1.2). Models are called once per step with a batch.
+#include <array>
 #include <chrono>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "pelletdem/bond_model.hpp"
 #include "pelletdem/contact_model.hpp"
 #include "pelletdem/geometry.hpp"
 #include "pelletdem/neighbor_list.hpp"
@@ -32,7 +35,23 @@ struct GeometryEntry {
 struct PhaseTimes {
   double neighbor = 0.0;
   double contacts = 0.0;
+  double bonds = 0.0;
   double integration = 0.0;
+};
+
+/// A bond break with the kernel's bookkeeping (when, where, which particles).
+struct BreakRecord {
+  BreakEvent event;
+  double time = 0.0;         ///< s
+  std::uint64_t step = 0;
+  std::uint64_t id_first = 0, id_second = 0;  ///< stable particle ids
+  Vec3 midpoint = Vec3::Zero();               ///< m
+};
+
+/// Bond creation settings (spec §3.1).
+struct BondCreation {
+  double contact_radius_multiplier = 1.0;  ///< CRM ≥ 1
+  double time = 0.0;                       ///< s; bonds form once, at the first step with t ≥ time
 };
 
 class Simulation {
@@ -43,6 +62,17 @@ class Simulation {
   PluginInfo contact_info;
   std::vector<GeometryEntry> geometry;
   NeighborList neighbors;
+  PluginHandle<BondModel> bond_model;  ///< empty for unbonded runs
+  PluginInfo bond_info;
+  BondCreation bond_creation;
+  BondStore bonds;
+  std::vector<BreakRecord> breaks;     ///< every break so far, in order
+  std::uint64_t seed = 1;
+  std::vector<Vec3> applied_force;     ///< constant external force per particle, N (empty = none)
+  std::vector<Vec3> applied_torque;    ///< constant external torque per particle, N·m (empty = none)
+  double local_damping = 0.0;
+  bool fixed_dt = false;               ///< dt given by the scenario (refused, not reduced, if unstable)
+  double bond_fraction = 0.8;          ///< auto dt ≤ bond_fraction · bond stability bound          ///< local non-viscous damping α_d (0 = off), spec §3.4
   Vec3 gravity = Vec3::Zero();  ///< m/s²
   double dt = 0.0;              ///< s
   Vec3 domain_min = Vec3::Constant(-1e300);
@@ -64,6 +94,17 @@ class Simulation {
   /// Largest Hertz contact period bound 2·sqrt(m*/S_n) seen at the last check (s).
   double contact_period_bound() const;
 
+  bool bonds_created() const { return bonds_created_; }
+  /// Bond stability bound of the network at creation (s; infinite before creation).
+  double dt_bond_limit() const { return dt_bond_limit_; }
+  std::size_t bonds_initial() const { return bonds_initial_; }
+  std::size_t bonds_intact() const { return bonds_initial_ - breaks.size(); }
+  /// Breaks by mode {tension, compression, shear}; a multi-mode break counts in each.
+  std::array<std::size_t, 3> breaks_by_mode() const;
+  /// Creates the bonds now (normally called by step()/initialize() at the creation time).
+  void create_bonds();
+  double bond_energy() const { return bond_model ? bond_model->strain_energy(bonds) : 0.0; }
+
   double kinetic_energy() const;
   Vec3 linear_momentum() const;
   Vec3 angular_momentum() const;
@@ -73,6 +114,8 @@ class Simulation {
   void gather_pairs();
   void gather_walls();
   void scatter();
+  void compute_bonds(double history_dt);
+  void apply_local_damping();
   ContactContext context(double history_dt) const;
 
   PairContactBatch pairs_;
@@ -81,6 +124,10 @@ class Simulation {
   std::vector<Index> wall_material_;
   std::vector<std::uint64_t> excluded_pairs_;
   std::uint64_t evaluation_ = 0;
+  bool bonds_created_ = false;
+  double dt_bond_limit_ = std::numeric_limits<double>::infinity();
+  std::size_t bonds_initial_ = 0;
+  std::vector<BreakEvent> new_breaks_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
   PhaseTimes phases_;

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Timoshenko–Ehrenfest beam bond (Edinburgh Bonded Particle Model). Equations,
+/// algorithm and citations at the top of timoshenko_beam.cpp.
+#include <Eigen/Core>
+#include <pelletdem/bond_model.hpp>
+#include <pelletdem/bond_strength.hpp>
+
+namespace pelletdem::timoshenko_beam {
+
+struct Parameters {
+  double youngs_modulus = 0.0;  ///< E_b, Pa
+  double poisson_ratio = 0.0;   ///< ν_b
+  double radius_multiplier = 1.0;
+  double shear_form_factor = 10.0 / 9.0;
+  double compressive_strength = 70e6, tensile_strength = 35e6, shear_strength = 15e6;  ///< Pa
+  double compressive_cov = 0.8, tensile_cov = 0.8, shear_cov = 0.8;
+  StrengthTruncation truncation = StrengthTruncation::reject;
+  bool shared_normal_draw = false;
+  bool breakage = true;
+  bool axial_total_form = true;
+  bool stiffness_damping = false;
+  double damping_ratio = 0.1;  ///< ξ_b at ω_max
+};
+
+/// The six distinct entries of the local stiffness matrix (spec §3.2).
+struct BeamStiffness {
+  double axial;      ///< E_b A / L0
+  double shear;      ///< 12 k / (L0² (1+Φ))
+  double coupling;   ///< 6 k / (L0 (1+Φ))
+  double torsion;    ///< G_b J / L0 = k/(1+ν_b)
+  double bend_near;  ///< k (4+Φ)/(1+Φ)
+  double bend_far;   ///< k (2−Φ)/(1+Φ)
+};
+
+/// Geometry and stiffness of a bond between spheres of radii r_a, r_b at distance L0.
+BeamStiffness beam_stiffness(const Parameters& p, double bond_radius, double length);
+/// The full 12×12 local stiffness matrix K (DOF order [d_α θ_α d_β θ_β]).
+Eigen::Matrix<double, 12, 12> stiffness_matrix(const BeamStiffness& k);
+
+class TimoshenkoBeam final : public BondModel {
+ public:
+  void configure(const nlohmann::json& params) override;
+  void initialize(const ParticleStore& particles, BondStore& bonds, std::uint64_t seed) override;
+  void evaluate(const BondContext& ctx, BondStore& bonds, std::vector<BreakEvent>& breaks) override;
+  double critical_timestep(const ParticleStore& particles, const BondStore& bonds) const override;
+  double strain_energy(const BondStore& bonds) const override;
+  const Parameters& parameters() const { return params_; }
+
+ private:
+  Parameters params_;
+  double omega_max_ = 0.0;               ///< highest bond frequency bound, rad/s (set by initialize)
+  double stiffness_damping_beta_ = 0.0;  ///< β_R = 2ξ/ω_max
+};
+
+}  // namespace pelletdem::timoshenko_beam

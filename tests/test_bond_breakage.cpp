@@ -1,0 +1,169 @@
+// SPDX-License-Identifier: MIT
+// Timoshenko beam bond failure, spec §8: T7 (tension), T7b (compression), T7c (shear by
+// torsion), T7d (bending → tension), T8 (strength statistics); bonded pairs get no
+// Hertz–Mindlin force until the bond breaks.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <pelletdem/bond_strength.hpp>
+
+#include "test_support.hpp"
+
+using namespace pelletdem;
+using test::sphere;
+using Chain = test::TouchingChain;
+
+namespace {
+
+const nlohmann::json kExactStrengths = {{"breakage", true},       {"tensile_cov", 0.0},
+                                        {"compressive_cov", 0.0}, {"shear_cov", 0.0},
+                                        {"tensile_strength", 35e6}, {"compressive_strength", 70e6},
+                                        {"shear_strength", 15e6}};
+
+/// A clamped α and a kinematic β with the given motion; returns the simulation.
+std::unique_ptr<Simulation> driven_pair(const Vec3& v_beta, const Vec3& w_alpha, const Vec3& w_beta) {
+  auto doc = test::bonded_scenario({sphere(Vec3::Zero(), Chain::r, Vec3::Zero(), w_alpha, true),
+                                    sphere(Vec3(Chain::length, 0, 0), Chain::r, v_beta, w_beta, true)},
+                                   1.0001, kExactStrengths);
+  return test::build(doc);
+}
+
+/// Runs until the bond breaks; returns the break step (0 if it never broke).
+std::uint64_t run_to_break(Simulation& sim, std::uint64_t max_steps) {
+  while (sim.steps() < max_steps && sim.breaks.empty()) sim.step();
+  return sim.breaks.empty() ? 0 : sim.breaks.front().step;
+}
+
+/// First step n at which the analytic load `per_step · n` reaches `limit`.
+std::uint64_t analytic_step(double limit, double per_step) {
+  return static_cast<std::uint64_t>(std::ceil(limit / per_step));
+}
+
+}  // namespace
+
+TEST_CASE("T7 tensile break at the analytic elongation, tension flag only", "[bond][T7]") {
+  const double v = 1e-3;
+  auto sim = driven_pair(Vec3(v, 0, 0), Vec3::Zero(), Vec3::Zero());
+  const double elongation = 35e6 * Chain::length / Chain::youngs;
+  CHECK(elongation == Approx(25.45e-6).epsilon(2e-4));
+  const auto expected = analytic_step(elongation, v * sim->dt);
+  const auto step = run_to_break(*sim, expected + 100);
+  REQUIRE(step > 0);
+  CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
+  const auto& e = sim->breaks.front().event;
+  CHECK(e.modes == kTension);
+  CHECK(e.sigma_t * Chain::area() == Approx(4.398).epsilon(2e-3));
+}
+
+TEST_CASE("T7b compressive break, compression flag only", "[bond][T7b]") {
+  const double v = 1e-3;
+  auto sim = driven_pair(Vec3(-v, 0, 0), Vec3::Zero(), Vec3::Zero());
+  const auto expected = analytic_step(70e6 * Chain::length / Chain::youngs, v * sim->dt);
+  const auto step = run_to_break(*sim, expected + 100);
+  REQUIRE(step > 0);
+  CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
+  CHECK(sim->breaks.front().event.modes == kCompression);
+  CHECK(sim->breaks.front().event.sigma_c * Chain::area() == Approx(8.796).epsilon(2e-3));
+}
+
+TEST_CASE("T7c shear-mode break under torsion, shear flag only", "[bond][T7c]") {
+  const double w = 100.0;
+  auto sim = driven_pair(Vec3::Zero(), Vec3::Zero(), Vec3(w, 0, 0));
+  const double moment = 15e6 * Chain::polar() / Chain::r;
+  CHECK(moment == Approx(1.885e-4).epsilon(2e-4));
+  const double torsion_stiffness = Chain::shear_modulus() * Chain::polar() / Chain::length;
+  CHECK(torsion_stiffness == Approx(1.3291e-3).epsilon(1e-4));
+  const auto expected = analytic_step(moment / torsion_stiffness, w * sim->dt);
+  const auto step = run_to_break(*sim, expected + 100);
+  REQUIRE(step > 0);
+  CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
+  CHECK(sim->breaks.front().event.modes == kShear);
+}
+
+TEST_CASE("T7d bending break by opposite end rotations, tension flag only", "[bond][T7d]") {
+  const double w = 50.0;
+  auto sim = driven_pair(Vec3::Zero(), Vec3(0, 0, -w), Vec3(0, 0, w));
+  const double moment = 35e6 * Chain::inertia() / Chain::r;
+  CHECK(moment == Approx(2.199e-4).epsilon(2e-4));
+  const double k = Chain::youngs * Chain::inertia() / Chain::length;  // end moment = k Δθ
+  const auto expected = analytic_step(moment / k, 2.0 * w * sim->dt);
+  const auto step = run_to_break(*sim, expected + 100);
+  REQUIRE(step > 0);
+  CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
+  CHECK(sim->breaks.front().event.modes == kTension);
+}
+
+namespace {
+
+/// Counts the normal draws so the rejection rate can be measured.
+struct CountingRng {
+  Rng rng{2024};
+  std::size_t draws = 0;
+  double normal() {
+    ++draws;
+    return rng.normal();
+  }
+};
+
+}  // namespace
+
+TEST_CASE("T8 strength statistics: truncated normal by rejection, and clamping", "[bond][T8]") {
+  const double mean = 35e6, cov = 0.8;
+  const int n = 1000000;
+  SECTION("rejection") {
+    CountingRng rng;
+    double sum = 0.0, sum2 = 0.0, lo = 1e300, hi = -1e300;
+    for (int k = 0; k < n; ++k) {
+      const double s = draw_strength(rng, mean, cov, StrengthTruncation::reject);
+      sum += s;
+      sum2 += s * s;
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
+    const double m = sum / n;
+    const double sd = std::sqrt(sum2 / n - m * m);
+    const double rejected = 1.0 - static_cast<double>(n) / static_cast<double>(rng.draws);
+    INFO("mean " << m / mean << " S, std " << sd / mean << " S, rejection " << rejected);
+    CHECK(lo >= 0.0);
+    CHECK(hi <= 2.0 * mean);
+    CHECK(m == Approx(mean).epsilon(0.003));
+    CHECK(sd == Approx(0.519 * mean).epsilon(0.01));
+    CHECK(rejected == Approx(0.211).epsilon(0.01));
+  }
+  SECTION("clamp") {
+    Rng rng(7);
+    int at_zero = 0, at_top = 0;
+    for (int k = 0; k < n; ++k) {
+      const double s = draw_strength(rng, mean, cov, StrengthTruncation::clamp);
+      REQUIRE(s >= 0.0);
+      REQUIRE(s <= 2.0 * mean);
+      at_zero += s == 0.0;
+      at_top += s == 2.0 * mean;
+    }
+    // P(|N| > 1/0.8) = 2·(1 − Φ(1.25)) = 0.2113: 10.6 % at each bound.
+    CHECK(at_zero / double(n) == Approx(0.1056).epsilon(0.02));
+    CHECK(at_top / double(n) == Approx(0.1056).epsilon(0.02));
+  }
+}
+
+TEST_CASE("A bonded pair never receives a Hertz-Mindlin force; after breaking it does", "[bond][hertz]") {
+  // Push β into α: the physical spheres overlap while the bond holds.
+  const double v = 1e-3;
+  auto sim = driven_pair(Vec3(-v, 0, 0), Vec3::Zero(), Vec3::Zero());
+  bool overlapped_while_bonded = false;
+  while (sim->breaks.empty() && sim->steps() < 2000000) {
+    sim->step();
+    REQUIRE(sim->pair_contacts().size() == 0);
+    const double overlap = 2.0 * Chain::r - (sim->particles.position[1] - sim->particles.position[0]).norm();
+    if (overlap > 0.0 && sim->breaks.empty()) {
+      overlapped_while_bonded = true;
+      // The whole axial load is the beam's: E_b A/L0 · (L0 − L).
+      REQUIRE(sim->particles.force[1].x() == Approx(Chain::axial_stiffness() * overlap).epsilon(1e-6));
+    }
+  }
+  CHECK(overlapped_while_bonded);
+  REQUIRE(!sim->breaks.empty());
+  sim->step();  // the neighbour list now admits the pair
+  sim->step();
+  CHECK(sim->pair_contacts().size() == 1);
+  CHECK(sim->pair_contacts().tangential_spring[0].norm() == 0.0);  // fresh history
+}

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: MIT
+// Bond creation and bookkeeping: T16 (CRM on a simple-cubic lattice), results that do not
+// depend on particle numbering, and the bonded run's outputs.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <fstream>
+#include <numeric>
+#include <pelletdem/bond_creation.hpp>
+#include <pelletdem/random.hpp>
+#include <pelletdem/run_driver.hpp>
+
+#include "test_support.hpp"
+
+using namespace pelletdem;
+using test::sphere;
+
+namespace {
+
+nlohmann::json cubic_lattice(int n, double r) {
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) spheres.push_back(sphere(2.0 * r * Vec3(x, y, z), r));
+  return spheres;
+}
+
+}  // namespace
+
+TEST_CASE("T16 CRM on a simple-cubic lattice of touching spheres", "[bond][T16]") {
+  for (int n : {3, 4, 5}) {
+    const auto nn = static_cast<std::size_t>(n);
+    auto sim = test::build(test::bonded_scenario(cubic_lattice(n, 0.2e-3), 1.0001));
+    CHECK(sim->bonds.size() == 3 * nn * nn * (nn - 1));
+    auto diag = test::build(test::bonded_scenario(cubic_lattice(n, 0.2e-3), 1.42));
+    CHECK(diag->bonds.size() == 3 * nn * nn * (nn - 1) + 6 * nn * (nn - 1) * (nn - 1));
+    // Below √2 no diagonal; below 1 (spheres only touch) no bond at all.
+    CHECK(find_bond_pairs(sim->particles, 1.41).size() == 3 * nn * nn * (nn - 1));
+    CHECK(find_bond_pairs(sim->particles, 0.9999).empty());
+  }
+}
+
+namespace {
+
+/// A jittered, bonded 4×4×4 cluster thrown apart by random velocities: bonds break.
+nlohmann::json breaking_cluster(const std::vector<std::size_t>& order) {
+  Rng rng(5);
+  std::vector<nlohmann::json> spheres;
+  for (int z = 0; z < 4; ++z)
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 4; ++x) {
+        const Vec3 pos = 0.42e-3 * Vec3(x, y, z) + 1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        const Vec3 vel = 1.0 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        spheres.push_back(sphere(pos, 0.2e-3 * (1.0 + 0.05 * rng.uniform(-1, 1)), vel));
+      }
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t k : order) list.push_back(spheres[k]);
+  return test::bonded_scenario(list, 1.2, {{"breakage", true}});
+}
+
+}  // namespace
+
+TEST_CASE("Results do not depend on particle numbering", "[bond][determinism]") {
+  std::vector<std::size_t> identity(64);
+  std::iota(identity.begin(), identity.end(), 0);
+  std::vector<std::size_t> shuffled = identity;
+  std::reverse(shuffled.begin(), shuffled.end());
+  std::swap(shuffled[3], shuffled[40]);
+  auto a = test::build(breaking_cluster(identity));
+  auto b = test::build(breaking_cluster(shuffled));
+  REQUIRE(a->bonds.size() == b->bonds.size());
+  REQUIRE(a->dt == b->dt);
+  for (int n = 0; n < 3000; ++n) {
+    a->step();
+    b->step();
+  }
+  INFO("bonds " << a->bonds.size() << ", broken " << a->breaks.size() << " / " << b->breaks.size());
+  CHECK(a->breaks.size() > 5);
+  CHECK(a->breaks.size() == b->breaks.size());
+  CHECK(a->breaks_by_mode() == b->breaks_by_mode());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < 64; ++k) {
+    // Particle k of run a is particle position(shuffled, k) of run b.
+    const auto kb = static_cast<std::size_t>(std::find(shuffled.begin(), shuffled.end(), k) - shuffled.begin());
+    worst = std::max(worst, (a->particles.position[k] - b->particles.position[kb]).norm());
+  }
+  CHECK(worst < 1e-12);  // metres: rounding only
+}
+
+TEST_CASE("A bonded run writes breaks.csv, the bond network and bond counts", "[bond][outputs]") {
+  std::vector<std::size_t> identity(64);
+  std::iota(identity.begin(), identity.end(), 0);
+  auto doc = breaking_cluster(identity);
+  doc["stop"] = {{"max_steps", 3000}};
+  doc["output"] = {{"vtk_frames", 3}};
+  auto scenario = load_scenario(doc, ".", test::builtin_registry());
+  auto sim = build_simulation(scenario, test::builtin_registry());
+  RunOptions options;
+  options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_bond_outputs";
+  options.quiet = true;
+  std::filesystem::remove_all(options.out_dir);
+  const auto summary = run_simulation(scenario, *sim, options);
+  const auto& bonds = summary["bonds"];
+  CHECK(bonds["bonds_initial"] == sim->bonds_initial());
+  CHECK(bonds["coordination_number"].get<double>() == Approx(static_cast<double>(sim->bonds_initial()) / 64.0));
+  CHECK(bonds["coordination_number_z"].get<double>() == Approx(2.0 * static_cast<double>(sim->bonds_initial()) / 64.0));
+  CHECK(bonds["bonds_broken"] == sim->breaks.size());
+  const auto modes = sim->breaks_by_mode();
+  CHECK(bonds["bonds_broken_by_mode"]["tension"] == modes[0]);
+  std::ifstream csv(options.out_dir / "breaks.csv");
+  std::string line;
+  std::size_t rows = 0;
+  std::getline(csv, line);
+  CHECK(line.rfind("time_s,step,particle_a,particle_b", 0) == 0);
+  while (std::getline(csv, line)) ++rows;
+  CHECK(rows == sim->breaks.size());
+  CHECK(std::filesystem::exists(options.out_dir / "bonds.pvd"));
+  CHECK(std::filesystem::exists(options.out_dir / "bonds_000000.vtp"));
+}
