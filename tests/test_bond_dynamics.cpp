@@ -189,3 +189,23 @@ TEST_CASE("T15 time-step stability bracketed around 2/omega_max", "[bond][T15]")
     CHECK_THAT(e.rule(), Catch::Contains("bond stability limit"));
   }
 }
+
+TEST_CASE("Stiffness-proportional bond damping removes the energy of a vibrating bond", "[bond][damping]") {
+  auto undamped = test::build(test::bonded_scenario(straight_chain(2)));
+  auto damped = test::build(test::bonded_scenario(straight_chain(2), 1.0001,
+                                                  {{"damping", {{"type", "stiffness_proportional"}, {"ratio", 0.1}}}}));
+  // The damped critical step shrinks by sqrt(1 + ξ²) − ξ (spec §3.4).
+  CHECK(damped->dt_bond_limit() == Approx(undamped->dt_bond_limit() * (std::sqrt(1.01) - 0.1)).epsilon(1e-9));
+  for (auto* sim : {undamped.get(), damped.get()}) {  // pure axial vibration, no rigid motion
+    sim->particles.velocity[0] = Vec3(-1e-3, 0, 0);
+    sim->particles.velocity[1] = Vec3(1e-3, 0, 0);
+  }
+  const double e0 = total_energy(*damped);
+  for (int n = 0; n < 20000; ++n) {
+    undamped->step();
+    damped->step();
+  }
+  CHECK(total_energy(*undamped) == Approx(e0).epsilon(0.01));
+  CHECK(total_energy(*damped) < 0.05 * e0);
+  CHECK(damped->linear_momentum().norm() < 1e-9 * Chain::mass() * 1e-3);
+}

@@ -97,10 +97,13 @@ TEST_CASE("T6 torsion of a clamped chain", "[bond][T6]") {
 
 TEST_CASE("T12 objectivity: a rigid rotation about an oblique axis loads nothing", "[bond][T12]") {
   // L-shaped cluster: 0-1 along x, 1-2 along y.
+  // Stiffness-proportional damping must not load a rigid motion either (K annihilates it).
+  const std::string damping = GENERATE(as<std::string>{}, "none", "stiffness_proportional");
   const Vec3 x0(0, 0, 0), x1(Chain::length, 0, 0), x2(Chain::length, Chain::length, 0);
   auto doc = test::bonded_scenario({sphere(x0, Chain::r, Vec3::Zero(), Vec3::Zero(), true),
                                     sphere(x1, Chain::r, Vec3::Zero(), Vec3::Zero(), true),
-                                    sphere(x2, Chain::r, Vec3::Zero(), Vec3::Zero(), true)});
+                                    sphere(x2, Chain::r, Vec3::Zero(), Vec3::Zero(), true)},
+                                   1.0001, {{"damping", {{"type", damping}, {"ratio", 0.2}}}});
   auto sim = test::build(doc);
   REQUIRE(sim->bonds.size() == 2);
   const Vec3 axis = Vec3(1.0, 2.0, 3.0).normalized();
@@ -130,7 +133,7 @@ TEST_CASE("T12 objectivity: a rigid rotation about an oblique axis loads nothing
     const double l01 = (sim->particles.position[1] - sim->particles.position[0]).norm();
     worst_strain = std::max(worst_strain, std::abs(l01 - Chain::length) / Chain::length);
   }
-  INFO("max |F|/(E_b A) " << worst_force << ", max |M|/(E_b A L) " << worst_moment << ", strain " << worst_strain);
+  INFO("damping " << damping << ": max |F|/(E_b A) " << worst_force << ", max |M|/(E_b A L) " << worst_moment << ", strain " << worst_strain);
   CHECK(worst_strain < 1e-12);
   CHECK(worst_force < 1e-5);
   CHECK(worst_moment < 1e-5);
