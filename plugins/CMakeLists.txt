@@ -1,4 +1,5 @@
 add_subdirectory(bond/timoshenko_beam)
 add_subdirectory(contact/hertz_mindlin)
 add_subdirectory(geometry/plane)
+add_subdirectory(packing/cylinder)
 add_subdirectory(packing/lattice)

@@ -19,7 +19,8 @@ add_executable(pelletdem_tests
   test_bond_elastic.cpp
   test_bond_breakage.cpp
   test_bond_dynamics.cpp
-  test_bond_creation.cpp)
+  test_bond_creation.cpp
+  test_cylinder_packing.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
 target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_TEST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
@@ -29,6 +30,10 @@ set_target_properties(pelletdem_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR
 pelletdem_target_warnings(pelletdem_tests)
 add_dependencies(pelletdem_tests pelletdem_timoshenko_beam pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_test_fixtures)
 catch_discover_tests(pelletdem_tests)
+
+# Slow studies: Catch2 cases tagged [.long] are hidden from the default run and collected here.
+add_test(NAME long_studies COMMAND pelletdem_tests "[long]")
+set_tests_properties(long_studies PROPERTIES LABELS long)
 
 # End-to-end CLI checks (the binary as a user runs it).
 add_test(NAME cli_end_to_end

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <numeric>
 #include <pelletdem/bond_creation.hpp>
+#include <pelletdem/error.hpp>
 #include <pelletdem/random.hpp>
 #include <pelletdem/run_driver.hpp>
 
@@ -115,4 +116,54 @@ TEST_CASE("A bonded run writes breaks.csv, the bond network and bond counts", "[
   CHECK(rows == sim->breaks.size());
   CHECK(std::filesystem::exists(options.out_dir / "bonds.pvd"));
   CHECK(std::filesystem::exists(options.out_dir / "bonds_000000.vtp"));
+}
+
+TEST_CASE("Target coordination number: exact CRM on a cubic lattice and a random packing", "[bond][cn]") {
+  const int n = 4;
+  const double nearest = 3.0 * n * n * (n - 1), diagonal = 6.0 * n * (n - 1) * (n - 1), count = n * n * n;
+  SECTION("cubic lattice: all nearest neighbours, then all face diagonals") {
+    for (double bonds : {nearest, nearest + diagonal}) {
+      auto doc = test::bonded_scenario(cubic_lattice(n, 0.2e-3));
+      doc["bond"].erase("contact_radius_multiplier");
+      doc["bond"]["target_coordination_number"] = bonds / count;
+      auto sim = test::build(doc);
+      CHECK(static_cast<double>(sim->bonds.size()) == bonds);
+      const double crm = sim->bond_creation.contact_radius_multiplier;
+      if (bonds == nearest) CHECK(crm == Approx(0.5 * (1.0 + std::sqrt(2.0))).epsilon(1e-9));
+      if (bonds > nearest) CHECK(crm == Approx(0.5 * (std::sqrt(2.0) + std::sqrt(3.0))).epsilon(1e-9));
+    }
+  }
+  SECTION("jittered packing: reached CN equals the request within 1/N") {
+    std::vector<std::size_t> identity(64);
+    std::iota(identity.begin(), identity.end(), 0);
+    for (double cn : {1.5, 2.2, 3.49}) {
+      auto doc = breaking_cluster(identity);
+      doc["bond"].erase("contact_radius_multiplier");
+      doc["bond"]["target_coordination_number"] = cn;
+      auto sim = test::build(doc);
+      const double reached = static_cast<double>(sim->bonds.size()) / 64.0;
+      INFO("requested " << cn << ", reached " << reached << " at CRM " << sim->bond_creation.contact_radius_multiplier);
+      CHECK(std::abs(reached - cn) <= 1.0 / 64.0);
+      CHECK(sim->bond_creation.contact_radius_multiplier >= 1.0);
+    }
+  }
+  SECTION("both CRM and target CN is an error") {
+    auto doc = test::bonded_scenario(cubic_lattice(2, 0.2e-3), 1.1);
+    doc["bond"]["target_coordination_number"] = 1.0;
+    try {
+      test::build(doc);
+      FAIL("accepted both");
+    } catch (const InputError& e) {
+      CHECK(e.pointer() == "/bond/target_coordination_number");
+    }
+  }
+}
+
+TEST_CASE("Target mass sets the particle density from the actual solid volume", "[particles]") {
+  auto doc = test::minimal_scenario();
+  doc["particles"]["target_mass"] = 1e-6;
+  auto sim = test::build(doc);
+  const double volume = 2.0 * 4.0 / 3.0 * kPi * 1e-9;
+  CHECK(sim->particles.mass[0] + sim->particles.mass[1] == Approx(1e-6).epsilon(1e-12));
+  CHECK(sim->materials[sim->particles.material[0]].density == Approx(1e-6 / volume).epsilon(1e-12));
 }

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "pelletdem/neighbor_list.hpp"
 
@@ -30,6 +32,22 @@ std::vector<std::pair<Index, Index>> find_bond_pairs(const ParticleStore& p, dou
     if ((p.position[j] - p.position[i]).squaredNorm() < reach * reach) out.emplace_back(i, j);
   }
   return out;
+}
+
+double crm_for_coordination_number(const ParticleStore& p, double target_cn, double max_crm) {
+  const auto wanted = static_cast<std::size_t>(std::llround(target_cn * static_cast<double>(p.size())));
+  const std::vector<double> ratios = sorted_distance_ratios(p, max_crm);
+  if (wanted == 0) throw std::invalid_argument("target coordination number gives zero bonds");
+  if (wanted >= ratios.size()) {
+    throw std::invalid_argument("target coordination number needs " + std::to_string(wanted) +
+                                " bonds, more than the pairs within CRM " + std::to_string(max_crm));
+  }
+  const double crm = 0.5 * (ratios[wanted - 1] + ratios[wanted]);
+  if (crm < 1.0) throw std::invalid_argument("target coordination number needs CRM < 1 (spheres overlap)");
+  if (ratios[wanted - 1] == ratios[wanted]) {
+    throw std::invalid_argument("target coordination number falls between equal distance ratios (ties)");
+  }
+  return crm;
 }
 
 std::vector<double> sorted_distance_ratios(const ParticleStore& p, double max_ratio) {

@@ -135,7 +135,7 @@ std::string PluginRegistry::names(PluginKind kind) const {
     if (!out.empty()) out += ", ";
     out += info.name;
   }
-  return out.empty() ? "none loaded" : out;
+  return out.empty() ? "none" : out;
 }
 
 std::pair<std::shared_ptr<boost::dll::shared_library>, PluginObject*> PluginRegistry::create_raw(

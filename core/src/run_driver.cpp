@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <numeric>
 #include <optional>
 
 #include "pelletdem/error.hpp"
@@ -98,6 +99,12 @@ class BreakLog {
   std::size_t written_ = 0;
 };
 
+double solid_volume(const ParticleStore& p) {
+  double v = 0.0;
+  for (double r : p.radius) v += 4.0 / 3.0 * kPi * r * r * r;
+  return v;
+}
+
 Json bond_summary(const Simulation& sim) {
   if (!sim.bond_model) return nullptr;
   const auto modes = sim.breaks_by_mode();
@@ -106,6 +113,10 @@ Json bond_summary(const Simulation& sim) {
   return Json{{"model", sim.bond_info.name},
               {"created", sim.bonds_created()},
               {"contact_radius_multiplier", sim.bond_creation.contact_radius_multiplier},
+              {"target_coordination_number", sim.bond_creation.target_coordination_number > 0.0
+                                                 ? Json(sim.bond_creation.target_coordination_number)
+                                                 : Json(nullptr)},
+              {"particles_without_bonds", sim.particles_without_bonds()},
               {"bonds_initial", sim.bonds_initial()},
               {"coordination_number", cn},
               {"coordination_number_z", 2.0 * cn},
@@ -139,6 +150,8 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall, 
               {"status", status},
               {"stop_reason", stop_reason},
               {"particles", sim.particles.size()},
+              {"solid_volume_m3", solid_volume(sim.particles)},
+              {"total_mass_kg", std::accumulate(sim.particles.mass.begin(), sim.particles.mass.end(), 0.0)},
               {"contacts", sim.pair_contacts().size() + sim.wall_contacts().size()},
               {"particle_contacts", sim.pair_contacts().size()},
               {"geometry_contacts", sim.wall_contacts().size()},

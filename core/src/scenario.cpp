@@ -6,6 +6,7 @@
 
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
+#include "pelletdem/neighbor_list.hpp"
 #include "pelletdem/packing_csv.hpp"
 #include "pelletdem/packing_generator.hpp"
 #include "pelletdem/schema_validation.hpp"
@@ -52,6 +53,9 @@ void configure_with_pointer(const std::string& pointer, Fn&& fn) {
 }
 
 void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& registry) {
+  for (const auto& [name, m] : doc["materials"].items()) {
+    if (name.empty()) throw InputError("/materials", "material names must not be empty");
+  }
   Json& particles = doc["particles"];
   const int sources = static_cast<int>(particles.contains("inline")) + static_cast<int>(particles.contains("file")) +
                       static_cast<int>(particles.contains("generator"));
@@ -83,6 +87,9 @@ void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& regist
       throw InputError("/bond/model", "is required (a bond model name) unless /bond is null");
     }
     validate_model(doc["bond"], PluginKind::bond, "/bond", registry);
+    if (doc["bond"].contains("contact_radius_multiplier") && doc["bond"].contains("target_coordination_number")) {
+      throw InputError("/bond/target_coordination_number", "give either contact_radius_multiplier or target_coordination_number, not both");
+    }
   }
 
   std::set<std::string> geometry_names;
@@ -220,6 +227,17 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
     }
     for (const auto& s : spheres) inits.push_back(ParticleInit{s.position, s.radius, Vec3::Zero(), Vec3::Zero(), default_material, false});
   }
+  if (pj.contains("target_mass")) {
+    // Density from the packing's actual solid volume, so the pellet has the target mass (spec §5.6).
+    double volume = 0.0;
+    for (const auto& init : inits) {
+      if (init.material != default_material) {
+        throw InputError("/particles/target_mass", "needs every particle to use /particles/material");
+      }
+      volume += 4.0 / 3.0 * kPi * init.radius * init.radius * init.radius;
+    }
+    sim->materials.set_density(default_material, pj["target_mass"].get<double>() / volume);
+  }
   sim->particles.reserve(inits.size());
   for (const auto& init : inits) sim->particles.add(init, sim->materials[init.material].density);
 
@@ -244,7 +262,8 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
     sim->bond_info = *registry.find(PluginKind::bond, b["model"].get<std::string>());
     sim->bond_model = registry.create<BondModel>(PluginKind::bond, sim->bond_info.name);
     configure_with_pointer("/bond/params", [&] { sim->bond_model->configure(b["params"]); });
-    sim->bond_creation.contact_radius_multiplier = b["contact_radius_multiplier"].get<double>();
+    sim->bond_creation.contact_radius_multiplier = b.value("contact_radius_multiplier", 1.0);
+    sim->bond_creation.target_coordination_number = b.value("target_coordination_number", 0.0);
     sim->bond_creation.time = b["creation_time"].get<double>();
   }
 
@@ -272,7 +291,8 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
     try {
       sim->create_bonds();
     } catch (const RunError& e) {
-      throw InputError("/time_step/value", e.cause());
+      const bool cn = sim->bond_creation.target_coordination_number > 0.0 && sim->bonds.size() == 0;
+      throw InputError(cn ? "/bond/target_coordination_number" : "/time_step/value", e.cause());
     }
   }
 
@@ -296,7 +316,31 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
     sim->domain_min = lo - Vec3::Constant(size);
     sim->domain_max = hi + Vec3::Constant(size);
   }
-  sim->initialize();
+  // Input problems that only show with the particles in place are input errors, not run errors.
+  for (std::size_t i = 0; i < sim->particles.size(); ++i) {
+    const Vec3& x = sim->particles.position[i];
+    if ((x.array() < sim->domain_min.array()).any() || (x.array() > sim->domain_max.array()).any()) {
+      throw InputError("/domain", "particle " + std::to_string(i) + " at (" + format_number(x.x()) + ", " +
+                                      format_number(x.y()) + ", " + format_number(x.z()) + ") m lies outside the domain");
+    }
+  }
+  {
+    NeighborList close;
+    close.rebuild(sim->particles, {});
+    for (std::size_t k = 0; k < close.size(); ++k) {
+      const Index i = close.first[k], j = close.second[k];
+      const double d = (sim->particles.position[j] - sim->particles.position[i]).norm();
+      if (d <= 1e-9 * (sim->particles.radius[i] + sim->particles.radius[j])) {
+        throw InputError("/particles", "particles " + std::to_string(i) + " and " + std::to_string(j) +
+                                           " have coincident centres");
+      }
+    }
+  }
+  try {
+    sim->initialize();
+  } catch (const RunError& e) {
+    throw InputError("/particles", "initial state is invalid: " + e.cause());
+  }
   return sim;
 }
 

@@ -28,9 +28,17 @@ std::vector<std::string> context_tokens(const std::vector<std::string>& context)
   return out;
 }
 
+/// RFC 6901: '~' is written "~0" and '/' is written "~1" inside a token.
 std::string to_pointer(const std::vector<std::string>& tokens) {
   std::string p;
-  for (const auto& t : tokens) p += "/" + t;
+  for (const auto& t : tokens) {
+    p += '/';
+    for (char c : t) {
+      if (c == '~') p += "~0";
+      else if (c == '/') p += "~1";
+      else p += c;
+    }
+  }
   return p;
 }
 
@@ -81,12 +89,13 @@ std::string range_rule(const Json& node) {
   return "is out of range";
 }
 
-std::string quoted_name(const std::string& description) {
+/// The property name valijson quotes after `marker` ("property '" or "constraints: '"); the name
+/// runs to the last quote, so a name containing a quote survives.
+std::string quoted_name(const std::string& description, const std::string& marker) {
+  const auto begin = description.find(marker);
   const auto end = description.rfind('\'');
-  if (end == std::string::npos || end == 0) return {};
-  const auto begin = description.rfind('\'', end - 1);
-  if (begin == std::string::npos) return {};
-  return description.substr(begin + 1, end - begin - 1);
+  if (begin == std::string::npos || end == std::string::npos || end < begin + marker.size()) return {};
+  return description.substr(begin + marker.size(), end - begin - marker.size());
 }
 
 bool is_wrapper(const std::string& d) {
@@ -97,11 +106,11 @@ bool is_wrapper(const std::string& d) {
 std::pair<std::string, std::string> describe(const Json& schema, std::vector<std::string> tokens,
                                              const std::string& d) {
   if (d.find("Missing required property") != std::string::npos) {
-    tokens.push_back(quoted_name(d));
+    tokens.push_back(quoted_name(d, "property '"));
     return {to_pointer(tokens), "is required"};
   }
   if (d.find("could not be validated using 'properties'") != std::string::npos) {
-    tokens.push_back(quoted_name(d));
+    tokens.push_back(quoted_name(d, "constraints: '"));
     return {to_pointer(tokens), "unknown key"};
   }
   const Json* node = schema_at(schema, tokens);

@@ -95,6 +95,14 @@ void Simulation::compute_loads(double history_dt) {
 void Simulation::create_bonds() {
   if (bonds_created_) return;
   bonds = BondStore{};
+  if (bond_creation.target_coordination_number > 0.0) {
+    try {
+      bond_creation.contact_radius_multiplier =
+          crm_for_coordination_number(particles, bond_creation.target_coordination_number);
+    } catch (const std::invalid_argument& e) {
+      throw RunError(steps_, e.what());
+    }
+  }
   for (const auto& [i, j] : find_bond_pairs(particles, bond_creation.contact_radius_multiplier)) {
     // α is the particle with the lower stable id.
     if (particles.id[i] < particles.id[j]) bonds.add(i, j); else bonds.add(j, i);
@@ -153,6 +161,14 @@ void Simulation::apply_local_damping() {
       if (w != 0.0) particles.torque[i][a] -= local_damping * std::abs(particles.torque[i][a]) * (w > 0 ? 1.0 : -1.0);
     }
   }
+}
+
+std::size_t Simulation::particles_without_bonds() const {
+  std::vector<std::uint8_t> bonded(particles.size(), 0);
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (bonds.intact[b]) bonded[bonds.first[b]] = bonded[bonds.second[b]] = 1;
+  }
+  return static_cast<std::size_t>(std::count(bonded.begin(), bonded.end(), std::uint8_t{0}));
 }
 
 std::array<std::size_t, 3> Simulation::breaks_by_mode() const {

@@ -30,6 +30,7 @@ class MaterialTable {
   Index add(Material m);
   std::optional<Index> find(const std::string& name) const;
   const Material& operator[](Index i) const { return materials_[i]; }
+  void set_density(Index i, double density) { materials_[i].density = density; }
   std::size_t size() const { return materials_.size(); }
 
   void set_interaction(Index a, Index b, const InteractionProperties& p);

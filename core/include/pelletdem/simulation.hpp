@@ -50,7 +50,8 @@ struct BreakRecord {
 
 /// Bond creation settings (spec §3.1).
 struct BondCreation {
-  double contact_radius_multiplier = 1.0;  ///< CRM ≥ 1
+  double contact_radius_multiplier = 1.0;  ///< CRM ≥ 1 (the one used, once bonds exist)
+  double target_coordination_number = 0.0; ///< > 0: choose the CRM that reaches this CN
   double time = 0.0;                       ///< s; bonds form once, at the first step with t ≥ time
 };
 
@@ -101,6 +102,8 @@ class Simulation {
   std::size_t bonds_intact() const { return bonds_initial_ - breaks.size(); }
   /// Breaks by mode {tension, compression, shear}; a multi-mode break counts in each.
   std::array<std::size_t, 3> breaks_by_mode() const;
+  /// Particles with no intact bond (loose grains, kept as Hertz–Mindlin particles).
+  std::size_t particles_without_bonds() const;
   /// Creates the bonds now (normally called by step()/initialize() at the creation time).
   void create_bonds();
   double bond_energy() const { return bond_model ? bond_model->strain_energy(bonds) : 0.0; }

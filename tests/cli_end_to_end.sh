@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# End-to-end checks of the pelletdem command line, as a user runs it.
+#   cli_end_to_end.sh <pelletdem binary> <source dir> <work dir>
+set -euo pipefail
+
+if [[ $# -ne 3 ]]; then
+  echo "usage: $0 <pelletdem binary> <source dir> <work dir>" >&2
+  exit 64
+fi
+pelletdem=$1
+src=$2
+work=$3
+
+fail() {
+  echo "cli_end_to_end: FAILED: $*" >&2
+  exit 1
+}
+
+rm -rf "$work"
+mkdir -p "$work"
+
+# (a) The default scenario runs to completion and writes its outputs.
+out=$work/default
+"$pelletdem" run "$src/scenarios/default.json" --out "$out" --quiet >"$work/default.stdout" 2>"$work/default.stderr" ||
+  fail "pelletdem run default.json exited with $? (stderr: $(cat "$work/default.stderr"))"
+for f in summary.json forces.csv particles.pvd; do
+  [[ -f $out/$f ]] || fail "$out/$f is missing"
+done
+shopt -s nullglob
+vtp_files=("$out"/particles_*.vtp)
+shopt -u nullglob
+[[ ${#vtp_files[@]} -ge 1 ]] || fail "no particles_*.vtp in $out"
+
+python3 - "$out/summary.json" <<'EOF' || fail "summary.json check"
+import json, sys
+s = json.load(open(sys.argv[1]))
+errors = []
+if s.get("status") != "completed":
+    errors.append(f"status is {s.get('status')!r}, expected 'completed'")
+if s.get("particles") != 64:
+    errors.append(f"particles is {s.get('particles')!r}, expected 64")
+if not isinstance(s.get("steps"), int) or s["steps"] <= 0:
+    errors.append(f"steps is {s.get('steps')!r}, expected > 0")
+for e in errors:
+    print("summary.json:", e, file=sys.stderr)
+sys.exit(1 if errors else 0)
+EOF
+
+# The spheres settle on the floor: the last force row carries their weight.
+python3 - "$out/forces.csv" <<'EOF' || fail "forces.csv check"
+import csv, math, sys
+rows = list(csv.reader(open(sys.argv[1])))
+header, data = rows[0], rows[1:]
+if "floor_fz_N" not in header:
+    print(f"forces.csv: no floor_fz_N column in header {header}", file=sys.stderr)
+    sys.exit(1)
+if len(data) <= 10:
+    print(f"forces.csv: {len(data)} rows, expected more than 10", file=sys.stderr)
+    sys.exit(1)
+if any(len(r) != len(header) for r in data):
+    print("forces.csv: a row has the wrong number of columns", file=sys.stderr)
+    sys.exit(1)
+col = header.index("floor_fz_N")
+fz = float(data[-1][col])
+m = 1304 * 4.0 / 3.0 * math.pi * (1e-3) ** 3
+expected = -64 * m * 9.81
+rel = abs(fz - expected) / abs(expected)
+print(f"forces.csv: last floor_fz_N = {fz:.6g} N at t = {data[-1][0]} s, weight = {expected:.6g} N, "
+      f"deviation {100 * rel:.2f} %")
+if rel > 0.02:
+    print("forces.csv: the last floor force is not within 2 % of the weight of the 64 spheres", file=sys.stderr)
+    sys.exit(1)
+EOF
+
+python3 - "$out/particles.pvd" "${vtp_files[@]}" <<'EOF' || fail "VTK files are not well-formed XML"
+import sys
+import xml.etree.ElementTree as ET
+for path in sys.argv[1:]:
+    root = ET.parse(path).getroot()
+    if root.tag != "VTKFile":
+        print(f"{path}: root element is {root.tag}, expected VTKFile", file=sys.stderr)
+        sys.exit(1)
+EOF
+
+# (b) A malformed scenario (restitution 2) is refused before any output exists.
+python3 - "$src/scenarios/default.json" "$work/bad_restitution.json" <<'EOF' || fail "cannot write the malformed scenario"
+import json, sys
+doc = json.load(open(sys.argv[1]))
+doc["interactions"][0]["restitution"] = 2
+json.dump(doc, open(sys.argv[2], "w"), indent=2)
+EOF
+set +e
+"$pelletdem" run "$work/bad_restitution.json" --out "$work/bad" --quiet >"$work/bad.stdout" 2>"$work/bad.stderr"
+rc=$?
+set -e
+[[ $rc -eq 2 ]] || fail "malformed scenario: exit code $rc, expected 2 (stderr: $(cat "$work/bad.stderr"))"
+grep -q "/interactions/0/restitution" "$work/bad.stderr" ||
+  fail "malformed scenario: stderr does not name /interactions/0/restitution: $(cat "$work/bad.stderr")"
+[[ ! -e $work/bad ]] || fail "malformed scenario: output directory $work/bad was created"
+
+# (c) validate accepts the default scenario.
+"$pelletdem" validate "$src/scenarios/default.json" >"$work/validate.stdout" 2>"$work/validate.stderr" ||
+  fail "pelletdem validate default.json exited with $? (stderr: $(cat "$work/validate.stderr"))"
+
+# (d) plugins lists the built-in plugins and prints their parameter schemas.
+"$pelletdem" plugins >"$work/plugins.stdout" 2>"$work/plugins.stderr" || fail "pelletdem plugins exited with $?"
+for name in hertz_mindlin plane lattice; do
+  awk -v n="$name" '$2 == n { found = 1 } END { exit !found }' "$work/plugins.stdout" ||
+    fail "pelletdem plugins does not list $name: $(cat "$work/plugins.stdout")"
+done
+"$pelletdem" plugins --schema hertz_mindlin >"$work/schema.json" 2>"$work/schema.stderr" ||
+  fail "pelletdem plugins --schema hertz_mindlin exited with $?"
+python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); sys.exit(0 if isinstance(s, dict) and "properties" in s else 1)' \
+  "$work/schema.json" || fail "pelletdem plugins --schema hertz_mindlin did not print a JSON schema"
+
+echo "cli_end_to_end: all checks passed"

@@ -1,0 +1,2 @@
+// SPDX-License-Identifier: MIT
+// Placeholder: tests of the cylinder packing generator.
