@@ -1,23 +1,31 @@
 pelletdem_embed_text(scenario_schema_src ${PROJECT_SOURCE_DIR}/schemas/scenario.schema.json pelletdem_schema_scenario)
+pelletdem_embed_text(packing_schema_src ${PROJECT_SOURCE_DIR}/schemas/packing_spec.schema.json pelletdem_schema_packing_spec)
 
 add_library(pelletdem_core SHARED
   src/bond_creation.cpp
   src/bond_store.cpp
+  src/compression_analysis.cpp
+  src/compression_protocol.cpp
   src/contact_batch.cpp
   src/integrator.cpp
   src/materials.cpp
+  src/measured_curve.cpp
   src/neighbor_list.cpp
   src/packing_csv.cpp
+  src/packing_report.cpp
+  src/packing_spec.cpp
   src/particle_store.cpp
   src/plugin_api.cpp
   src/plugin_registry.cpp
+  src/protocol.cpp
   src/run_driver.cpp
   src/scenario.cpp
   src/schema_validation.cpp
   src/simulation.cpp
   src/timestep.cpp
   src/vtk_writer.cpp
-  ${scenario_schema_src})
+  ${scenario_schema_src}
+  ${packing_schema_src})
 add_library(pelletdem::core ALIAS pelletdem_core)
 set_target_properties(pelletdem_core PROPERTIES
   CXX_VISIBILITY_PRESET default VISIBILITY_INLINES_HIDDEN OFF

@@ -20,7 +20,8 @@ add_executable(pelletdem_tests
   test_bond_breakage.cpp
   test_bond_dynamics.cpp
   test_bond_creation.cpp
-  test_cylinder_packing.cpp)
+  test_cylinder_packing.cpp
+  test_compression.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
 target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_TEST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"

@@ -145,7 +145,7 @@ TEST_CASE("T8 strength statistics: truncated normal by rejection, and clamping",
   }
 }
 
-TEST_CASE("A bonded pair never receives a Hertz-Mindlin force; after breaking it does", "[bond][hertz]") {
+TEST_CASE("A bonded pair never receives a Hertz-Mindlin force, and after breaking it does", "[bond][hertz]") {
   // Push β into α: the physical spheres overlap while the bond holds.
   const double v = 1e-3;
   auto sim = driven_pair(Vec3(-v, 0, 0), Vec3::Zero(), Vec3::Zero());

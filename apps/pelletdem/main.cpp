@@ -4,7 +4,13 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <pelletdem/measured_curve.hpp>
+#include <pelletdem/packing_csv.hpp>
+#include <pelletdem/packing_spec.hpp>
 #include <pelletdem/error.hpp>
 #include <pelletdem/run_driver.hpp>
 #include <pelletdem/scenario.hpp>
@@ -28,6 +34,18 @@ void print_results(const nlohmann::json& s) {
             << "simulated time    " << s["simulated_time_s"].get<double>() << " s\n"
             << "wall time         " << s["wall_time_s"].get<double>() << " s\n"
             << "steps/s           " << s["steps_per_second"].get<double>() << "\n";
+  if (s.contains("peak_stress_Pa")) {
+    const auto& m = s["bonds_broken_by_mode"];
+    std::printf("--- %s compression KPIs ---\n", s["protocol"].get<std::string>().c_str());
+    std::printf("peak stress       %.3f MPa (force %.1f N)\n", 1e-6 * s["peak_stress_Pa"].get<double>(),
+                s["peak_force_N"].get<double>());
+    std::printf("strain at peak    %.4f\n", s["strain_at_peak"].get<double>());
+    std::printf("Young's modulus   %.1f MPa\n", 1e-6 * s["youngs_modulus_Pa"].get<double>());
+    std::printf("bonds             %zu initial, CN %.3f\n", s["bonds_initial"].get<std::size_t>(),
+                s["coordination_number"].get<double>());
+    std::printf("bonds broken      %zu (tension %zu, compression %zu, shear %zu)\n", s["bonds_broken"].get<std::size_t>(),
+                m["tension"].get<std::size_t>(), m["compression"].get<std::size_t>(), m["shear"].get<std::size_t>());
+  }
   for (const auto& g : s["geometry"]) {
     const auto& f = g["reaction_force_N"];
     std::cout << "force on " << g["name"].get<std::string>() << "  (" << f[0].get<double>() << ", "
@@ -62,6 +80,69 @@ int command_validate(const std::string& file) {
   const auto scenario = pelletdem::load_scenario_file(file, registry);
   auto sim = pelletdem::build_simulation(scenario, registry);
   std::cout << file << ": valid (" << sim->particles.size() << " particles, dt = " << sim->dt << " s)\n";
+  return 0;
+}
+
+int command_pack(const std::string& file, const std::string& out) {
+  pelletdem::PluginRegistry registry;
+  registry.load_default_locations();
+  const auto spec = pelletdem::load_packing_spec(file, registry);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto spheres = pelletdem::generate_packing(spec, registry);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const fs::path csv = out.empty() ? fs::path(spec.name + ".csv") : fs::path(out);
+  if (csv.has_parent_path()) fs::create_directories(csv.parent_path());
+  pelletdem::write_packing_csv(csv, spheres);
+  auto report = pelletdem::packing_report(spheres, spec.container, spec.target_mass, {1.0, 1.1, 1.2, 1.3});
+  report["generation_time_s"] = seconds;
+  report["seed"] = spec.seed;
+  report["model"] = spec.model;
+  const fs::path distribution = csv.parent_path() / (csv.stem().string() + "_radius_distribution.csv");
+  {
+    std::ofstream d(distribution);
+    d.precision(10);
+    d << "radius_m,cumulative_mass_fraction\n";
+    for (const auto& [r, f] : pelletdem::cumulative_mass_fractions(spheres)) d << r << ',' << f << '\n';
+  }
+  const fs::path json = csv.parent_path() / (csv.stem().string() + "_report.json");
+  std::ofstream(json) << report.dump(2) << "\n";
+  std::printf("packing           %s (%s, seed %llu)\n", spec.name.c_str(), spec.model.c_str(),
+              static_cast<unsigned long long>(spec.seed));
+  std::printf("spheres           %zu\n", spheres.size());
+  std::printf("radius range      %.4g - %.4g mm\n", 1e3 * report["min_radius_m"].get<double>(),
+              1e3 * report["max_radius_m"].get<double>());
+  std::printf("solid volume      %.5g mm^3\n", 1e9 * report["solid_volume_m3"].get<double>());
+  if (report.contains("porosity")) std::printf("porosity          %.2f %%\n", 100.0 * report["porosity"].get<double>());
+  if (report.contains("particle_density_kg_m3")) {
+    std::printf("density           %.1f kg/m^3 (for %.4g g)\n", report["particle_density_kg_m3"].get<double>(),
+                1e3 * report["target_mass_kg"].get<double>());
+  }
+  for (const auto& c : report["coordination"]) {
+    std::printf("CN at CRM %.2f    %.3f (%zu bonds)\n", c["contact_radius_multiplier"].get<double>(),
+                c["coordination_number"].get<double>(), c["bonds"].get<std::size_t>());
+  }
+  std::printf("generation time   %.2f s\n", seconds);
+  std::printf("wrote             %s, %s, %s\n", csv.string().c_str(), distribution.string().c_str(),
+              json.string().c_str());
+  return 0;
+}
+
+int command_analyze(const std::string& file, const std::string& protocol, double diameter, double length) {
+  pelletdem::SpecimenGeometry g{protocol == "diametrical", diameter, length};
+  const auto curve = pelletdem::read_measured_curve(file, g);
+  const auto a = pelletdem::analyze_curve(curve);
+  auto kpis = a.to_json();
+  kpis["protocol"] = protocol;
+  kpis["samples"] = curve.size();
+  const fs::path out = fs::path(file).replace_extension("").string() + "_kpis.json";
+  std::ofstream(out) << kpis.dump(2) << "\n";
+  std::printf("samples           %zu\n", curve.size());
+  std::printf("peak stress       %.3f MPa\n", 1e-6 * a.peak_stress);
+  std::printf("strain at peak    %.4f\n", a.strain_at_peak);
+  std::printf("Young's modulus   %.1f MPa (window %.2f-%.2f of peak, R^2 %.4f)\n", 1e-6 * a.youngs_modulus,
+              a.window_start, a.window_end, a.modulus_r2);
+  std::printf("secant 20-50 %%    %.1f MPa\n", 1e-6 * a.secant_modulus);
+  std::printf("wrote             %s\n", out.string().c_str());
   return 0;
 }
 
@@ -102,6 +183,16 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "No progress output");
   auto* validate = app.add_subcommand("validate", "Validate a scenario without running it");
   validate->add_option("scenario", file, "Scenario JSON file")->required();
+  auto* pack = app.add_subcommand("pack", "Generate a packing and write it as CSV with its statistics");
+  pack->add_option("spec", file, "Packing specification or scenario JSON file")->required();
+  pack->add_option("--out", out, "Output CSV file (default <name>.csv)");
+  auto* analyze = app.add_subcommand("analyze", "KPIs of a measured force-displacement curve (CSV: displacement_m, force_N)");
+  std::string protocol = "uniaxial";
+  double diameter = 6e-3, length = 20e-3;
+  analyze->add_option("curve", file, "CSV file")->required();
+  analyze->add_option("--protocol", protocol, "uniaxial or diametrical")->check(CLI::IsMember({"uniaxial", "diametrical"}));
+  analyze->add_option("--diameter", diameter, "Specimen diameter, m")->check(CLI::PositiveNumber);
+  analyze->add_option("--length", length, "Specimen length, m")->check(CLI::PositiveNumber);
   auto* plugins = app.add_subcommand("plugins", "List loaded plugins");
   plugins->add_option("--schema", schema_name, "Print the parameter schema of the named plugin");
   CLI11_PARSE(app, argc, argv);
@@ -110,6 +201,8 @@ int main(int argc, char** argv) {
     if (quiet) spdlog::set_level(spdlog::level::warn);
     if (*run) return command_run(file, out, threads, quiet);
     if (*validate) return command_validate(file);
+    if (*pack) return command_pack(file, out);
+    if (*analyze) return command_analyze(file, protocol, diameter, length);
     if (*plugins) return command_plugins(schema_name);
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

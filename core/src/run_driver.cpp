@@ -28,7 +28,8 @@ void clear_previous_outputs(const fs::path& dir) {
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
     const bool ours = name == "summary.json" || name == "summary.json.tmp" || name == "forces.csv" ||
-                      name == "particles.pvd" || name == "bonds.pvd" || name == "breaks.csv" ||
+                      name == "particles.pvd" || name == "bonds.pvd" || name == "breaks.csv" || name == "curve.csv" ||
+                      name == "stress_strain.png" ||
                       ((name.rfind("particles_", 0) == 0 || name.rfind("bonds_", 0) == 0) &&
                        entry.path().extension() == ".vtp");
     if (ours) fs::remove(entry.path());
@@ -146,7 +147,7 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall, 
                         {"contacts", g.contacts}});
   }
   const auto& ph = sim.phase_times();
-  return Json{{"scenario", scenario.name()},
+  Json summary{{"scenario", scenario.name()},
               {"status", status},
               {"stop_reason", stop_reason},
               {"particles", sim.particles.size()},
@@ -171,6 +172,12 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall, 
               {"geometry", geometry},
               {"seed", scenario.document["seed"]},
               {"bonds", bond_summary(sim)}};
+  if (sim.bond_model) {  // the bond KPIs also at the top level, as the compression study reads them
+    for (const char* key : {"bonds_initial", "coordination_number", "bonds_broken", "bonds_broken_by_mode"}) {
+      summary[key] = summary["bonds"][key];
+    }
+  }
+  return summary;
 }
 
 }  // namespace
@@ -192,8 +199,11 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   if (doc["stop"].contains("end_time")) stop.end_time = doc["stop"]["end_time"].get<double>();
   if (doc["stop"].contains("max_steps")) stop.max_steps = doc["stop"]["max_steps"].get<double>();
   if (doc["stop"].contains("max_wall_time")) stop.max_wall_time = doc["stop"]["max_wall_time"].get<double>();
-  const double planned_steps = std::min(stop.max_steps, std::ceil(stop.end_time / sim.dt));
-  if (!std::isfinite(planned_steps)) throw InputError("/stop", "needs end_time or max_steps");
+  double planned_steps = std::min(stop.max_steps, std::ceil(stop.end_time / sim.dt));
+  if (sim.protocol->planned_steps(sim) > 0.0) planned_steps = std::min(planned_steps, sim.protocol->planned_steps(sim));
+  if (!std::isfinite(planned_steps)) {
+    throw InputError("/stop", "needs end_time or max_steps (or a compression protocol)");
+  }
   if (options.threads > 1) {
     spdlog::warn("--threads {}: this kernel version runs single-threaded; results are unaffected", options.threads);
   }
@@ -239,7 +249,13 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
         break;
       }
       sim.step();
+      sim.protocol->after_step(sim);
       const std::uint64_t n = sim.steps();
+      if (sim.protocol->finished()) {
+        status = sim.protocol->status();
+        stop_reason = sim.protocol->stop_reason();
+        break;
+      }
       if (n % force_every == 0) forces.write(sim);
       if (break_log) break_log->write_new(sim);
       if (n % vtk_every == 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
@@ -252,13 +268,13 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
         const auto now = Clock::now();
         const double since = std::chrono::duration<double>(now - last_report).count();
         if (elapsed() > stop.max_wall_time) {
-          status = "wall_time_limit";
+          status = sim.protocol->status() == "completed" ? "wall_time_limit" : "no_failure";
           stop_reason = "max_wall_time";
           break;
         }
         if (!options.quiet && since >= options.progress_interval_s) {
           const double rate = static_cast<double>(n - last_steps) / since;
-          const double frac = std::min(1.0, stop.fraction(sim));
+          const double frac = std::min(1.0, std::max(stop.fraction(sim), sim.protocol->progress(sim)));
           const double eta = rate > 0 ? (planned_steps - static_cast<double>(n)) / rate : 0.0;
           spdlog::info("{:5.1f} % | step {} | t = {:.4g} s | {:.0f} steps/s | ETA {:.0f} s", 100.0 * frac, n,
                        sim.time(), rate, eta);
@@ -279,6 +295,8 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
     write_json_atomically(options.out_dir / "summary.json", summary);
     throw;
   }
+  // A compression run that ended on a stop criterion before failing did not fail.
+  if (status == "completed" && sim.protocol->status() != "completed") status = sim.protocol->status();
   forces.write(sim);
   forces.flush();
   if (break_log) {
@@ -288,6 +306,7 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   if (vtk_frames > 0 && sim.steps() % vtk_every != 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
   Json summary = make_summary(scenario, sim, elapsed(), options, status, stop_reason);
   summary["vtk_frames"] = vtk.frames();
+  summary.update(sim.protocol->finish(options.out_dir, sim));
   write_json_atomically(options.out_dir / "summary.json", summary);
   return summary;
 }

@@ -105,6 +105,15 @@ void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& regist
     validate_model(g, PluginKind::geometry, ptr, registry);
   }
 
+  const Json& protocol = doc["protocol"];
+  if (protocol["type"] != "free") {
+    if (!protocol.contains("plate_material")) {
+      throw InputError("/protocol/plate_material", "is required for a compression protocol");
+    }
+    require_material(doc, protocol["plate_material"].get<std::string>(), "/protocol/plate_material");
+    geometry_materials.insert(protocol["plate_material"].get<std::string>());
+  }
+
   std::set<std::pair<std::string, std::string>> defined;
   for (std::size_t k = 0; k < doc["interactions"].size(); ++k) {
     const Json& m = doc["interactions"][k]["materials"];
@@ -267,6 +276,7 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
     sim->bond_creation.time = b["creation_time"].get<double>();
   }
 
+  sim->protocol = make_protocol(doc["protocol"], *sim, registry);  // may add plates
   sim->gravity = to_vec3(doc["gravity"]);
   double r_min = sim->particles.radius[0];
   for (double r : sim->particles.radius) r_min = std::min(r_min, r);

@@ -14,6 +14,7 @@
 #include "pelletdem/geometry.hpp"
 #include "pelletdem/neighbor_list.hpp"
 #include "pelletdem/plugin_registry.hpp"
+#include "pelletdem/protocol.hpp"
 
 namespace pelletdem {
 
@@ -63,6 +64,7 @@ class Simulation {
   PluginInfo contact_info;
   std::vector<GeometryEntry> geometry;
   NeighborList neighbors;
+  std::unique_ptr<Protocol> protocol;  ///< what drives the run (never null after build_simulation)
   PluginHandle<BondModel> bond_model;  ///< empty for unbonded runs
   PluginInfo bond_info;
   BondCreation bond_creation;

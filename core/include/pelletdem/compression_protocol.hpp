@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Uniaxial and diametrical compression between two kinematic plates (spec §7,
+/// paper Eqs. 1–4):
+///   uniaxial     σ = F/(π r²),  ε = (l0 − l)/l0
+///   diametrical  σ = F/(r l0),  ε = (d0 − d)/d0     (Eq. 3 as printed; the standard
+///                Brazilian 2F/(π d l) = F/(π r l) is written too, spec A18)
+/// with F = ½(F_top + F_bottom) averaged over each sampling interval of plate closing,
+/// and l = plate gap + deepest overlap at each plate (spec A17). The run stops when
+/// F ≤ (1 − drop)·F_peak for `drop_samples` consecutive samples ("failure"), or at the
+/// maximum strain ("no_failure").
+#include <vector>
+
+#include "pelletdem/compression_analysis.hpp"
+#include "pelletdem/protocol.hpp"
+#include "pelletdem/types.hpp"
+
+namespace pelletdem {
+
+struct CompressionSettings {
+  bool diametrical = false;
+  double closing_speed = 0.01;          ///< m/s, relative (or per plate with each_plate)
+  bool each_plate = false;              ///< closing_speed applies to each plate (spec A16)
+  std::string plate_material;
+  double sample_every_closing = 0.2e-6; ///< m of plate closing per sample
+  double drop_fraction = 0.2;
+  int drop_samples = 5;
+  double min_failure_strain = 0.005;    ///< the drop criterion is armed beyond this strain
+  double max_strain = 0.3;
+  double pellet_diameter = 6e-3;        ///< m, nominal (stress formulas)
+  double pellet_length = 20e-3;         ///< m, nominal
+};
+
+struct CompressionSample {
+  double time, gap, force_top, force_bottom, force, length, strain, stress, brazilian_stress;
+  std::size_t broken, broken_tension, broken_compression, broken_shear;
+  double kinetic_energy, bond_energy;
+};
+
+class CompressionProtocol final : public Protocol {
+ public:
+  CompressionProtocol(CompressionSettings settings, Simulation& sim, const PluginRegistry& registry);
+  void after_step(Simulation& sim) override;
+  bool finished() const override { return finished_; }
+  std::string status() const override { return status_; }
+  std::string stop_reason() const override { return stop_reason_; }
+  double planned_steps(const Simulation& sim) const override;
+  double progress(const Simulation& sim) const override;
+  nlohmann::json finish(const std::filesystem::path& out_dir, const Simulation& sim) override;
+
+  const std::vector<CompressionSample>& samples() const { return samples_; }
+  double initial_length() const { return l0_; }
+  double stress_of(double force) const;
+
+ private:
+  void take_sample(const Simulation& sim);
+
+  CompressionSettings s_;
+  Vec3 axis_ = Vec3::UnitZ();
+  std::size_t bottom_ = 0, top_ = 0;  // geometry indices
+  double l0_ = 0.0;
+  double closing_rate_ = 0.0;
+  double next_sample_ = 0.0;
+  double sum_top_ = 0.0, sum_bottom_ = 0.0;
+  std::size_t accumulated_ = 0;
+  double peak_force_ = 0.0;
+  int below_ = 0;
+  bool finished_ = false;
+  std::string status_ = "no_failure";
+  std::string stop_reason_;
+  std::vector<CompressionSample> samples_;
+};
+
+/// Writes stress_strain.png with gnuplot (curve, peak, modulus line); false if gnuplot is unavailable.
+bool plot_stress_strain(const std::filesystem::path& curve_csv, const std::filesystem::path& png,
+                        const CurveAnalysis& analysis, const std::string& title);
+
+}  // namespace pelletdem

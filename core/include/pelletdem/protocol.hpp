@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Loading protocols: what drives a run and decides when it is over. `free`
+/// only runs to the stop criteria; `uniaxial` and `diametrical` (spec §7) place
+/// two plates, close them, sample the plate forces into a stress–strain curve
+/// and stop when the specimen has failed.
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace pelletdem {
+
+class Simulation;
+class PluginRegistry;
+
+class Protocol {
+ public:
+  virtual ~Protocol() = default;
+  /// Called after every step.
+  virtual void after_step(Simulation& sim) = 0;
+  virtual bool finished() const = 0;
+  /// "completed" (free runs), "failure" or "no_failure" (compression).
+  virtual std::string status() const = 0;
+  virtual std::string stop_reason() const = 0;
+  /// Expected number of steps (for progress and output cadence), or 0 if unknown.
+  virtual double planned_steps(const Simulation& sim) const = 0;
+  /// Fraction done by the protocol's own measure (0 if it has none).
+  virtual double progress(const Simulation& sim) const = 0;
+  /// Writes the protocol's outputs (curve, plot) and returns what goes into summary.json.
+  virtual nlohmann::json finish(const std::filesystem::path& out_dir, const Simulation& sim) = 0;
+};
+
+/// Makes the scenario's protocol; compression protocols add their plates to `sim` (before initialize()).
+std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim, const PluginRegistry& registry);
+
+}  // namespace pelletdem

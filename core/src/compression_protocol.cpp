@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/compression_protocol.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+
+#include "pelletdem/error.hpp"
+#include "pelletdem/simulation.hpp"
+
+namespace pelletdem {
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+/// Adds a kinematic plane plate to the simulation; returns its index.
+std::size_t add_plate(Simulation& sim, const PluginRegistry& registry, const std::string& name, const Vec3& point,
+                      const Vec3& normal, const Vec3& velocity, Index material) {
+  GeometryEntry entry;
+  entry.name = name;
+  const PluginInfo* info = registry.find(PluginKind::geometry, "plane");
+  if (!info) throw PluginError("compression protocols need the 'plane' geometry plugin, which is not loaded");
+  entry.info = *info;
+  entry.material = material;
+  entry.object = registry.create<Geometry>(PluginKind::geometry, "plane");
+  entry.object->configure(Json{{"point", {point.x(), point.y(), point.z()}},
+                               {"normal", {normal.x(), normal.y(), normal.z()}},
+                               {"velocity", {velocity.x(), velocity.y(), velocity.z()}}});
+  sim.geometry.push_back(std::move(entry));
+  return sim.geometry.size() - 1;
+}
+
+}  // namespace
+
+CompressionProtocol::CompressionProtocol(CompressionSettings settings, Simulation& sim, const PluginRegistry& registry)
+    : s_(std::move(settings)) {
+  axis_ = s_.diametrical ? Vec3::UnitX() : Vec3::UnitZ();
+  const auto& p = sim.particles;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double c = p.position[i].dot(axis_);
+    lo = std::min(lo, c - p.radius[i]);
+    hi = std::max(hi, c + p.radius[i]);
+  }
+  l0_ = hi - lo;
+  const double plate_speed = s_.each_plate ? s_.closing_speed : 0.5 * s_.closing_speed;
+  closing_rate_ = 2.0 * plate_speed;
+  const Index material = *sim.materials.find(s_.plate_material);
+  const std::string low_name = s_.diametrical ? "left" : "bottom";
+  const std::string high_name = s_.diametrical ? "right" : "top";
+  bottom_ = add_plate(sim, registry, low_name, lo * axis_, axis_, plate_speed * axis_, material);
+  top_ = add_plate(sim, registry, high_name, hi * axis_, -axis_, -plate_speed * axis_, material);
+  next_sample_ = s_.sample_every_closing;
+}
+
+double CompressionProtocol::stress_of(double force) const {
+  const double r = 0.5 * s_.pellet_diameter;
+  return s_.diametrical ? force / (r * s_.pellet_length) : force / (kPi * r * r);
+}
+
+void CompressionProtocol::after_step(Simulation& sim) {
+  const GeometryEntry& bottom = sim.geometry[bottom_];
+  const GeometryEntry& top = sim.geometry[top_];
+  // Compression-positive loading-axis force the particles exert on each plate.
+  sum_bottom_ += -bottom.reaction_force.dot(bottom.object->inward_normal());
+  sum_top_ += -top.reaction_force.dot(top.object->inward_normal());
+  ++accumulated_;
+  const double gap = (top.object->anchor() - bottom.object->anchor()).dot(axis_);
+  if (l0_ - gap >= next_sample_) {
+    take_sample(sim);
+    next_sample_ += s_.sample_every_closing;
+  }
+}
+
+void CompressionProtocol::take_sample(const Simulation& sim) {
+  const GeometryEntry& bottom = sim.geometry[bottom_];
+  const GeometryEntry& top = sim.geometry[top_];
+  CompressionSample c{};
+  c.time = sim.time();
+  c.gap = (top.object->anchor() - bottom.object->anchor()).dot(axis_);
+  c.force_top = sum_top_ / static_cast<double>(accumulated_);
+  c.force_bottom = sum_bottom_ / static_cast<double>(accumulated_);
+  c.force = 0.5 * (c.force_top + c.force_bottom);
+  c.length = c.gap + top.max_overlap + bottom.max_overlap;
+  c.strain = (l0_ - c.length) / l0_;
+  c.stress = stress_of(c.force);
+  const double r = 0.5 * s_.pellet_diameter;
+  c.brazilian_stress = c.force / (kPi * r * s_.pellet_length);
+  const auto modes = sim.breaks_by_mode();
+  c.broken = sim.breaks.size();
+  c.broken_tension = modes[0];
+  c.broken_compression = modes[1];
+  c.broken_shear = modes[2];
+  c.kinetic_energy = sim.kinetic_energy();
+  c.bond_energy = sim.bond_energy();
+  samples_.push_back(c);
+  sum_top_ = sum_bottom_ = 0.0;
+  accumulated_ = 0;
+
+  peak_force_ = std::max(peak_force_, c.force);
+  if (c.strain > s_.min_failure_strain && c.force <= (1.0 - s_.drop_fraction) * peak_force_) {
+    if (++below_ >= s_.drop_samples) {
+      finished_ = true;
+      status_ = "failure";
+      stop_reason_ = "force drop";
+    }
+  } else {
+    below_ = 0;
+  }
+  if (!finished_ && c.strain >= s_.max_strain) {
+    finished_ = true;
+    status_ = "no_failure";
+    stop_reason_ = "max_strain";
+  }
+}
+
+double CompressionProtocol::planned_steps(const Simulation& sim) const {
+  return s_.max_strain * l0_ / (closing_rate_ * sim.dt);
+}
+
+double CompressionProtocol::progress(const Simulation&) const {
+  return samples_.empty() ? 0.0 : samples_.back().strain / s_.max_strain;
+}
+
+Json CompressionProtocol::finish(const std::filesystem::path& out_dir, const Simulation& sim) {
+  const fs::path curve = out_dir / "curve.csv";
+  {
+    std::ofstream out(curve);
+    out.precision(12);
+    out << "time_s,plate_gap_m,force_top_N,force_bottom_N,force_N,length_m,strain,stress_Pa,brazilian_stress_Pa,"
+           "bonds_broken,broken_tension,broken_compression,broken_shear,kinetic_energy_J,bond_energy_J\n";
+    for (const auto& c : samples_) {
+      out << c.time << ',' << c.gap << ',' << c.force_top << ',' << c.force_bottom << ',' << c.force << ','
+          << c.length << ',' << c.strain << ',' << c.stress << ',' << c.brazilian_stress << ',' << c.broken << ','
+          << c.broken_tension << ',' << c.broken_compression << ',' << c.broken_shear << ',' << c.kinetic_energy
+          << ',' << c.bond_energy << '\n';
+    }
+  }
+  std::vector<CurvePoint> points;
+  for (const auto& c : samples_) points.push_back({c.strain, c.stress});
+  const CurveAnalysis analysis = analyze_curve(points);
+  Json kpis = analysis.to_json();
+  double ke_ratio = 0.0;
+  for (std::size_t k = 0; k < samples_.size() && k <= analysis.peak_index; ++k) {
+    if (samples_[k].bond_energy > 0.0) ke_ratio = std::max(ke_ratio, samples_[k].kinetic_energy / samples_[k].bond_energy);
+  }
+  const auto broken_json = [](const CompressionSample& c) {
+    return Json{{"total", c.broken},
+                {"tension", c.broken_tension},
+                {"compression", c.broken_compression},
+                {"shear", c.broken_shear}};
+  };
+  Json out = {{"protocol", s_.diametrical ? "diametrical" : "uniaxial"},
+              {"closing_speed_m_per_s", closing_rate_},
+              {"initial_length_m", l0_},
+              {"samples", samples_.size()},
+              {"peak_force_N", samples_.empty() ? 0.0 : samples_[analysis.peak_index].force},
+              {"max_kinetic_to_bond_energy_before_peak", ke_ratio}};
+  out.update(kpis);
+  if (s_.diametrical && !samples_.empty()) out["peak_brazilian_stress_Pa"] = samples_[analysis.peak_index].brazilian_stress;
+  if (!samples_.empty()) {
+    out["bonds_broken_at_peak"] = broken_json(samples_[analysis.peak_index]);
+    out["bonds_broken_at_end"] = broken_json(samples_.back());
+  }
+  const bool plotted = !samples_.empty() && plot_stress_strain(curve, out_dir / "stress_strain.png", analysis,
+                                                                std::string(s_.diametrical ? "diametrical" : "uniaxial") +
+                                                                    " compression, " + std::to_string(sim.particles.size()) +
+                                                                    " spheres");
+  out["plot"] = plotted ? Json("stress_strain.png") : Json(nullptr);
+  return out;
+}
+
+bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const CurveAnalysis& a, const std::string& title) {
+  FILE* gp = popen("gnuplot 2>/dev/null", "w");
+  if (!gp) return false;
+  const double e_mpa = a.youngs_modulus * 1e-6, c_mpa = a.modulus_intercept * 1e-6;
+  std::fprintf(gp,
+               "set terminal pngcairo size 900,600 noenhanced\n"
+               "set output '%s'\n"
+               "set datafile separator ','\n"
+               "set title '%s'\n"
+               "set xlabel 'strain (-)'\nset ylabel 'stress (MPa)'\nset grid\nset key top left\n"
+               "E=%.10g; C=%.10g; x0=%.10g; x1=%.10g\n"
+               "line(x) = (x >= x0 && x <= x1) ? C + E*x : 1/0\n"
+               "set samples 400\n"
+               "plot '%s' every ::1 using 7:($8/1e6) with lines lw 2 title 'simulated', "
+               "'-' using 1:2 with points pt 7 ps 1.5 title sprintf('peak %%.2f MPa at %%.3f', %.10g, %.10g), "
+               "line(x) with lines lw 2 dt 2 title sprintf('E = %%.0f MPa', E)\n"
+               "%.10g %.10g\ne\n",
+               png.string().c_str(), title.c_str(), e_mpa, c_mpa, a.window_strain_begin,
+               a.window_strain_begin + 1.5 * (a.window_strain_end - a.window_strain_begin), curve_csv.string().c_str(),
+               a.peak_stress * 1e-6, a.strain_at_peak, a.strain_at_peak, a.peak_stress * 1e-6);
+  const int rc = pclose(gp);
+  return rc == 0 && fs::exists(png);
+}
+
+std::unique_ptr<Protocol> make_compression(const Json& j, Simulation& sim, const PluginRegistry& registry) {
+  CompressionSettings s;
+  s.diametrical = j.at("type") == "diametrical";
+  s.closing_speed = j.at("closing_speed").get<double>();
+  s.each_plate = j.at("plate_speed_mode") == "each";
+  s.plate_material = j.at("plate_material").get<std::string>();
+  s.sample_every_closing = j.at("sample_every_closing").get<double>();
+  s.drop_fraction = j.at("drop_fraction").get<double>();
+  s.drop_samples = j.at("drop_samples").get<int>();
+  s.min_failure_strain = j.at("min_failure_strain").get<double>();
+  s.max_strain = j.at("max_strain").get<double>();
+  s.pellet_diameter = j.at("pellet_diameter").get<double>();
+  s.pellet_length = j.at("pellet_length").get<double>();
+  return std::make_unique<CompressionProtocol>(s, sim, registry);
+}
+
+}  // namespace pelletdem

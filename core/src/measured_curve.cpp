@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/measured_curve.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "pelletdem/error.hpp"
+#include "pelletdem/types.hpp"
+
+namespace pelletdem {
+
+std::vector<CurvePoint> read_measured_curve(const std::filesystem::path& file, const SpecimenGeometry& g) {
+  const std::string name = file.filename().string();
+  std::ifstream in(file);
+  if (!in) throw InputError(name, "cannot open file");
+  std::string line;
+  std::size_t line_no = 0;
+  int col_d = -1, col_f = -1;
+  std::size_t columns = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ss(line);
+    std::string cell;
+    int c = 0;
+    while (std::getline(ss, cell, ',')) {
+      while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+      if (cell == "displacement_m") col_d = c;
+      if (cell == "force_N") col_f = c;
+      ++c;
+    }
+    columns = static_cast<std::size_t>(c);
+    break;
+  }
+  if (col_d < 0 || col_f < 0) throw InputError(name, "line " + std::to_string(line_no) + ": header must name displacement_m and force_N");
+  const double r = 0.5 * g.diameter;
+  const double reference = g.diametrical ? g.diameter : g.length;
+  std::vector<CurvePoint> curve;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (cells.size() != columns) throw InputError(name, "line " + std::to_string(line_no) + ": expected " + std::to_string(columns) + " columns");
+    double d = 0.0, f = 0.0;
+    const auto parse = [&](const std::string& s, double& v, const char* what) {
+      std::string t = s;
+      while (!t.empty() && (t.back() == '\r' || t.back() == ' ')) t.pop_back();
+      auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+      if (ec != std::errc() || p != t.data() + t.size() || !std::isfinite(v)) {
+        throw InputError(name, "line " + std::to_string(line_no) + ": bad number '" + t + "' in column " + what);
+      }
+    };
+    parse(cells[static_cast<std::size_t>(col_d)], d, "displacement_m");
+    parse(cells[static_cast<std::size_t>(col_f)], f, "force_N");
+    const double stress = g.diametrical ? f / (r * g.length) : f / (kPi * r * r);
+    curve.push_back({d / reference, stress});
+  }
+  if (curve.empty()) throw InputError(name, "no data rows");
+  return curve;
+}
+
+}  // namespace pelletdem

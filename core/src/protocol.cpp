@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/protocol.hpp"
+
+#include "pelletdem/simulation.hpp"
+
+namespace pelletdem {
+
+std::unique_ptr<Protocol> make_compression(const nlohmann::json& j, Simulation& sim, const PluginRegistry& registry);
+
+namespace {
+
+/// Runs to the stop criteria; geometry moves with its prescribed velocities.
+class FreeProtocol final : public Protocol {
+ public:
+  void after_step(Simulation&) override {}
+  bool finished() const override { return false; }
+  std::string status() const override { return "completed"; }
+  std::string stop_reason() const override { return {}; }
+  double planned_steps(const Simulation&) const override { return 0.0; }
+  double progress(const Simulation&) const override { return 0.0; }
+  nlohmann::json finish(const std::filesystem::path&, const Simulation&) override { return nlohmann::json::object(); }
+};
+
+}  // namespace
+
+std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim, const PluginRegistry& registry) {
+  if (protocol.at("type") == "free") return std::make_unique<FreeProtocol>();
+  return make_compression(protocol, sim, registry);
+}
+
+}  // namespace pelletdem

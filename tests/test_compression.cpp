@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: MIT
+// Compression protocols and analysis (spec §7): the modulus/peak analysis on synthetic
+// curves, T18 (bonded cubic block: modulus from the stress–strain pipeline with the
+// overlap correction), and a short uniaxial run that must fail and write every output.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <pelletdem/compression_analysis.hpp>
+#include <pelletdem/compression_protocol.hpp>
+#include <pelletdem/random.hpp>
+#include <pelletdem/run_driver.hpp>
+
+#include "test_support.hpp"
+
+using namespace pelletdem;
+using test::sphere;
+
+namespace {
+
+/// Toe (quadratic up to ε_t), then linear with modulus E up to 70 % of the peak, then a
+/// softening parabola to the peak at ε_p, then a drop.
+std::vector<CurvePoint> synthetic_curve(double e_mod, double toe, double peak_strain, std::size_t n) {
+  std::vector<CurvePoint> c;
+  const double s_toe = 0.5 * e_mod * toe;                      // stress at the end of the toe
+  const double eps_lin_end = toe + (0.7 * 10e6 - s_toe) / e_mod;  // linear part ends at 7 MPa
+  for (std::size_t k = 0; k <= n; ++k) {
+    const double eps = peak_strain * 1.2 * static_cast<double>(k) / static_cast<double>(n);
+    double s;
+    if (eps < toe) s = 0.5 * e_mod * eps * eps / toe;
+    else if (eps < eps_lin_end) s = s_toe + e_mod * (eps - toe);
+    else if (eps <= peak_strain) {
+      const double u = (eps - eps_lin_end) / (peak_strain - eps_lin_end);
+      s = 7e6 + 3e6 * (2.0 * u - u * u);  // slope continuous? no: softer, reaching 10 MPa at the peak
+    } else {
+      s = 10e6 * std::exp(-50.0 * (eps - peak_strain));
+    }
+    c.push_back({eps, s});
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("Curve analysis: peak, strain at peak and modulus of the linear part", "[analysis]") {
+  const double e_mod = 300e6, toe = 0.005, peak = 0.06;
+  const auto curve = synthetic_curve(e_mod, toe, peak, 3000);
+  const auto a = analyze_curve(curve);
+  REQUIRE(a.valid);
+  CHECK(a.peak_stress == Approx(10e6).epsilon(1e-6));
+  CHECK(a.strain_at_peak == Approx(peak).epsilon(1e-3));
+  // The toe (slope rising from 0) and the softening (slope falling) are both flatter than E.
+  CHECK(a.youngs_modulus == Approx(e_mod).epsilon(1e-9));
+  CHECK(a.modulus_r2 == Approx(1.0).epsilon(1e-12));
+  CHECK(a.secant_modulus < a.youngs_modulus);
+  // Not enough pre-peak samples in any window: no modulus rather than a made-up one.
+  const auto sparse = analyze_curve({{0.0, 0.0}, {0.01, 5e6}, {0.02, 10e6}, {0.03, 1e6}});
+  CHECK(sparse.peak_stress == 10e6);
+  CHECK(sparse.youngs_modulus == 0.0);
+}
+
+namespace {
+
+/// n×n×m simple-cubic block of touching spheres (r = 0.2 mm), bonded at CRM 1.0001.
+nlohmann::json cubic_block(int n, int m, bool breakage) {
+  const double r = 0.2e-3;
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int z = 0; z < m; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) spheres.push_back(sphere(2.0 * r * Vec3(x, y, z), r));
+  auto doc = test::bonded_scenario(spheres, 1.0001, {{"breakage", breakage}});
+  doc["materials"]["steel"] = {{"youngs_modulus", 7.6e9}, {"poisson_ratio", 0.3}, {"density", 7850}};
+  doc["interactions"].push_back({{"materials", {"grain", "steel"}}, {"friction", 1.0}, {"rolling_friction", 0.0},
+                                 {"restitution", 1e-4}});
+  // Stress over the block's cross-section (n·a)²: a "pellet diameter" with π d²/4 = (n a)².
+  const double side = n * 2.0 * r;
+  doc["protocol"] = {{"type", "uniaxial"}, {"plate_material", "steel"}, {"closing_speed", 0.01},
+                     {"pellet_diameter", 2.0 * side / std::sqrt(kPi)}, {"sample_every_closing", 2e-8},
+                     {"max_strain", 1e-3}};
+  doc["stop"] = {{"max_wall_time", 600}};
+  doc["output"] = {{"vtk_frames", 0}};
+  return doc;
+}
+
+}  // namespace
+
+TEST_CASE("T18 bonded cubic block: modulus through the whole pipeline", "[compression][T18]") {
+  const int n = 3, m = 10;
+  auto scenario = load_scenario(cubic_block(n, m, false), ".", test::builtin_registry());
+  auto sim = build_simulation(scenario, test::builtin_registry());
+  RunOptions options;
+  options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_t18";
+  options.quiet = true;
+  const auto summary = run_simulation(scenario, *sim, options);
+  // Each of the n² columns carries E_b·A·(bond strain). The end caps (half spheres at the
+  // plates) are rigid, so the bond strain is ε·m/(m−1): E = (π E_b/4)·m/(m−1) exactly.
+  const double e_columns = kPi * 0.55e9 / 4.0;
+  CHECK(e_columns == Approx(0.432e9).epsilon(1e-3));
+  const double expected = e_columns * m / (m - 1.0);
+  const double measured = summary["youngs_modulus_Pa"].get<double>();
+  INFO("measured E " << measured << " Pa, analytic " << expected << " Pa, status " << summary["status"]);
+  CHECK(summary["status"] == "no_failure");
+  CHECK(measured == Approx(expected).epsilon(0.01));
+
+  // Without the overlap correction (length = plate gap only) the plate compliance counts as strain.
+  auto* protocol = dynamic_cast<CompressionProtocol*>(sim->protocol.get());
+  REQUIRE(protocol != nullptr);
+  std::vector<CurvePoint> uncorrected;
+  for (const auto& s : protocol->samples()) {
+    uncorrected.push_back({(protocol->initial_length() - s.gap) / protocol->initial_length(), s.stress});
+  }
+  const double e_uncorrected = analyze_curve(uncorrected).youngs_modulus;
+  INFO("uncorrected E " << e_uncorrected);
+  CHECK(e_uncorrected < 0.9 * expected);
+}
+
+TEST_CASE("A short uniaxial compression fails, stops on the force drop and writes every output", "[compression]") {
+  // A jittered, bonded 4×4×8 block with random strengths.
+  Rng rng(9);
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int z = 0; z < 8; ++z)
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 4; ++x) {
+        const Vec3 p = 0.42e-3 * Vec3(x, y, z) + 5e-6 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        spheres.push_back(sphere(p, 0.2e-3 * (1.0 + 0.04 * rng.uniform(-1, 1))));
+      }
+  auto doc = cubic_block(4, 8, true);
+  doc["particles"]["inline"] = spheres;
+  doc["bond"]["contact_radius_multiplier"] = 1.2;
+  doc["bond"]["params"]["damping"] = {{"type", "stiffness_proportional"}, {"ratio", 0.1}};
+  doc["protocol"]["closing_speed"] = 0.05;
+  doc["protocol"]["sample_every_closing"] = 1e-6;
+  doc["protocol"]["max_strain"] = 0.3;
+  doc["output"] = {{"vtk_frames", 3}};
+  doc["domain"] = {{"min", {-0.05, -0.05, -0.05}}, {"max", {0.05, 0.05, 0.05}}};  // debris may fly far
+  auto scenario = load_scenario(doc, ".", test::builtin_registry());
+  auto sim = build_simulation(scenario, test::builtin_registry());
+  RunOptions options;
+  options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_short_uniaxial";
+  options.quiet = true;
+  std::filesystem::remove_all(options.out_dir);
+  const auto summary = run_simulation(scenario, *sim, options);
+  INFO(summary.dump(1));
+  CHECK(summary["status"] == "failure");
+  CHECK(summary["stop_reason"] == "force drop");
+  CHECK(summary["peak_stress_Pa"].get<double>() > 0.0);
+  CHECK(summary["strain_at_peak"].get<double>() > 0.0);
+  CHECK(summary["youngs_modulus_Pa"].get<double>() > 0.0);
+  CHECK(summary["bonds_broken"].get<std::size_t>() > 0);
+  CHECK(summary["bonds_broken_at_peak"]["total"].get<std::size_t>() <= summary["bonds_broken"].get<std::size_t>());
+  for (const char* f : {"summary.json", "curve.csv", "breaks.csv", "forces.csv", "particles.pvd", "bonds.pvd",
+                        "particles_000000.vtp", "bonds_000000.vtp"}) {
+    CHECK(std::filesystem::exists(options.out_dir / f));
+  }
+  if (summary["plot"].is_string()) CHECK(std::filesystem::file_size(options.out_dir / "stress_strain.png") > 1000);
+  // The curve's last samples are below 80 % of the peak force (the stop criterion).
+  std::ifstream curve(options.out_dir / "curve.csv");
+  std::string line;
+  std::getline(curve, line);
+  CHECK(line.rfind("time_s,plate_gap_m,force_top_N,force_bottom_N,force_N", 0) == 0);
+}
