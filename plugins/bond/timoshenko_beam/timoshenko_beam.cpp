@@ -62,10 +62,18 @@ enum Slot : std::size_t {
 
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 
-/// Rodrigues rotation of v about the unit axis k by angle θ.
-Vec3 rotate(const Vec3& v, const Vec3& k, double theta) {
-  const double c = std::cos(theta), s = std::sin(theta);
-  return v * c + k.cross(v) * s + k * (k.dot(v) * (1.0 - c));
+/// The smallest rotation taking unit vector `from` to unit vector `to`, applied to v:
+/// Rodrigues with cos φ = from·to and sin φ·k = from × to, written without trigonometry
+/// ((1 − cos φ)/sin² φ = 1/(1 + cos φ)); exact, and regular as φ → 0.
+Vec3 swing(const Vec3& v, const Vec3& from, const Vec3& to) {
+  const Vec3 a = from.cross(to);
+  const double c = from.dot(to);
+  return c * v + a.cross(v) + a * (a.dot(v) / (1.0 + c));
+}
+
+/// Rotation of v about the unit axis k by the angle whose cosine and sine are given.
+Vec3 rotate(const Vec3& v, const Vec3& k, double cos_angle, double sin_angle) {
+  return v * cos_angle + k.cross(v) * sin_angle + k * (k.dot(v) * (1.0 - cos_angle));
 }
 
 BeamStiffness load_stiffness(const double* s) {
@@ -99,9 +107,9 @@ Stresses bond_stresses(const double* f, double r_b) {
   const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
   const double polar = 2.0 * inertia;
   const double axial = f[0];
-  const double shear = std::hypot(f[1], f[2]);
+  const double shear = std::sqrt(f[1] * f[1] + f[2] * f[2]);
   const double twist = std::abs(f[3]);
-  const double bend = std::max(std::hypot(f[4], f[5]), std::hypot(f[10], f[11]));
+  const double bend = std::sqrt(std::max(f[4] * f[4] + f[5] * f[5], f[10] * f[10] + f[11] * f[11]));
   const double bending_stress = bend * r_b / inertia;
   return Stresses{axial / area + bending_stress, -axial / area + bending_stress, shear / area + twist * r_b / polar};
 }
@@ -243,23 +251,24 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds, std::vec
     const double length = chord.norm();
     const Vec3 n = chord / length;
 
-    // Swing of the axis and twist about it over this step.
-    const Vec3 swing = e1.cross(n);
-    const double swing_norm = swing.norm();
-    const double phi = std::atan2(swing_norm, e1.dot(n));
-    const Vec3 swing_axis = swing_norm > 0.0 ? Vec3(swing / swing_norm) : Vec3::Zero();
+    // Swing of the axis e1 → n (the half swing takes e1 to the bisector), and the twist
+    // ψ = ½(ω½_α + ω½_β)·n Δt about it; one sincos of ψ/2 gives both ψ/2 and ψ.
+    const Vec3 e1m = (e1 + n).normalized();
     const double psi = 0.5 * (p.angular_velocity[i] + p.angular_velocity[j]).dot(n) * dt;
+    double sin_half = 0.0, cos_half = 1.0;
+    if (psi != 0.0) {
+      sin_half = std::sin(0.5 * psi);
+      cos_half = std::cos(0.5 * psi);
+    }
+    const double sin_full = 2.0 * sin_half * cos_half, cos_full = 1.0 - 2.0 * sin_half * sin_half;
 
     // Mid-step frame, for projecting the increments.
-    const Vec3 e1m = swing_norm > 0.0 ? rotate(e1, swing_axis, 0.5 * phi) : e1;
-    Vec3 e2m = swing_norm > 0.0 ? rotate(e2, swing_axis, 0.5 * phi) : e2;
-    e2m = rotate(e2m, e1m, 0.5 * psi);
+    Vec3 e2m = rotate(swing(e2, e1, e1m), e1m, cos_half, sin_half);
     e2m = (e2m - e2m.dot(e1m) * e1m).normalized();
     const Vec3 e3m = e1m.cross(e2m);
 
     // New frame, which the accumulated loads follow.
-    Vec3 e2n = swing_norm > 0.0 ? rotate(e2, swing_axis, phi) : e2;
-    e2n = rotate(e2n, n, psi);
+    Vec3 e2n = rotate(swing(e2, e1, n), n, cos_full, sin_full);
     e2n = (e2n - e2n.dot(n) * n).normalized();
     const Vec3 e3n = n.cross(e2n);
 
