@@ -114,4 +114,36 @@ done
 python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); sys.exit(0 if isinstance(s, dict) and "properties" in s else 1)' \
   "$work/schema.json" || fail "pelletdem plugins --schema hertz_mindlin did not print a JSON schema"
 
+# (e) analyze: a synthetic measured curve (linear at 300 MPa after a toe, peak 15 MPa, then a drop).
+python3 - "$work/measured.csv" <<'EOF'
+import math, sys
+e, toe, length, area = 300e6, 0.004, 20e-3, math.pi * 3e-3 ** 2
+with open(sys.argv[1], "w") as f:
+    f.write("displacement_m,force_N\n")
+    for k in range(0, 1301):
+        eps = 0.07 * k / 1000
+        if eps < toe:
+            s = 0.5 * e * eps * eps / toe
+        elif eps <= 0.055:
+            s = min(0.5 * e * toe + e * (eps - toe), 15e6)
+        else:
+            s = 15e6 * math.exp(-40 * (eps - 0.055))
+        f.write(f"{eps * length!r},{s * area!r}\n")
+EOF
+"$pelletdem" analyze --protocol uniaxial --diameter 6e-3 --length 20e-3 "$work/measured.csv" >"$work/analyze.stdout" 2>&1 ||
+  fail "pelletdem analyze exited with $?: $(cat "$work/analyze.stdout")"
+python3 - "$work/measured_kpis.json" <<'EOF' || fail "analyze KPIs wrong: $(cat "$work/measured_kpis.json")"
+import json, sys
+k = json.load(open(sys.argv[1]))
+assert abs(k["peak_stress_Pa"] / 15e6 - 1) < 1e-6, k["peak_stress_Pa"]
+assert abs(k["youngs_modulus_Pa"] / 300e6 - 1) < 1e-6, k["youngs_modulus_Pa"]
+EOF
+set +e
+printf 'displacement_m,force_N\n0.001,abc\n' >"$work/broken.csv"
+"$pelletdem" analyze "$work/broken.csv" >"$work/broken.stdout" 2>"$work/broken.stderr"
+rc=$?
+set -e
+[[ $rc -eq 2 ]] || fail "analyze on a bad file: exit code $rc, expected 2"
+grep -q "line 2" "$work/broken.stderr" || fail "analyze error does not name the line: $(cat "$work/broken.stderr")"
+
 echo "cli_end_to_end: all checks passed"
