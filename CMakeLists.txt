@@ -38,6 +38,7 @@ find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp
   HINTS ${CMAKE_CURRENT_SOURCE_DIR}/.deps/valijson/usr/include REQUIRED)

@@ -37,6 +37,6 @@ target_include_directories(pelletdem_core PUBLIC
 target_include_directories(pelletdem_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_compile_definitions(pelletdem_core PUBLIC BOOST_DLL_USE_STD_FS)
 target_link_libraries(pelletdem_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers ${CMAKE_DL_LIBS}
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS}
   PRIVATE spdlog::spdlog Boost::filesystem)
 pelletdem_target_warnings(pelletdem_core)

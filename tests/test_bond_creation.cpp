@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <fstream>
 #include <numeric>
+#include <omp.h>
 #include <pelletdem/bond_creation.hpp>
 #include <pelletdem/error.hpp>
 #include <pelletdem/random.hpp>
@@ -166,4 +167,64 @@ TEST_CASE("Target mass sets the particle density from the actual solid volume", 
   const double volume = 2.0 * 4.0 / 3.0 * kPi * 1e-9;
   CHECK(sim->particles.mass[0] + sim->particles.mass[1] == Approx(1e-6).epsilon(1e-12));
   CHECK(sim->materials[sim->particles.material[0]].density == Approx(1e-6 / volume).epsilon(1e-12));
+}
+
+namespace {
+
+/// FNV-1a over the bytes of every position, velocity and angular velocity.
+std::uint64_t state_hash(const Simulation& sim) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const auto mix = [&](const Vec3& v) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
+    for (std::size_t k = 0; k < 3 * sizeof(double); ++k) h = (h ^ bytes[k]) * 1099511628211ULL;
+  };
+  for (std::size_t i = 0; i < sim.particles.size(); ++i) {
+    mix(sim.particles.position[i]);
+    mix(sim.particles.velocity[i]);
+    mix(sim.particles.angular_velocity[i]);
+  }
+  return h;
+}
+
+}  // namespace
+
+TEST_CASE("State after a breaking, colliding run is bit-identical for 1 and 2 threads", "[determinism][threads]") {
+  Rng rng(21);
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int z = 0; z < 6; ++z)
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 6; ++x) {
+        const Vec3 pos = 0.42e-3 * Vec3(x, y, z) + 1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        spheres.push_back(sphere(pos, 0.2e-3, 1.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
+      }
+  const auto bonded = test::bonded_scenario(spheres, 1.2, {{"breakage", true}});
+  // An unbonded, initially overlapping lattice with friction and rolling friction: many contacts.
+  auto loose = test::minimal_scenario();
+  loose["interactions"][0]["rolling_friction"] = 0.2;
+  loose["particles"]["inline"] = nlohmann::json::array();
+  for (int k = 0; k < 216; ++k) {
+    const Vec3 pos = 0.39e-3 * Vec3(k % 6, (k / 6) % 6, k / 36);
+    loose["particles"]["inline"].push_back(sphere(pos, 0.2e-3, Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0)));
+  }
+  loose["domain"] = {{"min", {-0.1, -0.1, -0.1}}, {"max", {0.1, 0.1, 0.1}}};
+  for (const auto& doc : {bonded, loose}) {
+    std::vector<std::uint64_t> hashes;
+    std::size_t breaks = 0, contacts = 0, bonds = 0;
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      auto sim = test::build(doc);
+      bonds = sim->bonds.size();
+      for (int n = 0; n < 3000; ++n) {
+        sim->step();
+        contacts = std::max(contacts, sim->pair_contacts().size());
+      }
+      hashes.push_back(state_hash(*sim));
+      breaks = sim->breaks.size();
+    }
+    omp_set_num_threads(1);
+    INFO("bonds " << bonds << ", breaks " << breaks << ", max contacts " << contacts);
+    CHECK((bonds > 64 || contacts > 64));  // a loop ran in parallel
+    if (bonds > 0) CHECK(breaks > 10);
+    CHECK(hashes[0] == hashes[1]);
+  }
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/run_driver.hpp"
 
+#include <omp.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -204,9 +205,7 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   if (!std::isfinite(planned_steps)) {
     throw InputError("/stop", "needs end_time or max_steps (or a compression protocol)");
   }
-  if (options.threads > 1) {
-    spdlog::warn("--threads {}: this kernel version runs single-threaded; results are unaffected", options.threads);
-  }
+  omp_set_num_threads(options.threads);  // results do not depend on it (no parallel reductions)
 
   fs::create_directories(options.out_dir);
   clear_previous_outputs(options.out_dir);

@@ -240,7 +240,13 @@ double TimoshenkoBeam::critical_timestep(const ParticleStore&, const BondStore&)
 void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds, std::vector<BreakEvent>& breaks) {
   const ParticleStore& p = ctx.particles;
   const double dt = ctx.dt;
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
+  broke_now_.assign(bonds.size(), 0);
+  const auto count = static_cast<std::ptrdiff_t>(bonds.size());
+  // Each bond reads the particles and writes only its own state and output slots, so the
+  // loop runs in parallel with results independent of the thread count.
+#pragma omp parallel for schedule(static) if (count > 64)
+  for (std::ptrdiff_t bb = 0; bb < count; ++bb) {
+    const auto b = static_cast<std::size_t>(bb);
     if (!bonds.intact[b]) continue;
     double* s = &bonds.state[b * kStride];
     const Index i = bonds.first[b], j = bonds.second[b];
@@ -303,9 +309,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds, std::vec
       if (st.tau >= s[kLimitS]) modes |= kShear;
       if (modes != 0) {
         bonds.intact[b] = 0;  // no load in the breaking step (LAMMPS behaviour)
-        const Vec12 uu = u;
-        breaks.push_back(BreakEvent{b, modes, st.sigma_t, st.sigma_c, st.tau, s[kLimitT], s[kLimitC], s[kLimitS],
-                                    0.5 * uu.dot(apply_stiffness(k, uu))});
+        broke_now_[b] = modes;
         continue;
       }
     }
@@ -319,6 +323,15 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds, std::vec
     bonds.torque_on_first[b] = global(3);
     bonds.force_on_second[b] = global(6);
     bonds.torque_on_second[b] = global(9);
+  }
+  // Break records in bond order, from the loads of the breaking step.
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (!broke_now_[b]) continue;
+    const double* s = &bonds.state[b * kStride];
+    const Stresses st = bond_stresses(s + kF, s[kRb]);
+    const Vec12 u = Eigen::Map<const Vec12>(s + kU);
+    breaks.push_back(BreakEvent{b, broke_now_[b], st.sigma_t, st.sigma_c, st.tau, s[kLimitT], s[kLimitC], s[kLimitS],
+                                0.5 * u.dot(apply_stiffness(load_stiffness(s), u))});
   }
 }
 

@@ -159,7 +159,11 @@ void HertzMindlin::evaluate(const ContactContext& ctx, PairContactBatch& pairs, 
 void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b) const {
   const ParticleStore& p = ctx.particles;
   b.resize_outputs();
-  for (std::size_t k = 0; k < b.size(); ++k) {
+  const auto count = static_cast<std::ptrdiff_t>(b.size());
+  // Each contact writes only its own slots: the result is independent of the thread count.
+#pragma omp parallel for schedule(static) if (count > 64)
+  for (std::ptrdiff_t kk = 0; kk < count; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
     const Index i = b.first[k];
     const Index j = b.second[k];
     const PairConstants& c = constants(p.material[i], p.material[j]);
@@ -199,7 +203,10 @@ void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b
 void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b) const {
   const ParticleStore& p = ctx.particles;
   b.resize_outputs();
-  for (std::size_t k = 0; k < b.size(); ++k) {
+  const auto count = static_cast<std::ptrdiff_t>(b.size());
+#pragma omp parallel for schedule(static) if (count > 64)
+  for (std::ptrdiff_t kk = 0; kk < count; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
     const Index i = b.particle[k];
     const PairConstants& c = constants(p.material[i], ctx.wall_material[b.wall[k]]);
     const Vec3& n = b.normal[k];
