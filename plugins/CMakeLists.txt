@@ -1,3 +1,4 @@
+add_subdirectory(bond/parallel_bond)
 add_subdirectory(bond/timoshenko_beam)
 add_subdirectory(contact/hertz_mindlin)
 add_subdirectory(geometry/plane)

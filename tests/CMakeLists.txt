@@ -21,7 +21,8 @@ add_executable(pelletdem_tests
   test_bond_dynamics.cpp
   test_bond_creation.cpp
   test_cylinder_packing.cpp
-  test_compression.cpp)
+  test_compression.cpp
+  test_parallel_bond.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
 target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_TEST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
@@ -29,7 +30,7 @@ target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
 set_target_properties(pelletdem_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
 pelletdem_target_warnings(pelletdem_tests)
-add_dependencies(pelletdem_tests pelletdem_timoshenko_beam pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_test_fixtures)
+add_dependencies(pelletdem_tests pelletdem_parallel_bond pelletdem_timoshenko_beam pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_test_fixtures)
 catch_discover_tests(pelletdem_tests)
 
 # Slow studies: Catch2 cases tagged [.long] are hidden from the default run and collected here.

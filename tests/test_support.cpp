@@ -38,12 +38,13 @@ nlohmann::json minimal_scenario() {
   })");
 }
 
-nlohmann::json bonded_scenario(const nlohmann::json& spheres, double crm, const nlohmann::json& params) {
+nlohmann::json bonded_scenario(const nlohmann::json& spheres, double crm, const nlohmann::json& params,
+                               const std::string& model) {
   auto doc = minimal_scenario();
   doc["particles"]["inline"] = spheres;
   nlohmann::json p = {{"youngs_modulus", 0.55e9}, {"poisson_ratio", 0.3}, {"breakage", false}};
   for (const auto& [k, v] : params.items()) p[k] = v;
-  doc["bond"] = {{"model", "timoshenko_beam"}, {"contact_radius_multiplier", crm}, {"params", p}};
+  doc["bond"] = {{"model", model}, {"contact_radius_multiplier", crm}, {"params", p}};
   doc["interactions"][0]["rolling_friction"] = 0.0;
   return doc;
 }
