@@ -52,3 +52,22 @@ if(PELLETDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# --- Install: the CLI, the core library, headers, built-in plugins, schemas, and a CMake
+# package so an out-of-tree plugin does find_package(pelletdem) + pelletdem_add_plugin().
+include(CMakePackageConfigHelpers)
+install(TARGETS pelletdem_core EXPORT pelletdemTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY core/include/pelletdem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS pelletdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_cylinder_packing
+                pelletdem_timoshenko_beam pelletdem_parallel_bond
+  LIBRARY DESTINATION ${PELLETDEM_PLUGIN_INSTALL_DIR})
+install(DIRECTORY schemas/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pelletdem/schemas)
+install(EXPORT pelletdemTargets NAMESPACE pelletdem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pelletdem)
+configure_package_config_file(cmake/pelletdemConfig.cmake.in ${CMAKE_BINARY_DIR}/pelletdemConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pelletdem PATH_VARS PELLETDEM_PLUGIN_INSTALL_DIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/pelletdemConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/pelletdemConfig.cmake ${CMAKE_BINARY_DIR}/pelletdemConfigVersion.cmake
+              cmake/PelletdemPlugin.cmake cmake/PelletdemEmbed.cmake cmake/embed_text.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pelletdem)

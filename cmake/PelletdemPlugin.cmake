@@ -16,6 +16,9 @@ function(pelletdem_add_plugin)
   endforeach()
   add_library(${P_NAME} MODULE ${P_SOURCES} ${embedded})
   target_link_libraries(${P_NAME} PRIVATE pelletdem::core)
+  target_compile_features(${P_NAME} PRIVATE cxx_std_20)
+  # Installed next to the core as lib/pelletdem/plugins: the core is two levels up.
+  set_target_properties(${P_NAME} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
   # A plugin with an unresolved symbol must fail to link, not at dlopen time.
   target_link_options(${P_NAME} PRIVATE -Wl,--no-undefined)
   set_target_properties(${P_NAME} PROPERTIES PREFIX "lib"

@@ -41,3 +41,8 @@ set_tests_properties(long_studies PROPERTIES LABELS long)
 add_test(NAME cli_end_to_end
   COMMAND ${CMAKE_COMMAND} -E env bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.sh
           $<TARGET_FILE:pelletdem> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+
+# The plugin SDK: install, build the out-of-tree example plugin, load it by name.
+add_test(NAME sdk_out_of_tree_plugin
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/sdk_work)
