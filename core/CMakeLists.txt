@@ -10,6 +10,7 @@ add_library(pelletdem_core SHARED
   src/integrator.cpp
   src/materials.cpp
   src/measured_curve.cpp
+  src/model_comparison.cpp
   src/neighbor_list.cpp
   src/packing_csv.cpp
   src/packing_report.cpp

@@ -30,7 +30,7 @@ target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
 set_target_properties(pelletdem_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
 pelletdem_target_warnings(pelletdem_tests)
-add_dependencies(pelletdem_tests pelletdem_parallel_bond pelletdem_timoshenko_beam pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_test_fixtures)
+add_dependencies(pelletdem_tests pelletdem_cylinder_packing pelletdem_parallel_bond pelletdem_timoshenko_beam pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_test_fixtures)
 catch_discover_tests(pelletdem_tests)
 
 # Slow studies: Catch2 cases tagged [.long] are hidden from the default run and collected here.

@@ -108,7 +108,7 @@ const std::vector<MalformedCase>& malformed_cases() {
        "/geometry/0/params/normal", "must be a non-zero vector"},
       {"duplicate geometry names", {op("add", "/geometry", {plane("floor", "plate"), plane("floor", "plate")})},
        "/geometry/1/name", "duplicate geometry name"},
-      {"unknown bond model", {op("add", "/bond", {{"model", "parallel_bond"}})}, "/bond/model",
+      {"unknown bond model", {op("add", "/bond", {{"model", "no_such_bond"}})}, "/bond/model",
        "unknown bond model"},
       {"bond without model", {op("add", "/bond", Json::object())}, "/bond/model", "is required"},
 

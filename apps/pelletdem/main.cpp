@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <pelletdem/measured_curve.hpp>
+#include <pelletdem/model_comparison.hpp>
 #include <pelletdem/packing_csv.hpp>
 #include <pelletdem/packing_spec.hpp>
 #include <pelletdem/error.hpp>
@@ -146,6 +147,34 @@ int command_analyze(const std::string& file, const std::string& protocol, double
   return 0;
 }
 
+int command_compare(const std::string& file, const std::string& out) {
+  pelletdem::PluginRegistry registry;
+  registry.load_default_locations();
+  std::ifstream in(file);
+  if (!in) throw InputError("/", "cannot open " + file);
+  nlohmann::json suite;
+  try {
+    suite = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError("/", std::string("not valid JSON: ") + e.what());
+  }
+  for (const char* key : {"reference", "models", "cases"}) {
+    if (!suite.contains(key)) throw InputError(std::string("/") + key, "is required");
+  }
+  const fs::path base = fs::absolute(file).parent_path();
+  for (const auto& p : suite.value("plugins", nlohmann::json::array())) registry.load_file(base / p.get<std::string>());
+  const auto rows = pelletdem::run_comparison(suite, registry);
+  const fs::path dir = out.empty() ? fs::path("out/comparison") : fs::path(out);
+  pelletdem::write_comparison(rows, dir);
+  std::ifstream md(dir / "comparison.md");
+  std::cout << md.rdbuf();
+  std::size_t failed = 0;
+  for (const auto& r : rows) failed += r.verdict != "pass" && r.verdict != "info";
+  std::cout << "\n" << rows.size() - failed << " rows passed or informational, " << failed
+            << " not passed; tables in " << dir.string() << "\n";
+  return 0;
+}
+
 int command_plugins(const std::string& schema_name) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
@@ -193,6 +222,9 @@ int main(int argc, char** argv) {
   analyze->add_option("--protocol", protocol, "uniaxial or diametrical")->check(CLI::IsMember({"uniaxial", "diametrical"}));
   analyze->add_option("--diameter", diameter, "Specimen diameter, m")->check(CLI::PositiveNumber);
   analyze->add_option("--length", length, "Specimen length, m")->check(CLI::PositiveNumber);
+  auto* compare = app.add_subcommand("compare", "Run the model-comparison suite and write Markdown and CSV tables");
+  compare->add_option("suite", file, "Suite JSON file")->required();
+  compare->add_option("--out", out, "Output directory (default out/comparison)");
   auto* plugins = app.add_subcommand("plugins", "List loaded plugins");
   plugins->add_option("--schema", schema_name, "Print the parameter schema of the named plugin");
   CLI11_PARSE(app, argc, argv);
@@ -202,6 +234,7 @@ int main(int argc, char** argv) {
     if (*run) return command_run(file, out, threads, quiet);
     if (*validate) return command_validate(file);
     if (*pack) return command_pack(file, out);
+    if (*compare) return command_compare(file, out);
     if (*analyze) return command_analyze(file, protocol, diameter, length);
     if (*plugins) return command_plugins(schema_name);
   } catch (const InputError& e) {

@@ -90,9 +90,16 @@ Loads advance(double* s, const Vec3& xa, double ra, const Vec3& va, const Vec3& 
   };
   Vec3 fs = carry(kFs), mb = carry(kMb);
   const Section sec = section(s[kRadius]);
+  // Relative motion at the contact point, with lever arms at mid-step positions (x − ½Δt v½):
+  // the increment dt·v½ spans the step, so end-of-step arms would make a rigid rotation
+  // look like shear at second order.
+  const Vec3 xa_mid = xa - 0.5 * dt * va, xb_mid = xb - 0.5 * dt * vb;
+  const Vec3 n_mid = (xb_mid - xa_mid).normalized();
+  const double gap_mid = (xb_mid - xa_mid).norm() - ra - rb;
+  const Vec3 xc_mid = xa_mid + (ra + 0.5 * gap_mid) * n_mid;
+  const Vec3 dU = ((vb + wb.cross(xc_mid - xb_mid)) - (va + wa.cross(xc_mid - xa_mid))) * dt;
   const double gap = length - ra - rb;
   const Vec3 xc = xa + (ra + 0.5 * gap) * n;
-  const Vec3 dU = ((vb + wb.cross(xc - xb)) - (va + wa.cross(xc - xa))) * dt;
   const double dUn = dU.dot(n);
   const Vec3 dUs = dU - dUn * n;
   const Vec3 dth = (wb - wa) * dt;
