@@ -4,8 +4,8 @@ BUILD_DIR  ?= build
 ASAN_DIR   ?= build-asan
 BUILD_TYPE ?= Release
 JOBS       ?= $(shell nproc)
-SCENARIO   ?= scenarios/default.json
-OUT        ?= out/default
+SCENARIO   ?= scenarios/paper/tmw_961_uniaxial_crm1.2.json
+OUT        ?= out/tmw_961_uniaxial
 
 .PHONY: deps configure build run test test-asan format clean
 
