@@ -65,14 +65,14 @@ using Vec12 = Eigen::Matrix<double, 12, 1>;
 /// The smallest rotation taking unit vector `from` to unit vector `to`, applied to v:
 /// Rodrigues with cos φ = from·to and sin φ·k = from × to, written without trigonometry
 /// ((1 − cos φ)/sin² φ = 1/(1 + cos φ)); exact, and regular as φ → 0.
-Vec3 swing(const Vec3& v, const Vec3& from, const Vec3& to) {
+[[gnu::always_inline]] inline Vec3 swing(const Vec3& v, const Vec3& from, const Vec3& to) {
   const Vec3 a = from.cross(to);
   const double c = from.dot(to);
   return c * v + a.cross(v) + a * (a.dot(v) / (1.0 + c));
 }
 
 /// Rotation of v about the unit axis k by the angle whose cosine and sine are given.
-Vec3 rotate(const Vec3& v, const Vec3& k, double cos_angle, double sin_angle) {
+[[gnu::always_inline]] inline Vec3 rotate(const Vec3& v, const Vec3& k, double cos_angle, double sin_angle) {
   return v * cos_angle + k.cross(v) * sin_angle + k * (k.dot(v) * (1.0 - cos_angle));
 }
 
@@ -81,7 +81,7 @@ BeamStiffness load_stiffness(const double* s) {
 }
 
 /// K·u for the block structure of K (no 12×12 product).
-Vec12 apply_stiffness(const BeamStiffness& k, const Vec12& u) {
+[[gnu::always_inline]] inline Vec12 apply_stiffness(const BeamStiffness& k, const Vec12& u) {
   const Vec3 da = u.segment<3>(0), ta = u.segment<3>(3), db = u.segment<3>(6), tb = u.segment<3>(9);
   const Vec3 dd = da - db;
   const Vec3 ts = ta + tb;
@@ -102,7 +102,7 @@ struct Stresses {
   double sigma_t, sigma_c, tau;
 };
 
-Stresses bond_stresses(const double* f, double r_b) {
+[[gnu::always_inline]] inline Stresses bond_stresses(const double* f, double r_b) {
   const double area = kPi * r_b * r_b;
   const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
   const double polar = 2.0 * inertia;
@@ -113,6 +113,10 @@ Stresses bond_stresses(const double* f, double r_b) {
   const double bending_stress = bend * r_b / inertia;
   return Stresses{axial / area + bending_stress, -axial / area + bending_stress, shear / area + twist * r_b / polar};
 }
+
+/// Makes v unit length when it already nearly is (|v|² = 1 − ε): one Newton step for
+/// 1/sqrt, error O(ε²), no square root or division in the bond loop.
+[[gnu::always_inline]] inline Vec3 renormalize(const Vec3& v) { return v * (1.5 - 0.5 * v.squaredNorm()); }
 
 /// Unit vector perpendicular to e, built from the global axis least parallel to e.
 Vec3 perpendicular(const Vec3& e) {
@@ -270,12 +274,12 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds, std::vec
 
     // Mid-step frame, for projecting the increments.
     Vec3 e2m = rotate(swing(e2, e1, e1m), e1m, cos_half, sin_half);
-    e2m = (e2m - e2m.dot(e1m) * e1m).normalized();
+    e2m = renormalize(e2m - e2m.dot(e1m) * e1m);
     const Vec3 e3m = e1m.cross(e2m);
 
     // New frame, which the accumulated loads follow.
     Vec3 e2n = rotate(swing(e2, e1, n), n, cos_full, sin_full);
-    e2n = (e2n - e2n.dot(n) * n).normalized();
+    e2n = renormalize(e2n - e2n.dot(n) * n);
     const Vec3 e3n = n.cross(e2n);
 
     const auto local = [&](const Vec3& v) { return Vec3(e1m.dot(v), e2m.dot(v), e3m.dot(v)); };
