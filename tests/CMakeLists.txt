@@ -22,7 +22,8 @@ add_executable(pelletdem_tests
   test_bond_creation.cpp
   test_cylinder_packing.cpp
   test_compression.cpp
-  test_parallel_bond.cpp)
+  test_parallel_bond.cpp
+  test_bond_properties.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
 target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_TEST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
@@ -46,3 +47,10 @@ add_test(NAME cli_end_to_end
 add_test(NAME sdk_out_of_tree_plugin
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/sdk_work)
+
+# The fast subset of the model-comparison suite (the full suite: scenarios/comparison/full.json).
+add_test(NAME comparison_fast_subset
+  COMMAND $<TARGET_FILE:pelletdem> compare ${PROJECT_SOURCE_DIR}/scenarios/comparison/fast.json
+          --out ${CMAKE_CURRENT_BINARY_DIR}/comparison_fast)
+set_tests_properties(comparison_fast_subset PROPERTIES LABELS comparison
+  FAIL_REGULAR_EXPRESSION "timoshenko_beam \\| [^|]+ \\| [^|]+ \\| [^|]+ \\| [^|]+ \\| fail")
