@@ -7,7 +7,7 @@ JOBS       ?= $(shell nproc)
 SCENARIO   ?= scenarios/paper/tmw_961_uniaxial_crm1.2.json
 OUT        ?= out/tmw_961_uniaxial
 
-.PHONY: deps configure build run test test-asan format clean
+.PHONY: deps configure build run test test-asan format clean study
 
 deps:
 	./scripts/install-deps.sh
@@ -34,3 +34,7 @@ format:
 
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR)
+
+# The paper reproduction study (hours on 2 cores): runs scenarios/paper/, writes docs/reproduction.md.
+study: build
+	python3 scripts/reproduction_study.py --pelletdem $(BUILD_DIR)/bin/pelletdem --threads $(JOBS) --reuse
