@@ -54,3 +54,8 @@ add_test(NAME comparison_fast_subset
           --out ${CMAKE_CURRENT_BINARY_DIR}/comparison_fast)
 set_tests_properties(comparison_fast_subset PROPERTIES LABELS comparison
   FAIL_REGULAR_EXPRESSION "timoshenko_beam \\| [^|]+ \\| [^|]+ \\| [^|]+ \\| [^|]+ \\| fail")
+
+# Smoke run of the benchmark (no timing asserts; the figures live in docs/performance.md).
+add_test(NAME bench_smoke
+  COMMAND $<TARGET_FILE:pelletdem> bench --steps 5 --repeats 1 --workloads b c
+          --scenarios ${PROJECT_SOURCE_DIR}/scenarios/paper --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)

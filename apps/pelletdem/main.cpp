@@ -13,6 +13,8 @@
 #include <pelletdem/packing_csv.hpp>
 #include <pelletdem/packing_spec.hpp>
 #include <pelletdem/error.hpp>
+
+#include "bench.hpp"
 #include <pelletdem/run_driver.hpp>
 #include <pelletdem/scenario.hpp>
 
@@ -225,6 +227,14 @@ int main(int argc, char** argv) {
   auto* compare = app.add_subcommand("compare", "Run the model-comparison suite and write Markdown and CSV tables");
   compare->add_option("suite", file, "Suite JSON file")->required();
   compare->add_option("--out", out, "Output directory (default out/comparison)");
+  auto* bench = app.add_subcommand("bench", "Benchmark the fixed workloads (a: 7965 bonded, b: 961 bonded, c: 7965 unbonded)");
+  pelletdem::cli::BenchOptions bench_options;
+  bench->add_option("--threads", bench_options.threads, "Worker threads")->check(CLI::PositiveNumber);
+  bench->add_option("--steps", bench_options.steps, "Timed steps per repeat")->check(CLI::PositiveNumber);
+  bench->add_option("--repeats", bench_options.repeats, "Repeats (median reported)")->check(CLI::PositiveNumber);
+  bench->add_option("--workloads", bench_options.workloads, "Workloads to run");
+  bench->add_option("--scenarios", bench_options.scenarios, "Directory of the paper scenarios");
+  bench->add_option("--json", bench_options.json, "Write the results as JSON");
   auto* plugins = app.add_subcommand("plugins", "List loaded plugins");
   plugins->add_option("--schema", schema_name, "Print the parameter schema of the named plugin");
   CLI11_PARSE(app, argc, argv);
@@ -235,6 +245,7 @@ int main(int argc, char** argv) {
     if (*validate) return command_validate(file);
     if (*pack) return command_pack(file, out);
     if (*compare) return command_compare(file, out);
+    if (*bench) return pelletdem::cli::run_bench(bench_options);
     if (*analyze) return command_analyze(file, protocol, diameter, length);
     if (*plugins) return command_plugins(schema_name);
   } catch (const InputError& e) {
