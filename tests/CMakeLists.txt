@@ -23,7 +23,8 @@ add_executable(pelletdem_tests
   test_cylinder_packing.cpp
   test_compression.cpp
   test_parallel_bond.cpp
-  test_bond_properties.cpp)
+  test_bond_properties.cpp
+  test_domain.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
 target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_TEST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"

@@ -143,8 +143,14 @@ void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& regist
     throw InputError("/time_step/value", "only allowed when /time_step/mode is 'fixed'");
   }
   if (doc.contains("domain")) {
-    const Vec3 lo = to_vec3(doc["domain"]["min"]), hi = to_vec3(doc["domain"]["max"]);
-    if (!((lo.array() < hi.array()).all())) throw InputError("/domain/max", "must exceed /domain/min in every component");
+    const Json& d = doc["domain"];
+    if (d.contains("min") != d.contains("max")) {
+      throw InputError(d.contains("min") ? "/domain/max" : "/domain/min", "is required with the other corner");
+    }
+    if (d.contains("min")) {
+      const Vec3 lo = to_vec3(d["min"]), hi = to_vec3(d["max"]);
+      if (!((lo.array() < hi.array()).all())) throw InputError("/domain/max", "must exceed /domain/min in every component");
+    }
   }
 }
 
@@ -307,7 +313,8 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
   }
 
   // Domain: given, or the initial extent of particles and geometry anchors enlarged by its size on every side.
-  if (doc.contains("domain")) {
+  sim->remove_escaped = doc.contains("domain") && doc["domain"]["on_exit"] == "remove";
+  if (doc.contains("domain") && doc["domain"].contains("min")) {
     sim->domain_min = to_vec3(doc["domain"]["min"]);
     sim->domain_max = to_vec3(doc["domain"]["max"]);
   } else {

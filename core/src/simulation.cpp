@@ -163,6 +163,13 @@ void Simulation::apply_local_damping() {
   }
 }
 
+bool Simulation::has_intact_bond(Index i) const {
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (bonds.intact[b] && (bonds.first[b] == i || bonds.second[b] == i)) return true;
+  }
+  return false;
+}
+
 std::size_t Simulation::particles_without_bonds() const {
   std::vector<std::uint8_t> bonded(particles.size(), 0);
   for (std::size_t b = 0; b < bonds.size(); ++b) {
@@ -254,13 +261,25 @@ void Simulation::scatter() {
   }
 }
 
-void Simulation::check_health() const {
-  const auto& p = particles;
+void Simulation::check_health() {
+  auto& p = particles;
+  removed_flag_.resize(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
+    if (removed_flag_[i]) continue;
     const bool finite = p.position[i].allFinite() && p.velocity[i].allFinite() && p.angular_velocity[i].allFinite();
     const std::string who = "particle " + std::to_string(p.id[i]);
     if (!finite) throw RunError(steps_, who + " has a non-finite position or velocity (numerical instability)");
     if ((p.position[i].array() < domain_min.array()).any() || (p.position[i].array() > domain_max.array()).any()) {
+      if (remove_escaped && !has_intact_bond(static_cast<Index>(i))) {
+        // Debris: freeze it where it left; outside the domain it meets nothing again.
+        removed_flag_[i] = 1;
+        ++removed_;
+        p.inv_mass[i] = p.inv_inertia[i] = 0.0;
+        p.kinematic[i] = 1;
+        p.velocity[i].setZero();
+        p.angular_velocity[i].setZero();
+        continue;
+      }
       throw RunError(steps_, who + " left the domain " + format_vec(domain_min) + "-" + format_vec(domain_max) +
                                  " at " + format_vec(p.position[i]));
     }

@@ -80,6 +80,7 @@ class Simulation {
   double dt = 0.0;              ///< s
   Vec3 domain_min = Vec3::Constant(-1e300);
   Vec3 domain_max = Vec3::Constant(1e300);
+  bool remove_escaped = false;  ///< unbonded particles leaving the domain are frozen and counted, not an error
 
   /// Builds the neighbour list and computes the loads of the initial state (no history increment).
   void initialize();
@@ -87,7 +88,8 @@ class Simulation {
   void step();
   /// Throws RunError naming the step and particle if a state is non-finite, outside the domain,
   /// or moving more than half its radius per step.
-  void check_health() const;
+  void check_health();
+  std::size_t particles_removed() const { return removed_; }
 
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
@@ -106,6 +108,7 @@ class Simulation {
   std::array<std::size_t, 3> breaks_by_mode() const;
   /// Particles with no intact bond (loose grains, kept as Hertz–Mindlin particles).
   std::size_t particles_without_bonds() const;
+  bool has_intact_bond(Index i) const;
   /// Creates the bonds now (normally called by step()/initialize() at the creation time).
   void create_bonds();
   double bond_energy() const { return bond_model ? bond_model->strain_energy(bonds) : 0.0; }
@@ -130,6 +133,8 @@ class Simulation {
   std::vector<std::uint64_t> excluded_pairs_;
   std::uint64_t evaluation_ = 0;
   bool bonds_created_ = false;
+  std::size_t removed_ = 0;
+  std::vector<std::uint8_t> removed_flag_;
   double dt_bond_limit_ = std::numeric_limits<double>::infinity();
   std::size_t bonds_initial_ = 0;
   std::vector<BreakEvent> new_breaks_;

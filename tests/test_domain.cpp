@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+// The domain: a particle leaving it stops the run (unstable), or, with on_exit "remove",
+// an unbonded particle is frozen where it left and counted.
+#include <catch2/catch.hpp>
+#include <pelletdem/error.hpp>
+
+#include "test_support.hpp"
+
+using namespace pelletdem;
+using test::sphere;
+
+TEST_CASE("A particle leaving the domain: error by default, removal on request", "[domain]") {
+  auto doc = test::minimal_scenario();
+  doc["particles"]["inline"][1]["velocity"] = {20.0, 0.0, 0.0};
+  doc["domain"] = {{"min", {-0.01, -0.01, -0.01}}, {"max", {0.01, 0.01, 0.01}}};
+  doc["stop"] = {{"max_steps", 40000}};
+  SECTION("error") {
+    auto sim = test::build(doc);
+    try {
+      for (int n = 0; n < 40000; ++n) sim->step();
+      FAIL("the escape was not detected");
+    } catch (const RunError& e) {
+      CHECK_THAT(e.cause(), Catch::Contains("left the domain"));
+      CHECK(sim->particles.position[1].x() > 0.01);
+      CHECK(sim->particles.position[1].x() < 0.01 + 16 * 20.0 * sim->dt);  // found within one check interval
+    }
+  }
+  SECTION("remove") {
+    doc["domain"]["on_exit"] = "remove";
+    auto sim = test::build(doc);
+    for (int n = 0; n < 40000; ++n) sim->step();
+    CHECK(sim->particles_removed() == 1);
+    CHECK(sim->particles.velocity[1].norm() == 0.0);
+    CHECK(sim->particles.position[1].x() > 0.01);
+  }
+}
