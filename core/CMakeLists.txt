@@ -3,6 +3,7 @@ pelletdem_embed_text(packing_schema_src ${PROJECT_SOURCE_DIR}/schemas/packing_sp
 
 add_library(pelletdem_core SHARED
   src/bond_creation.cpp
+  src/bond_stability.cpp
   src/bond_store.cpp
   src/compression_analysis.cpp
   src/compression_protocol.cpp

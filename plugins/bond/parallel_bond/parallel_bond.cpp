@@ -16,12 +16,12 @@
 //   loads on A: F_A = −F_B,         M_A = −(M_t n + M_b) + (x_c − x_A) × F_A
 // Failure: σ = N/A + |M_b| R̄/I ≥ σ̄_c (tension flag), τ = |F_s|/A + |M_t| R̄/J ≥ τ̄_c (shear
 // flag); no compressive failure (PC2004). Strengths per bond from Eqs. 17–19 style draws.
-#include <Eigen/Eigenvalues>
 #include <boost/dll/alias.hpp>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_model.hpp>
+#include <pelletdem/bond_stability.hpp>
 #include <pelletdem/bond_strength.hpp>
 #include <pelletdem/error.hpp>
 
@@ -176,11 +176,7 @@ class ParallelBond final : public BondModel {
   void initialize(const ParticleStore& p, BondStore& bonds, std::uint64_t seed) override {
     bonds.state_stride = kStride;
     bonds.state.assign(bonds.size() * kStride, 0.0);
-    std::vector<double> bonds_of(p.size(), 0.0);
-    for (std::size_t b = 0; b < bonds.size(); ++b) {
-      bonds_of[bonds.first[b]] += 1.0;
-      bonds_of[bonds.second[b]] += 1.0;
-    }
+    const std::vector<double> bonds_of = bonds_per_particle(p, bonds);
     double lambda_max = 0.0;
     for (std::size_t b = 0; b < bonds.size(); ++b) {
       double* s = &bonds.state[b * kStride];
@@ -209,13 +205,7 @@ class ParallelBond final : public BondModel {
         col << l.fa, l.ma, l.fb, l.mb;
         k.col(c) = -col / 1e-12;
       }
-      k = 0.5 * (k + k.transpose()).eval();
-      Eigen::Matrix<double, 12, 1> w;
-      w << Vec3::Constant(std::sqrt(bonds_of[i] / p.mass[i])), Vec3::Constant(std::sqrt(bonds_of[i] / p.inertia[i])),
-          Vec3::Constant(std::sqrt(bonds_of[j] / p.mass[j])), Vec3::Constant(std::sqrt(bonds_of[j] / p.inertia[j]));
-      const Eigen::Matrix<double, 12, 12> scaled = w.asDiagonal() * k * w.asDiagonal();
-      lambda_max = std::max(lambda_max, Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>>(
-                                            scaled, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
+      lambda_max = std::max(lambda_max, bond_eigenvalue_bound(k, p, i, j, bonds_of));
     }
     omega_max_ = std::sqrt(lambda_max);
   }

@@ -32,7 +32,7 @@
 // with lumped mass shares m/z, I/z (z = bonds of the particle), times sqrt(1+ξ²) − ξ.
 #include "timoshenko_beam.hpp"
 
-#include <Eigen/Eigenvalues>
+#include <pelletdem/bond_stability.hpp>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -174,11 +174,7 @@ void TimoshenkoBeam::configure(const nlohmann::json& j) {
 void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::uint64_t seed) {
   bonds.state_stride = kStride;
   bonds.state.assign(bonds.size() * kStride, 0.0);
-  std::vector<double> bonds_of(p.size(), 0.0);
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
-    bonds_of[bonds.first[b]] += 1.0;
-    bonds_of[bonds.second[b]] += 1.0;
-  }
+  const std::vector<double> bonds_of = bonds_per_particle(p, bonds);
   double lambda_max = 0.0;
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     double* s = &bonds.state[b * kStride];
@@ -221,14 +217,7 @@ void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::u
     }
 
     // Element eigenvalue bound with lumped mass shares (spec §1.3).
-    Vec12 inv_sqrt_mass;
-    const double za = bonds_of[i], zb = bonds_of[j];
-    inv_sqrt_mass << Vec3::Constant(std::sqrt(za / p.mass[i])), Vec3::Constant(std::sqrt(za / p.inertia[i])),
-        Vec3::Constant(std::sqrt(zb / p.mass[j])), Vec3::Constant(std::sqrt(zb / p.inertia[j]));
-    const Eigen::Matrix<double, 12, 12> scaled =
-        inv_sqrt_mass.asDiagonal() * stiffness_matrix(k) * inv_sqrt_mass.asDiagonal();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> eig(scaled, Eigen::EigenvaluesOnly);
-    lambda_max = std::max(lambda_max, eig.eigenvalues().maxCoeff());
+    lambda_max = std::max(lambda_max, bond_eigenvalue_bound(stiffness_matrix(k), p, i, j, bonds_of));
   }
   omega_max_ = std::sqrt(lambda_max);
   stiffness_damping_beta_ =
