@@ -113,8 +113,10 @@ TEST_CASE("T18 bonded cubic block: modulus through the whole pipeline", "[compre
   CHECK(e_uncorrected < 0.9 * expected);
 }
 
-TEST_CASE("A short uniaxial compression fails, stops on the force drop and writes every output", "[compression]") {
-  // A jittered, bonded 4×4×8 block with random strengths.
+namespace {
+
+/// A jittered, bonded 4×4×8 block with random strengths, compressed uniaxially at 50 mm/s.
+nlohmann::json small_pellet() {
   Rng rng(9);
   nlohmann::json spheres = nlohmann::json::array();
   for (int z = 0; z < 8; ++z)
@@ -132,7 +134,13 @@ TEST_CASE("A short uniaxial compression fails, stops on the force drop and write
   doc["protocol"]["max_strain"] = 0.3;
   doc["output"] = {{"vtk_frames", 3}};
   doc["domain"] = {{"min", {-0.05, -0.05, -0.05}}, {"max", {0.05, 0.05, 0.05}}};  // debris may fly far
-  auto scenario = load_scenario(doc, ".", test::builtin_registry());
+  return doc;
+}
+
+}  // namespace
+
+TEST_CASE("A short uniaxial compression fails, stops on the force drop and writes every output", "[compression]") {
+  auto scenario = load_scenario(small_pellet(), ".", test::builtin_registry());
   auto sim = build_simulation(scenario, test::builtin_registry());
   RunOptions options;
   options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_short_uniaxial";
@@ -157,4 +165,23 @@ TEST_CASE("A short uniaxial compression fails, stops on the force drop and write
   std::string line;
   std::getline(curve, line);
   CHECK(line.rfind("time_s,plate_gap_m,force_top_N,force_bottom_N,force_N", 0) == 0);
+}
+
+TEST_CASE("Halving the time step changes the peak stress by less than 1 %", "[.long][compression]") {
+  std::vector<double> peaks;
+  double dt_auto = 0.0;
+  for (int halving = 0; halving < 2; ++halving) {
+    auto doc = small_pellet();
+    doc["output"] = {{"vtk_frames", 0}};
+    if (halving) doc["time_step"] = {{"mode", "fixed"}, {"value", 0.5 * dt_auto}};
+    auto scenario = load_scenario(doc, ".", test::builtin_registry());
+    auto sim = build_simulation(scenario, test::builtin_registry());
+    if (!halving) dt_auto = sim->dt;
+    RunOptions options;
+    options.out_dir = std::filesystem::temp_directory_path() / ("pelletdem_dt_halving_" + std::to_string(halving));
+    options.quiet = true;
+    peaks.push_back(run_simulation(scenario, *sim, options)["peak_stress_Pa"].get<double>());
+  }
+  INFO("peak stress at dt " << peaks[0] << " Pa, at dt/2 " << peaks[1] << " Pa");
+  CHECK(peaks[1] == Approx(peaks[0]).epsilon(0.01));
 }
