@@ -30,7 +30,7 @@ struct Reference {
 
 struct Model {
   std::string name;
-  Json params, break_params;
+  Json params, break_params, compression_params;
 };
 
 Json sphere(const Vec3& x, const Vec3& v = Vec3::Zero(), const Vec3& w = Vec3::Zero(), bool kinematic = false) {
@@ -179,7 +179,7 @@ void compression(const Model& m, const Json& settings, const PluginRegistry& reg
         s["radius"] = kR * (1.0 + 0.04 * rng.uniform(-1, 1));
         spheres.push_back(s);
       }
-  Json doc = scenario(spheres, m, settings.value("params", Json::object()), 1.2);
+  Json doc = scenario(spheres, m, m.compression_params, 1.2);
   doc["protocol"] = {{"type", "uniaxial"}, {"plate_material", "steel"}, {"closing_speed", 0.05},
                      {"sample_every_closing", 1e-6}, {"pellet_diameter", 2.0 * nx * 0.42e-3 / std::sqrt(kPi)}};
   doc["stop"] = {{"max_wall_time", 600}};
@@ -219,7 +219,7 @@ std::vector<ComparisonRow> run_comparison(const Json& suite, const PluginRegistr
   std::vector<Model> models;
   for (const auto& m : suite.at("models")) {
     models.push_back({m.at("model").get<std::string>(), m.value("params", Json::object()),
-                      m.value("break_params", Json::object())});
+                      m.value("break_params", Json::object()), m.value("compression_params", Json::object())});
   }
   std::vector<ComparisonRow> out;
   for (const auto& name : suite.at("cases")) {

@@ -124,6 +124,7 @@ Json bond_summary(const Simulation& sim) {
               {"coordination_number_z", 2.0 * cn},
               {"bonds_intact", sim.bonds_created() ? sim.bonds_intact() : 0},
               {"bonds_broken", sim.breaks.size()},
+              {"bonds_removed_with_debris", sim.bonds_removed()},
               {"bonds_broken_by_mode", {{"tension", modes[0]}, {"compression", modes[1]}, {"shear", modes[2]}}},
               {"bond_energy_J", sim.bond_energy()},
               {"dt_bond_limit_s", sim.dt_bond_limit()}};

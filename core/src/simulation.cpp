@@ -163,13 +163,6 @@ void Simulation::apply_local_damping() {
   }
 }
 
-bool Simulation::has_intact_bond(Index i) const {
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
-    if (bonds.intact[b] && (bonds.first[b] == i || bonds.second[b] == i)) return true;
-  }
-  return false;
-}
-
 std::size_t Simulation::particles_without_bonds() const {
   std::vector<std::uint8_t> bonded(particles.size(), 0);
   for (std::size_t b = 0; b < bonds.size(); ++b) {
@@ -270,10 +263,17 @@ void Simulation::check_health() {
     const std::string who = "particle " + std::to_string(p.id[i]);
     if (!finite) throw RunError(steps_, who + " has a non-finite position or velocity (numerical instability)");
     if ((p.position[i].array() < domain_min.array()).any() || (p.position[i].array() > domain_max.array()).any()) {
-      if (remove_escaped && !has_intact_bond(static_cast<Index>(i))) {
-        // Debris: freeze it where it left; outside the domain it meets nothing again.
+      if (remove_escaped) {
+        // Debris: freeze it where it left; outside the domain it meets nothing again. Its
+        // remaining bonds go with it, counted apart from the bonds that broke.
         removed_flag_[i] = 1;
         ++removed_;
+        for (std::size_t b = 0; b < bonds.size(); ++b) {
+          if (bonds.intact[b] && (bonds.first[b] == i || bonds.second[b] == i)) {
+            bonds.intact[b] = 0;
+            ++bonds_removed_;
+          }
+        }
         p.inv_mass[i] = p.inv_inertia[i] = 0.0;
         p.kinematic[i] = 1;
         p.velocity[i].setZero();

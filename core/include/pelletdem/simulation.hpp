@@ -80,7 +80,7 @@ class Simulation {
   double dt = 0.0;              ///< s
   Vec3 domain_min = Vec3::Constant(-1e300);
   Vec3 domain_max = Vec3::Constant(1e300);
-  bool remove_escaped = false;  ///< unbonded particles leaving the domain are frozen and counted, not an error
+  bool remove_escaped = false;  ///< particles leaving the domain are frozen and counted (debris), not an error
 
   /// Builds the neighbour list and computes the loads of the initial state (no history increment).
   void initialize();
@@ -103,12 +103,13 @@ class Simulation {
   /// Bond stability bound of the network at creation (s; infinite before creation).
   double dt_bond_limit() const { return dt_bond_limit_; }
   std::size_t bonds_initial() const { return bonds_initial_; }
-  std::size_t bonds_intact() const { return bonds_initial_ - breaks.size(); }
+  std::size_t bonds_intact() const { return bonds_initial_ - breaks.size() - bonds_removed_; }
+  /// Bonds taken out with removed debris (not breaks).
+  std::size_t bonds_removed() const { return bonds_removed_; }
   /// Breaks by mode {tension, compression, shear}; a multi-mode break counts in each.
   std::array<std::size_t, 3> breaks_by_mode() const;
   /// Particles with no intact bond (loose grains, kept as Hertz–Mindlin particles).
   std::size_t particles_without_bonds() const;
-  bool has_intact_bond(Index i) const;
   /// Creates the bonds now (normally called by step()/initialize() at the creation time).
   void create_bonds();
   double bond_energy() const { return bond_model ? bond_model->strain_energy(bonds) : 0.0; }
@@ -134,6 +135,7 @@ class Simulation {
   std::uint64_t evaluation_ = 0;
   bool bonds_created_ = false;
   std::size_t removed_ = 0;
+  std::size_t bonds_removed_ = 0;
   std::vector<std::uint8_t> removed_flag_;
   double dt_bond_limit_ = std::numeric_limits<double>::infinity();
   std::size_t bonds_initial_ = 0;
