@@ -185,13 +185,13 @@ bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const Cu
                "E=%.10g; C=%.10g; x0=%.10g; x1=%.10g\n"
                "line(x) = (x >= x0 && x <= x1) ? C + E*x : 1/0\n"
                "set samples 400\n"
+               "set label 1 sprintf('peak %%.2f MPa at strain %%.4f', %.10g, %.10g) at %.10g, %.10g "
+               "point pt 7 ps 1.5 offset -12, 1.2\n"
                "plot '%s' every ::1 using 7:($8/1e6) with lines lw 2 title 'simulated', "
-               "'-' using 1:2 with points pt 7 ps 1.5 title sprintf('peak %%.2f MPa at %%.3f', %.10g, %.10g), "
-               "line(x) with lines lw 2 dt 2 title sprintf('E = %%.0f MPa', E)\n"
-               "%.10g %.10g\ne\n",
+               "line(x) with lines lw 2 dt 2 title sprintf('E = %%.0f MPa', E)\n",
                png.string().c_str(), title.c_str(), e_mpa, c_mpa, a.window_strain_begin,
-               a.window_strain_begin + 1.5 * (a.window_strain_end - a.window_strain_begin), curve_csv.string().c_str(),
-               a.peak_stress * 1e-6, a.strain_at_peak, a.strain_at_peak, a.peak_stress * 1e-6);
+               a.window_strain_begin + 1.5 * (a.window_strain_end - a.window_strain_begin), a.peak_stress * 1e-6,
+               a.strain_at_peak, a.strain_at_peak, a.peak_stress * 1e-6, curve_csv.string().c_str());
   const int rc = pclose(gp);
   return rc == 0 && fs::exists(png);
 }
