@@ -14,16 +14,18 @@ using Chain = test::TouchingChain;
 
 namespace {
 
-const nlohmann::json kExactStrengths = {{"breakage", true},       {"tensile_cov", 0.0},
-                                        {"compressive_cov", 0.0}, {"shear_cov", 0.0},
+const nlohmann::json kExactStrengths = {{"breakage", true},         {"tensile_cov", 0.0},
+                                        {"compressive_cov", 0.0},   {"shear_cov", 0.0},
                                         {"tensile_strength", 35e6}, {"compressive_strength", 70e6},
                                         {"shear_strength", 15e6}};
 
 /// A clamped α and a kinematic β with the given motion; returns the simulation.
-std::unique_ptr<Simulation> driven_pair(const Vec3& v_beta, const Vec3& w_alpha, const Vec3& w_beta) {
-  auto doc = test::bonded_scenario({sphere(Vec3::Zero(), Chain::r, Vec3::Zero(), w_alpha, true),
-                                    sphere(Vec3(Chain::length, 0, 0), Chain::r, v_beta, w_beta, true)},
-                                   1.0001, kExactStrengths);
+std::unique_ptr<Simulation> driven_pair(const Vec3& v_beta, const Vec3& w_alpha,
+                                        const Vec3& w_beta) {
+  auto doc =
+      test::bonded_scenario({sphere(Vec3::Zero(), Chain::r, Vec3::Zero(), w_alpha, true),
+                             sphere(Vec3(Chain::length, 0, 0), Chain::r, v_beta, w_beta, true)},
+                            1.0001, kExactStrengths);
   return test::build(doc);
 }
 
@@ -145,7 +147,8 @@ TEST_CASE("T8 strength statistics: truncated normal by rejection, and clamping",
   }
 }
 
-TEST_CASE("A bonded pair never receives a Hertz-Mindlin force, and after breaking it does", "[bond][hertz]") {
+TEST_CASE("A bonded pair never receives a Hertz-Mindlin force, and after breaking it does",
+          "[bond][hertz]") {
   // Push β into α: the physical spheres overlap while the bond holds.
   const double v = 1e-3;
   auto sim = driven_pair(Vec3(-v, 0, 0), Vec3::Zero(), Vec3::Zero());
@@ -153,11 +156,13 @@ TEST_CASE("A bonded pair never receives a Hertz-Mindlin force, and after breakin
   while (sim->breaks.empty() && sim->steps() < 2000000) {
     sim->step();
     REQUIRE(sim->pair_contacts().size() == 0);
-    const double overlap = 2.0 * Chain::r - (sim->particles.position[1] - sim->particles.position[0]).norm();
+    const double overlap =
+        2.0 * Chain::r - (sim->particles.position[1] - sim->particles.position[0]).norm();
     if (overlap > 0.0 && sim->breaks.empty()) {
       overlapped_while_bonded = true;
       // The whole axial load is the beam's: E_b A/L0 · (L0 − L).
-      REQUIRE(sim->particles.force[1].x() == Approx(Chain::axial_stiffness() * overlap).epsilon(1e-6));
+      REQUIRE(sim->particles.force[1].x() ==
+              Approx(Chain::axial_stiffness() * overlap).epsilon(1e-6));
     }
   }
   CHECK(overlapped_while_bonded);

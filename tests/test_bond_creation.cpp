@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Bond creation and bookkeeping: T16 (CRM on a simple-cubic lattice), results that do not
 // depend on particle numbering, and the bonded run's outputs.
-#include <catch2/catch.hpp>
+#include <omp.h>
+
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <fstream>
 #include <numeric>
-#include <omp.h>
 #include <pelletdem/bond_creation.hpp>
 #include <pelletdem/error.hpp>
 #include <pelletdem/random.hpp>
@@ -50,7 +51,8 @@ nlohmann::json breaking_cluster(const std::vector<std::size_t>& order) {
   for (int z = 0; z < 4; ++z)
     for (int y = 0; y < 4; ++y)
       for (int x = 0; x < 4; ++x) {
-        const Vec3 pos = 0.42e-3 * Vec3(x, y, z) + 1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        const Vec3 pos = 0.42e-3 * Vec3(x, y, z) +
+                         1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
         const Vec3 vel = 1.0 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
         spheres.push_back(sphere(pos, 0.2e-3 * (1.0 + 0.05 * rng.uniform(-1, 1)), vel));
       }
@@ -82,7 +84,8 @@ TEST_CASE("Results do not depend on particle numbering", "[bond][determinism]") 
   double worst = 0.0;
   for (std::size_t k = 0; k < 64; ++k) {
     // Particle k of run a is particle position(shuffled, k) of run b.
-    const auto kb = static_cast<std::size_t>(std::find(shuffled.begin(), shuffled.end(), k) - shuffled.begin());
+    const auto kb =
+        static_cast<std::size_t>(std::find(shuffled.begin(), shuffled.end(), k) - shuffled.begin());
     worst = std::max(worst, (a->particles.position[k] - b->particles.position[kb]).norm());
   }
   CHECK(worst < 1e-12);  // metres: rounding only
@@ -103,8 +106,10 @@ TEST_CASE("A bonded run writes breaks.csv, the bond network and bond counts", "[
   const auto summary = run_simulation(scenario, *sim, options);
   const auto& bonds = summary["bonds"];
   CHECK(bonds["bonds_initial"] == sim->bonds_initial());
-  CHECK(bonds["coordination_number"].get<double>() == Approx(static_cast<double>(sim->bonds_initial()) / 64.0));
-  CHECK(bonds["coordination_number_z"].get<double>() == Approx(2.0 * static_cast<double>(sim->bonds_initial()) / 64.0));
+  CHECK(bonds["coordination_number"].get<double>() ==
+        Approx(static_cast<double>(sim->bonds_initial()) / 64.0));
+  CHECK(bonds["coordination_number_z"].get<double>() ==
+        Approx(2.0 * static_cast<double>(sim->bonds_initial()) / 64.0));
   CHECK(bonds["bonds_broken"] == sim->breaks.size());
   const auto modes = sim->breaks_by_mode();
   CHECK(bonds["bonds_broken_by_mode"]["tension"] == modes[0]);
@@ -119,9 +124,11 @@ TEST_CASE("A bonded run writes breaks.csv, the bond network and bond counts", "[
   CHECK(std::filesystem::exists(options.out_dir / "bonds_000000.vtp"));
 }
 
-TEST_CASE("Target coordination number: exact CRM on a cubic lattice and a random packing", "[bond][cn]") {
+TEST_CASE("Target coordination number: exact CRM on a cubic lattice and a random packing",
+          "[bond][cn]") {
   const int n = 4;
-  const double nearest = 3.0 * n * n * (n - 1), diagonal = 6.0 * n * (n - 1) * (n - 1), count = n * n * n;
+  const double nearest = 3.0 * n * n * (n - 1), diagonal = 6.0 * n * (n - 1) * (n - 1),
+               count = n * n * n;
   SECTION("cubic lattice: all nearest neighbours, then all face diagonals") {
     for (double bonds : {nearest, nearest + diagonal}) {
       auto doc = test::bonded_scenario(cubic_lattice(n, 0.2e-3));
@@ -131,7 +138,8 @@ TEST_CASE("Target coordination number: exact CRM on a cubic lattice and a random
       CHECK(static_cast<double>(sim->bonds.size()) == bonds);
       const double crm = sim->bond_creation.contact_radius_multiplier;
       if (bonds == nearest) CHECK(crm == Approx(0.5 * (1.0 + std::sqrt(2.0))).epsilon(1e-9));
-      if (bonds > nearest) CHECK(crm == Approx(0.5 * (std::sqrt(2.0) + std::sqrt(3.0))).epsilon(1e-9));
+      if (bonds > nearest)
+        CHECK(crm == Approx(0.5 * (std::sqrt(2.0) + std::sqrt(3.0))).epsilon(1e-9));
     }
   }
   SECTION("jittered packing: reached CN equals the request within 1/N") {
@@ -143,7 +151,8 @@ TEST_CASE("Target coordination number: exact CRM on a cubic lattice and a random
       doc["bond"]["target_coordination_number"] = cn;
       auto sim = test::build(doc);
       const double reached = static_cast<double>(sim->bonds.size()) / 64.0;
-      INFO("requested " << cn << ", reached " << reached << " at CRM " << sim->bond_creation.contact_radius_multiplier);
+      INFO("requested " << cn << ", reached " << reached << " at CRM "
+                        << sim->bond_creation.contact_radius_multiplier);
       CHECK(std::abs(reached - cn) <= 1.0 / 64.0);
       CHECK(sim->bond_creation.contact_radius_multiplier >= 1.0);
     }
@@ -188,14 +197,17 @@ std::uint64_t state_hash(const Simulation& sim) {
 
 }  // namespace
 
-TEST_CASE("State after a breaking, colliding run is bit-identical for 1 and 2 threads", "[determinism][threads]") {
+TEST_CASE("State after a breaking, colliding run is bit-identical for 1 and 2 threads",
+          "[determinism][threads]") {
   Rng rng(21);
   nlohmann::json spheres = nlohmann::json::array();
   for (int z = 0; z < 6; ++z)
     for (int y = 0; y < 6; ++y)
       for (int x = 0; x < 6; ++x) {
-        const Vec3 pos = 0.42e-3 * Vec3(x, y, z) + 1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-        spheres.push_back(sphere(pos, 0.2e-3, 1.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
+        const Vec3 pos = 0.42e-3 * Vec3(x, y, z) +
+                         1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        spheres.push_back(sphere(
+            pos, 0.2e-3, 1.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
       }
   const auto bonded = test::bonded_scenario(spheres, 1.2, {{"breakage", true}});
   // An unbonded, initially overlapping lattice with friction and rolling friction: many contacts.
@@ -204,7 +216,8 @@ TEST_CASE("State after a breaking, colliding run is bit-identical for 1 and 2 th
   loose["particles"]["inline"] = nlohmann::json::array();
   for (int k = 0; k < 216; ++k) {
     const Vec3 pos = 0.39e-3 * Vec3(k % 6, (k / 6) % 6, k / 36);
-    loose["particles"]["inline"].push_back(sphere(pos, 0.2e-3, Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0)));
+    loose["particles"]["inline"].push_back(
+        sphere(pos, 0.2e-3, Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0)));
   }
   loose["domain"] = {{"min", {-0.1, -0.1, -0.1}}, {"max", {0.1, 0.1, 0.1}}};
   for (const auto& doc : {bonded, loose}) {

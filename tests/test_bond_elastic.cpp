@@ -14,20 +14,23 @@ TEST_CASE("T4 axial stiffness, pulled then pushed, incremental and total form", 
   const double v = 1e-3;
   for (bool total : {true, false}) {
     for (double direction : {1.0, -1.0}) {
-      auto doc = test::bonded_scenario({sphere(Vec3::Zero(), Chain::r, Vec3::Zero(), Vec3::Zero(), true),
-                                        sphere(Vec3(Chain::length, 0, 0), Chain::r, Vec3(direction * v, 0, 0),
-                                               Vec3::Zero(), true)},
-                                       1.0001, {{"axial_total_form", total}});
+      auto doc =
+          test::bonded_scenario({sphere(Vec3::Zero(), Chain::r, Vec3::Zero(), Vec3::Zero(), true),
+                                 sphere(Vec3(Chain::length, 0, 0), Chain::r,
+                                        Vec3(direction * v, 0, 0), Vec3::Zero(), true)},
+                                1.0001, {{"axial_total_form", total}});
       auto sim = test::build(doc);
       REQUIRE(sim->bonds.size() == 1);
       CHECK(Chain::axial_stiffness() == Approx(1.7279e5).epsilon(5e-5));
       double worst = 0.0;
       for (int n = 1; n <= 20000; ++n) {
         sim->step();
-        const double stretch = sim->particles.position[1].x() - sim->particles.position[0].x() - Chain::length;
+        const double stretch =
+            sim->particles.position[1].x() - sim->particles.position[0].x() - Chain::length;
         if (std::abs(stretch) < 1e-7) continue;
         const double expected = -Chain::axial_stiffness() * stretch;  // load on β pulls it back
-        worst = std::max(worst, std::abs(sim->particles.force[1].x() - expected) / std::abs(expected));
+        worst =
+            std::max(worst, std::abs(sim->particles.force[1].x() - expected) / std::abs(expected));
         REQUIRE(sim->particles.force[0].x() == Approx(-sim->particles.force[1].x()).epsilon(1e-12));
       }
       INFO("total form " << total << ", direction " << direction << ": max rel error " << worst);
@@ -78,8 +81,9 @@ TEST_CASE("T5 Timoshenko cantilever: tip deflection and rotation", "[bond][T5]")
   CHECK(bending + shear == Approx(3.1034e-6).epsilon(5e-5));
   const double deflection = sim->particles.position[10].y();
   const double tip_rotation = p * lt * lt / (2.0 * Chain::youngs * Chain::inertia());
-  INFO("tip deflection " << deflection << " m (theory " << bending + shear << "), rotation " << rotation.z()
-                         << " rad (theory " << tip_rotation << "), KE " << sim->kinetic_energy());
+  INFO("tip deflection " << deflection << " m (theory " << bending + shear << "), rotation "
+                         << rotation.z() << " rad (theory " << tip_rotation << "), KE "
+                         << sim->kinetic_energy());
   CHECK(deflection == Approx(bending + shear).epsilon(1e-3));
   CHECK(rotation.z() == Approx(tip_rotation).epsilon(1e-3));
   CHECK(tip_rotation == Approx(1.1575e-3).epsilon(5e-5));
@@ -127,13 +131,15 @@ TEST_CASE("T12 objectivity: a rigid rotation about an oblique axis loads nothing
     for (std::size_t b = 0; b < sim->bonds.size(); ++b) {
       worst_force = std::max({worst_force, sim->bonds.force_on_first[b].norm() / ea,
                               sim->bonds.force_on_second[b].norm() / ea});
-      worst_moment = std::max({worst_moment, sim->bonds.torque_on_first[b].norm() / (ea * Chain::length),
-                               sim->bonds.torque_on_second[b].norm() / (ea * Chain::length)});
+      worst_moment =
+          std::max({worst_moment, sim->bonds.torque_on_first[b].norm() / (ea * Chain::length),
+                    sim->bonds.torque_on_second[b].norm() / (ea * Chain::length)});
     }
     const double l01 = (sim->particles.position[1] - sim->particles.position[0]).norm();
     worst_strain = std::max(worst_strain, std::abs(l01 - Chain::length) / Chain::length);
   }
-  INFO("damping " << damping << ": max |F|/(E_b A) " << worst_force << ", max |M|/(E_b A L) " << worst_moment << ", strain " << worst_strain);
+  INFO("damping " << damping << ": max |F|/(E_b A) " << worst_force << ", max |M|/(E_b A L) "
+                  << worst_moment << ", strain " << worst_strain);
   CHECK(worst_strain < 1e-12);
   CHECK(worst_force < 1e-5);
   CHECK(worst_moment < 1e-5);

@@ -22,46 +22,54 @@ std::vector<std::string> bond_plugins() {
 
 /// Beam-equivalent elastic parameters, accepted by every built-in bond model.
 nlohmann::json elastic(bool breakage) {
-  return {{"youngs_modulus", Chain::youngs}, {"poisson_ratio", Chain::poisson}, {"breakage", breakage}};
+  return {
+      {"youngs_modulus", Chain::youngs}, {"poisson_ratio", Chain::poisson}, {"breakage", breakage}};
 }
 
 nlohmann::json cluster(std::uint64_t seed, double speed, double spin) {
   Rng rng(seed);
   nlohmann::json spheres = nlohmann::json::array();
   for (int k = 0; k < 12; ++k) {
-    const Vec3 p = 0.4e-3 * Vec3(k % 3, (k / 3) % 2, k / 6) + 2e-6 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-    spheres.push_back(sphere(p, Chain::r, speed * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)),
-                             spin * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
+    const Vec3 p = 0.4e-3 * Vec3(k % 3, (k / 3) % 2, k / 6) +
+                   2e-6 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    spheres.push_back(sphere(
+        p, Chain::r, speed * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)),
+        spin * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
   }
   return spheres;
 }
 
 }  // namespace
 
-TEST_CASE("Every bond plugin: zero load at rest, Newton's third law, no load under rigid motion", "[bond][properties]") {
+TEST_CASE("Every bond plugin: zero load at rest, Newton's third law, no load under rigid motion",
+          "[bond][properties]") {
   const auto names = bond_plugins();
   REQUIRE(names.size() >= 2);
   for (const auto& model : names) {
     INFO("bond model " << model);
     const double ea = Chain::youngs * Chain::area();
     {  // at rest
-      auto sim = test::build(test::bonded_scenario(cluster(1, 0.0, 0.0), 1.1, elastic(false), model));
+      auto sim =
+          test::build(test::bonded_scenario(cluster(1, 0.0, 0.0), 1.1, elastic(false), model));
       REQUIRE(sim->bonds.size() > 10);
       for (int n = 0; n < 200; ++n) sim->step();
       double worst = 0.0;
       for (std::size_t b = 0; b < sim->bonds.size(); ++b) {
-        worst = std::max({worst, sim->bonds.force_on_first[b].norm(), sim->bonds.torque_on_first[b].norm() / Chain::length});
+        worst = std::max({worst, sim->bonds.force_on_first[b].norm(),
+                          sim->bonds.torque_on_first[b].norm() / Chain::length});
       }
       CHECK(worst == 0.0);
     }
     {  // moving: equal and opposite forces, and total momentum conserved
-      auto sim = test::build(test::bonded_scenario(cluster(2, 0.05, 50.0), 1.1, elastic(false), model));
+      auto sim =
+          test::build(test::bonded_scenario(cluster(2, 0.05, 50.0), 1.1, elastic(false), model));
       const Vec3 p0 = sim->linear_momentum();
       double worst = 0.0, scale = 0.0;
       for (int n = 0; n < 2000; ++n) {
         sim->step();
         for (std::size_t b = 0; b < sim->bonds.size(); ++b) {
-          worst = std::max(worst, (sim->bonds.force_on_first[b] + sim->bonds.force_on_second[b]).norm());
+          worst = std::max(worst,
+                           (sim->bonds.force_on_first[b] + sim->bonds.force_on_second[b]).norm());
           scale = std::max(scale, sim->bonds.force_on_first[b].norm());
         }
       }
@@ -70,7 +78,8 @@ TEST_CASE("Every bond plugin: zero load at rest, Newton's third law, no load und
       CHECK((sim->linear_momentum() - p0).norm() <= 1e-12 * Chain::mass() * 12 * 0.05);
     }
     {  // rigid rotation about an oblique axis
-      auto sim = test::build(test::bonded_scenario(cluster(3, 0.0, 0.0), 1.1, elastic(false), model));
+      auto sim =
+          test::build(test::bonded_scenario(cluster(3, 0.0, 0.0), 1.1, elastic(false), model));
       for (auto& k : sim->particles.kinematic) k = 1;
       std::fill(sim->particles.inv_mass.begin(), sim->particles.inv_mass.end(), 0.0);
       std::fill(sim->particles.inv_inertia.begin(), sim->particles.inv_inertia.end(), 0.0);
@@ -85,14 +94,16 @@ TEST_CASE("Every bond plugin: zero load at rest, Newton's third law, no load und
           sim->particles.angular_velocity[i] = axis * (dtheta / sim->dt);
         }
         sim->step();
-        for (std::size_t b = 0; b < sim->bonds.size(); ++b) worst = std::max(worst, sim->bonds.force_on_first[b].norm() / ea);
+        for (std::size_t b = 0; b < sim->bonds.size(); ++b)
+          worst = std::max(worst, sim->bonds.force_on_first[b].norm() / ea);
       }
       CHECK(worst < 1e-5);
     }
   }
 }
 
-TEST_CASE("Every bond plugin: break records agree with the limits and broken bonds stay broken", "[bond][properties]") {
+TEST_CASE("Every bond plugin: break records agree with the limits and broken bonds stay broken",
+          "[bond][properties]") {
   for (const auto& model : bond_plugins()) {
     INFO("bond model " << model);
     auto params = elastic(true);

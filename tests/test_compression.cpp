@@ -19,18 +19,22 @@ namespace {
 
 /// Toe (quadratic up to ε_t), then linear with modulus E up to 70 % of the peak, then a
 /// softening parabola to the peak at ε_p, then a drop.
-std::vector<CurvePoint> synthetic_curve(double e_mod, double toe, double peak_strain, std::size_t n) {
+std::vector<CurvePoint> synthetic_curve(double e_mod, double toe, double peak_strain,
+                                        std::size_t n) {
   std::vector<CurvePoint> c;
-  const double s_toe = 0.5 * e_mod * toe;                      // stress at the end of the toe
+  const double s_toe = 0.5 * e_mod * toe;                         // stress at the end of the toe
   const double eps_lin_end = toe + (0.7 * 10e6 - s_toe) / e_mod;  // linear part ends at 7 MPa
   for (std::size_t k = 0; k <= n; ++k) {
     const double eps = peak_strain * 1.2 * static_cast<double>(k) / static_cast<double>(n);
     double s;
-    if (eps < toe) s = 0.5 * e_mod * eps * eps / toe;
-    else if (eps < eps_lin_end) s = s_toe + e_mod * (eps - toe);
+    if (eps < toe)
+      s = 0.5 * e_mod * eps * eps / toe;
+    else if (eps < eps_lin_end)
+      s = s_toe + e_mod * (eps - toe);
     else if (eps <= peak_strain) {
       const double u = (eps - eps_lin_end) / (peak_strain - eps_lin_end);
-      s = 7e6 + 3e6 * (2.0 * u - u * u);  // slope continuous? no: softer, reaching 10 MPa at the peak
+      s = 7e6 +
+          3e6 * (2.0 * u - u * u);  // slope continuous? no: softer, reaching 10 MPa at the peak
     } else {
       s = 10e6 * std::exp(-50.0 * (eps - peak_strain));
     }
@@ -68,14 +72,18 @@ nlohmann::json cubic_block(int n, int m, bool breakage) {
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x) spheres.push_back(sphere(2.0 * r * Vec3(x, y, z), r));
   auto doc = test::bonded_scenario(spheres, 1.0001, {{"breakage", breakage}});
-  doc["materials"]["steel"] = {{"youngs_modulus", 7.6e9}, {"poisson_ratio", 0.3}, {"density", 7850}};
-  doc["interactions"].push_back({{"materials", {"grain", "steel"}}, {"friction", 1.0}, {"rolling_friction", 0.0},
+  doc["materials"]["steel"] = {
+      {"youngs_modulus", 7.6e9}, {"poisson_ratio", 0.3}, {"density", 7850}};
+  doc["interactions"].push_back({{"materials", {"grain", "steel"}},
+                                 {"friction", 1.0},
+                                 {"rolling_friction", 0.0},
                                  {"restitution", 1e-4}});
   // Stress over the block's cross-section (n·a)²: a "pellet diameter" with π d²/4 = (n a)².
   const double side = n * 2.0 * r;
-  doc["protocol"] = {{"type", "uniaxial"}, {"plate_material", "steel"}, {"closing_speed", 0.01},
-                     {"pellet_diameter", 2.0 * side / std::sqrt(kPi)}, {"sample_every_closing", 2e-8},
-                     {"max_strain", 1e-3}};
+  doc["protocol"] = {
+      {"type", "uniaxial"},           {"plate_material", "steel"},
+      {"closing_speed", 0.01},        {"pellet_diameter", 2.0 * side / std::sqrt(kPi)},
+      {"sample_every_closing", 2e-8}, {"max_strain", 1e-3}};
   doc["stop"] = {{"max_wall_time", 600}};
   doc["output"] = {{"vtk_frames", 0}};
   return doc;
@@ -97,7 +105,8 @@ TEST_CASE("T18 bonded cubic block: modulus through the whole pipeline", "[compre
   CHECK(e_columns == Approx(0.432e9).epsilon(1e-3));
   const double expected = e_columns * m / (m - 1.0);
   const double measured = summary["youngs_modulus_Pa"].get<double>();
-  INFO("measured E " << measured << " Pa, analytic " << expected << " Pa, status " << summary["status"]);
+  INFO("measured E " << measured << " Pa, analytic " << expected << " Pa, status "
+                     << summary["status"]);
   CHECK(summary["status"] == "no_failure");
   CHECK(measured == Approx(expected).epsilon(0.01));
 
@@ -106,7 +115,8 @@ TEST_CASE("T18 bonded cubic block: modulus through the whole pipeline", "[compre
   REQUIRE(protocol != nullptr);
   std::vector<CurvePoint> uncorrected;
   for (const auto& s : protocol->samples()) {
-    uncorrected.push_back({(protocol->initial_length() - s.gap) / protocol->initial_length(), s.stress});
+    uncorrected.push_back(
+        {(protocol->initial_length() - s.gap) / protocol->initial_length(), s.stress});
   }
   const double e_uncorrected = analyze_curve(uncorrected).youngs_modulus;
   INFO("uncorrected E " << e_uncorrected);
@@ -122,7 +132,8 @@ nlohmann::json small_pellet() {
   for (int z = 0; z < 8; ++z)
     for (int y = 0; y < 4; ++y)
       for (int x = 0; x < 4; ++x) {
-        const Vec3 p = 0.42e-3 * Vec3(x, y, z) + 5e-6 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        const Vec3 p = 0.42e-3 * Vec3(x, y, z) +
+                       5e-6 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
         spheres.push_back(sphere(p, 0.2e-3 * (1.0 + 0.04 * rng.uniform(-1, 1))));
       }
   auto doc = cubic_block(4, 8, true);
@@ -133,13 +144,15 @@ nlohmann::json small_pellet() {
   doc["protocol"]["sample_every_closing"] = 1e-6;
   doc["protocol"]["max_strain"] = 0.3;
   doc["output"] = {{"vtk_frames", 3}};
-  doc["domain"] = {{"min", {-0.05, -0.05, -0.05}}, {"max", {0.05, 0.05, 0.05}}};  // debris may fly far
+  doc["domain"] = {{"min", {-0.05, -0.05, -0.05}},
+                   {"max", {0.05, 0.05, 0.05}}};  // debris may fly far
   return doc;
 }
 
 }  // namespace
 
-TEST_CASE("A short uniaxial compression fails, stops on the force drop and writes every output", "[compression]") {
+TEST_CASE("A short uniaxial compression fails, stops on the force drop and writes every output",
+          "[compression]") {
   auto scenario = load_scenario(small_pellet(), ".", test::builtin_registry());
   auto sim = build_simulation(scenario, test::builtin_registry());
   RunOptions options;
@@ -154,12 +167,14 @@ TEST_CASE("A short uniaxial compression fails, stops on the force drop and write
   CHECK(summary["strain_at_peak"].get<double>() > 0.0);
   CHECK(summary["youngs_modulus_Pa"].get<double>() > 0.0);
   CHECK(summary["bonds_broken"].get<std::size_t>() > 0);
-  CHECK(summary["bonds_broken_at_peak"]["total"].get<std::size_t>() <= summary["bonds_broken"].get<std::size_t>());
-  for (const char* f : {"summary.json", "curve.csv", "breaks.csv", "forces.csv", "particles.pvd", "bonds.pvd",
-                        "particles_000000.vtp", "bonds_000000.vtp"}) {
+  CHECK(summary["bonds_broken_at_peak"]["total"].get<std::size_t>() <=
+        summary["bonds_broken"].get<std::size_t>());
+  for (const char* f : {"summary.json", "curve.csv", "breaks.csv", "forces.csv", "particles.pvd",
+                        "bonds.pvd", "particles_000000.vtp", "bonds_000000.vtp"}) {
     CHECK(std::filesystem::exists(options.out_dir / f));
   }
-  if (summary["plot"].is_string()) CHECK(std::filesystem::file_size(options.out_dir / "stress_strain.png") > 1000);
+  if (summary["plot"].is_string())
+    CHECK(std::filesystem::file_size(options.out_dir / "stress_strain.png") > 1000);
   // The curve's last samples are below 80 % of the peak force (the stop criterion).
   std::ifstream curve(options.out_dir / "curve.csv");
   std::string line;
@@ -167,7 +182,8 @@ TEST_CASE("A short uniaxial compression fails, stops on the force drop and write
   CHECK(line.rfind("time_s,plate_gap_m,force_top_N,force_bottom_N,force_N", 0) == 0);
 }
 
-TEST_CASE("Halving the time step changes the peak stress by less than 1 %", "[.long][compression]") {
+TEST_CASE("Halving the time step changes the peak stress by less than 1 %",
+          "[.long][compression]") {
   std::vector<double> peaks;
   double dt_auto = 0.0;
   for (int halving = 0; halving < 2; ++halving) {
@@ -178,7 +194,8 @@ TEST_CASE("Halving the time step changes the peak stress by less than 1 %", "[.l
     auto sim = build_simulation(scenario, test::builtin_registry());
     if (!halving) dt_auto = sim->dt;
     RunOptions options;
-    options.out_dir = std::filesystem::temp_directory_path() / ("pelletdem_dt_halving_" + std::to_string(halving));
+    options.out_dir = std::filesystem::temp_directory_path() /
+                      ("pelletdem_dt_halving_" + std::to_string(halving));
     options.quiet = true;
     peaks.push_back(run_simulation(scenario, *sim, options)["peak_stress_Pa"].get<double>());
   }

@@ -287,18 +287,21 @@ TEST_CASE("cylinder packing: Algorithm A on all five Table 3 rows", "[.long][pac
   }
 }
 
-TEST_CASE("Target coordination number on a generated Table 3 packing (961 spheres)", "[packing][cn]") {
+TEST_CASE("Target coordination number on a generated Table 3 packing (961 spheres)",
+          "[packing][cn]") {
   auto doc = pelletdem::test::bonded_scenario(nlohmann::json::array(), 1.2);
   doc["particles"].erase("inline");
-  doc["particles"]["generator"] = {{"model", "cylinder_packing"},
-                                   {"params", {{"count", 961}, {"min_radius", 0.33e-3}, {"max_radius", 0.44e-3},
-                                               {"porosity", 0.507}}}};
+  doc["particles"]["generator"] = {
+      {"model", "cylinder_packing"},
+      {"params",
+       {{"count", 961}, {"min_radius", 0.33e-3}, {"max_radius", 0.44e-3}, {"porosity", 0.507}}}};
   doc["bond"].erase("contact_radius_multiplier");
   for (double cn : {3.49, 4.19, 4.72}) {
     doc["bond"]["target_coordination_number"] = cn;
     auto sim = pelletdem::test::build(doc);
     const double reached = static_cast<double>(sim->bonds.size()) / 961.0;
-    INFO("CN requested " << cn << ", reached " << reached << " at CRM " << sim->bond_creation.contact_radius_multiplier);
+    INFO("CN requested " << cn << ", reached " << reached << " at CRM "
+                         << sim->bond_creation.contact_radius_multiplier);
     CHECK(std::abs(reached - cn) <= 1.0 / 961.0);
     CHECK(sim->bond_creation.contact_radius_multiplier > 1.0);
   }

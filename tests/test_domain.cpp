@@ -22,7 +22,8 @@ TEST_CASE("A particle leaving the domain: error by default, removal on request",
     } catch (const RunError& e) {
       CHECK_THAT(e.cause(), Catch::Contains("left the domain"));
       CHECK(sim->particles.position[1].x() > 0.01);
-      CHECK(sim->particles.position[1].x() < 0.01 + 16 * 20.0 * sim->dt);  // found within one check interval
+      CHECK(sim->particles.position[1].x() <
+            0.01 + 16 * 20.0 * sim->dt);  // found within one check interval
     }
   }
   SECTION("remove") {

@@ -17,15 +17,19 @@ double hertz(double e_star, double r_star, double delta) {
 /// Two kinematic spheres (R = 1 mm) at rest at overlap δ: the initial loads are pure Hertz.
 std::unique_ptr<Simulation> pair_at_overlap(double delta) {
   auto doc = test::minimal_scenario();
-  doc["particles"]["inline"] = {sphere(Vec3::Zero(), 1e-3, Vec3::Zero(), Vec3::Zero(), true),
-                                sphere(Vec3(2e-3 - delta, 0, 0), 1e-3, Vec3::Zero(), Vec3::Zero(), true)};
+  doc["particles"]["inline"] = {
+      sphere(Vec3::Zero(), 1e-3, Vec3::Zero(), Vec3::Zero(), true),
+      sphere(Vec3(2e-3 - delta, 0, 0), 1e-3, Vec3::Zero(), Vec3::Zero(), true)};
   return test::build(doc);
 }
 
 std::unique_ptr<Simulation> sphere_on_plate_at_overlap(double delta) {
   auto doc = test::minimal_scenario();
-  doc["particles"]["inline"] = {sphere(Vec3(0, 0, 1e-3 - delta), 1e-3, Vec3::Zero(), Vec3::Zero(), true)};
-  doc["geometry"] = {{{"name", "plate"}, {"model", "plane"}, {"material", "plate"},
+  doc["particles"]["inline"] = {
+      sphere(Vec3(0, 0, 1e-3 - delta), 1e-3, Vec3::Zero(), Vec3::Zero(), true)};
+  doc["geometry"] = {{{"name", "plate"},
+                      {"model", "plane"},
+                      {"material", "plate"},
                       {"params", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}}};
   return test::build(doc);
 }
@@ -46,7 +50,7 @@ TEST_CASE("T1 Hertz normal force between two spheres", "[hertz][T1]") {
     CHECK(f_on_second.x() == Approx(expected).epsilon(1e-12));
     CHECK(std::abs(f_on_second.y()) + std::abs(f_on_second.z()) == 0.0);
     CHECK((sim->particles.force[0] + f_on_second).norm() == 0.0);  // Newton's third law
-    CHECK(expected == Approx(c.published).epsilon(5e-5));           // spec's printed digits
+    CHECK(expected == Approx(c.published).epsilon(5e-5));          // spec's printed digits
   }
   // Tangent stiffness S_n = 2E*sqrt(R*δ) via the contact period bound 2·sqrt(m*/S_n).
   auto sim = pair_at_overlap(1e-6);

@@ -27,7 +27,8 @@ std::set<std::uint64_t> brute_force(const ParticleStore& p, double skin) {
   for (Index i = 0; i < p.size(); ++i) {
     for (Index j = i + 1; j < p.size(); ++j) {
       const double range = p.radius[i] + p.radius[j] + skin;
-      if ((p.position[j] - p.position[i]).squaredNorm() < range * range) out.insert(NeighborList::key(i, j));
+      if ((p.position[j] - p.position[i]).squaredNorm() < range * range)
+        out.insert(NeighborList::key(i, j));
     }
   }
   return out;
@@ -44,7 +45,9 @@ TEST_CASE("Neighbour list equals brute force", "[neighbor]") {
     std::set<std::uint64_t> found;
     for (std::size_t k = 0; k < list.size(); ++k) {
       REQUIRE(list.first[k] < list.second[k]);
-      if (k > 0) REQUIRE(NeighborList::key(list.first[k - 1], list.second[k - 1]) < NeighborList::key(list.first[k], list.second[k]));
+      if (k > 0)
+        REQUIRE(NeighborList::key(list.first[k - 1], list.second[k - 1]) <
+                NeighborList::key(list.first[k], list.second[k]));
       found.insert(NeighborList::key(list.first[k], list.second[k]));
     }
     const auto expected = brute_force(p, 0.1e-3);
@@ -65,7 +68,8 @@ TEST_CASE("Neighbour list skips excluded pairs and keeps history across rebuilds
     list.rolling_spring[k] = Vec3(0.0, static_cast<double>(k), 3.0);
   }
   std::vector<std::pair<std::uint64_t, double>> before;
-  for (std::size_t k = 0; k < list.size(); ++k) before.emplace_back(NeighborList::key(list.first[k], list.second[k]), static_cast<double>(k));
+  for (std::size_t k = 0; k < list.size(); ++k)
+    before.emplace_back(NeighborList::key(list.first[k], list.second[k]), static_cast<double>(k));
 
   CHECK_FALSE(list.needs_rebuild(p));
   p.position[5] += Vec3(0.06e-3, 0, 0);  // more than skin/2

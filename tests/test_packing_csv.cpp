@@ -28,8 +28,8 @@ class TempDir {
  public:
   TempDir() {
     static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("pelletdem_packing_csv_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    path_ = fs::temp_directory_path() / ("pelletdem_packing_csv_" + std::to_string(::getpid()) +
+                                         "_" + std::to_string(counter++));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -52,7 +52,8 @@ class TempDir {
 };
 
 /// The InputError of reading `file` ("" rule and pointer if it reads fine).
-pelletdem::InputError read_error(const fs::path& file, std::optional<double> tolerance = std::nullopt) {
+pelletdem::InputError read_error(const fs::path& file,
+                                 std::optional<double> tolerance = std::nullopt) {
   try {
     (void)pelletdem::read_packing_csv(file, kPointer, tolerance);
   } catch (const pelletdem::InputError& e) {
@@ -76,8 +77,9 @@ TEST_CASE("write_packing_csv then read_packing_csv is bit-exact", "[packing_csv]
   };
   pelletdem::Rng rng(42);
   for (int k = 0; k < 500; ++k) {
-    spheres.push_back(Sphere{Vec3(rng.uniform(-1, 1), rng.uniform(-1e-3, 1e-3), rng.uniform(0, 1e6) * rng.uniform()),
-                             rng.uniform(1e-6, 1e-2)});
+    spheres.push_back(Sphere{
+        Vec3(rng.uniform(-1, 1), rng.uniform(-1e-3, 1e-3), rng.uniform(0, 1e6) * rng.uniform()),
+        rng.uniform(1e-6, 1e-2)});
   }
   const fs::path file = dir.path() / "packing.csv";
   pelletdem::write_packing_csv(file, spheres);
@@ -102,10 +104,13 @@ TEST_CASE("write_packing_csv then read_packing_csv is bit-exact", "[packing_csv]
   }
 }
 
-TEST_CASE("packing files: columns in any order, optional id, comments and blank lines", "[packing_csv]") {
+TEST_CASE("packing files: columns in any order, optional id, comments and blank lines",
+          "[packing_csv]") {
   const TempDir dir;
   const auto spheres = pelletdem::read_packing_csv(
-      dir.file("p.csv", "# a comment\n\nid, r, z, y, x\n7, 1e-3, 3, 2, 1\n\n# another\n8,2e-3,6,5,4\n"), kPointer);
+      dir.file("p.csv",
+               "# a comment\n\nid, r, z, y, x\n7, 1e-3, 3, 2, 1\n\n# another\n8,2e-3,6,5,4\n"),
+      kPointer);
   REQUIRE(spheres.size() == 2);
   CHECK(spheres[0].position == Vec3(1, 2, 3));
   CHECK(spheres[0].radius == 1e-3);
@@ -123,7 +128,8 @@ TEST_CASE("packing file errors name the file, the line and the problem", "[packi
                              Contains("column y"));
   }
   SECTION("bad number counts comment and blank lines") {
-    const auto e = read_error(dir.file("counted.csv", "# header next\nx,y,z,r\n\n0,0,0,1e-3\n1,2,3,0.5mm\n"));
+    const auto e =
+        read_error(dir.file("counted.csv", "# header next\nx,y,z,r\n\n0,0,0,1e-3\n1,2,3,0.5mm\n"));
     CHECK_THAT(e.rule(), Contains("line 5") && Contains("column r"));
   }
   SECTION("empty cell") {
@@ -135,7 +141,8 @@ TEST_CASE("packing file errors name the file, the line and the problem", "[packi
     CHECK_THAT(e.rule(), Contains("line 2") && Contains("column x"));
   }
   SECTION("negative radius") {
-    const auto e = read_error(dir.file("negative_radius.csv", "x,y,z,r\n0,0,0,1e-3\n3e-3,0,0,1e-3\n6e-3,0,0,-1e-3\n"));
+    const auto e = read_error(
+        dir.file("negative_radius.csv", "x,y,z,r\n0,0,0,1e-3\n3e-3,0,0,1e-3\n6e-3,0,0,-1e-3\n"));
     CHECK(e.pointer() == kPointer);
     CHECK_THAT(e.rule(), Contains("line 4") && Contains("radius must be > 0"));
   }
@@ -174,16 +181,20 @@ TEST_CASE("packing file errors name the file, the line and the problem", "[packi
 TEST_CASE("the overlap tolerance detects overlapping spheres", "[packing_csv]") {
   const TempDir dir;
   // Spheres 2 and 3 (data rows) overlap by 0.2 mm = 20 % of the smaller radius (1 mm).
-  const fs::path file = dir.file("overlap.csv", "x,y,z,r\n-1e-2,0,0,1e-3\n0,0,0,1e-3\n1.8e-3,0,0,1e-3\n1e-2,0,0,1e-3\n");
-  CHECK(pelletdem::read_packing_csv(file, kPointer).size() == 4);  // not checked without a tolerance
+  const fs::path file = dir.file(
+      "overlap.csv", "x,y,z,r\n-1e-2,0,0,1e-3\n0,0,0,1e-3\n1.8e-3,0,0,1e-3\n1e-2,0,0,1e-3\n");
+  CHECK(pelletdem::read_packing_csv(file, kPointer).size() ==
+        4);  // not checked without a tolerance
   CHECK(pelletdem::read_packing_csv(file, kPointer, 0.25).size() == 4);
 
   const auto e = read_error(file, 0.1);
   CHECK(e.pointer() == kPointer);
-  CHECK_THAT(e.rule(), Contains("overlap.csv") && Contains("spheres 2 and 3") && Contains("overlap"));
+  CHECK_THAT(e.rule(),
+             Contains("overlap.csv") && Contains("spheres 2 and 3") && Contains("overlap"));
 
   SECTION("spheres that just touch pass a zero tolerance") {
-    const fs::path touching = dir.file("touching.csv", "x,y,z,r\n0,0,0,1e-3\n2e-3,0,0,1e-3\n0,5e-3,0,1e-3\n");
+    const fs::path touching =
+        dir.file("touching.csv", "x,y,z,r\n0,0,0,1e-3\n2e-3,0,0,1e-3\n0,5e-3,0,1e-3\n");
     CHECK(pelletdem::read_packing_csv(touching, kPointer, 0.0).size() == 3);
   }
 }

@@ -19,12 +19,14 @@ const double kKs = Chain::shear_modulus() / Chain::length;
 
 std::unique_ptr<Simulation> driven_pair(const Vec3& v_beta, const Vec3& w_alpha, const Vec3& w_beta,
                                         const nlohmann::json& params = nlohmann::json::object()) {
-  return test::build(test::bonded_scenario({sphere(Vec3::Zero(), Chain::r, Vec3::Zero(), w_alpha, true),
-                                            sphere(Vec3(Chain::length, 0, 0), Chain::r, v_beta, w_beta, true)},
-                                           1.0001, params, "parallel_bond"));
+  return test::build(
+      test::bonded_scenario({sphere(Vec3::Zero(), Chain::r, Vec3::Zero(), w_alpha, true),
+                             sphere(Vec3(Chain::length, 0, 0), Chain::r, v_beta, w_beta, true)},
+                            1.0001, params, "parallel_bond"));
 }
 
-double worst_relative(Simulation& sim, int steps, const std::function<double(const Simulation&)>& measured,
+double worst_relative(Simulation& sim, int steps,
+                      const std::function<double(const Simulation&)>& measured,
                       const std::function<double(const Simulation&)>& expected) {
   double worst = 0.0;
   for (int n = 0; n < steps; ++n) {
@@ -42,7 +44,9 @@ TEST_CASE("Parallel bond: axial stiffness kn*A, bending kn*I, torsion ks*J", "[p
     auto sim = driven_pair(Vec3(1e-3, 0, 0), Vec3::Zero(), Vec3::Zero());
     const double err = worst_relative(
         *sim, 5000, [](const Simulation& s) { return s.particles.force[1].x(); },
-        [](const Simulation& s) { return -kKn * Chain::area() * (s.particles.position[1].x() - Chain::length); });
+        [](const Simulation& s) {
+          return -kKn * Chain::area() * (s.particles.position[1].x() - Chain::length);
+        });
     CHECK(kKn * Chain::area() == Approx(Chain::axial_stiffness()).epsilon(1e-12));
     CHECK(err < 1e-6);
   }
@@ -66,25 +70,31 @@ TEST_CASE("Parallel bond: axial stiffness kn*A, bending kn*I, torsion ks*J", "[p
 }
 
 TEST_CASE("Parallel bond: tensile and shear break at the analytic load", "[parallel_bond]") {
-  const nlohmann::json exact = {{"breakage", true}, {"tensile_cov", 0.0}, {"shear_cov", 0.0},
-                                {"tensile_strength", 35e6}, {"shear_strength", 15e6}};
+  const nlohmann::json exact = {{"breakage", true},
+                                {"tensile_cov", 0.0},
+                                {"shear_cov", 0.0},
+                                {"tensile_strength", 35e6},
+                                {"shear_strength", 15e6}};
   SECTION("tension") {
     const double v = 1e-3;
     auto sim = driven_pair(Vec3(v, 0, 0), Vec3::Zero(), Vec3::Zero(), exact);
     const auto expected = static_cast<std::uint64_t>(std::ceil(35e6 / kKn / (v * sim->dt)));
     while (sim->breaks.empty() && sim->steps() < expected + 100) sim->step();
     REQUIRE(!sim->breaks.empty());
-    CHECK(std::llabs(static_cast<long long>(sim->breaks[0].step) - static_cast<long long>(expected)) <= 1);
+    CHECK(std::llabs(static_cast<long long>(sim->breaks[0].step) -
+                     static_cast<long long>(expected)) <= 1);
     CHECK(sim->breaks[0].event.modes == kTension);
   }
   SECTION("shear by torsion") {
     const double w = 100.0;
     auto sim = driven_pair(Vec3::Zero(), Vec3::Zero(), Vec3(w, 0, 0), exact);
     // τ = M_t R̄/J = k̄_s θ R̄ reaches 15 MPa.
-    const auto expected = static_cast<std::uint64_t>(std::ceil(15e6 / (kKs * Chain::r) / (w * sim->dt)));
+    const auto expected =
+        static_cast<std::uint64_t>(std::ceil(15e6 / (kKs * Chain::r) / (w * sim->dt)));
     while (sim->breaks.empty() && sim->steps() < expected + 100) sim->step();
     REQUIRE(!sim->breaks.empty());
-    CHECK(std::llabs(static_cast<long long>(sim->breaks[0].step) - static_cast<long long>(expected)) <= 1);
+    CHECK(std::llabs(static_cast<long long>(sim->breaks[0].step) -
+                     static_cast<long long>(expected)) <= 1);
     CHECK(sim->breaks[0].event.modes == kShear);
   }
   SECTION("compression never breaks a parallel bond") {

@@ -29,7 +29,9 @@ using pelletdem::PluginRegistry;
 const fs::path kFixtureDir = PELLETDEM_TEST_FIXTURE_DIR;
 const std::string kGoodName = "fixture_null_contact";
 
-fs::path fixture(const std::string& file) { return kFixtureDir / file; }
+fs::path fixture(const std::string& file) {
+  return kFixtureDir / file;
+}
 
 /// The message of the PluginError that loading `file` into a fresh registry raises ("" if none).
 std::string load_error(const fs::path& file) {
@@ -87,7 +89,8 @@ void check_writes_zero_loads(pelletdem::ContactModel& model) {
   materials.add(pelletdem::Material{"grain", 15e9, 0.25, 2500.0});
   model.prepare(materials);
   pelletdem::PairContactBatch pairs;
-  pairs.push(0, 1, pelletdem::Vec3::UnitX(), 1.5e-3, 0.5e-3, pelletdem::Vec3::Zero(), pelletdem::Vec3::Zero());
+  pairs.push(0, 1, pelletdem::Vec3::UnitX(), 1.5e-3, 0.5e-3, pelletdem::Vec3::Zero(),
+             pelletdem::Vec3::Zero());
   pelletdem::WallContactBatch walls;
   walls.push(0, 0, -pelletdem::Vec3::UnitZ(), 1e-4, pelletdem::Vec3::Zero());
   const std::vector<pelletdem::Index> wall_material{0};
@@ -198,7 +201,8 @@ TEST_CASE("load_directory collects failures and still loads the good plugin", "[
   SECTION("a missing directory is a failure, not an exception") {
     REQUIRE_NOTHROW(registry.load_directory(kFixtureDir / "no_such_directory"));
     REQUIRE(registry.load_failures().size() == 5);
-    CHECK_THAT(registry.load_failures().back(), Contains("no_such_directory") && Contains("not found"));
+    CHECK_THAT(registry.load_failures().back(),
+               Contains("no_such_directory") && Contains("not found"));
   }
 }
 
@@ -218,7 +222,8 @@ TEST_CASE("plugin objects keep their library alive after the registry is gone", 
   pelletdem::PluginHandle<pelletdem::ContactModel> moved(std::move(model));
   REQUIRE(moved);
   CHECK(std::isinf(moved->contact_period_bound(
-      pelletdem::ContactContext{pelletdem::ParticleStore{}, pelletdem::MaterialTable{}, {}, 1e-7}, {}, {})));
+      pelletdem::ContactContext{pelletdem::ParticleStore{}, pelletdem::MaterialTable{}, {}, 1e-7},
+      {}, {})));
 }
 
 TEST_CASE("PELLETDEM_PLUGIN_PATH adds plugin directories", "[plugins]") {
@@ -227,12 +232,14 @@ TEST_CASE("PELLETDEM_PLUGIN_PATH adds plugin directories", "[plugins]") {
   PluginRegistry registry;
   {
     // Two entries and an empty one: every non-empty entry is a directory to load.
-    const std::string path = (kFixtureDir / "no_such_directory").string() + "::" + kFixtureDir.string();
+    const std::string path =
+        (kFixtureDir / "no_such_directory").string() + "::" + kFixtureDir.string();
     const ScopedEnv env("PELLETDEM_PLUGIN_PATH", path.c_str());
     registry.load_default_locations();
   }
   const char* after = std::getenv("PELLETDEM_PLUGIN_PATH");
-  CHECK((after ? std::string(after) : std::string()) == previous);  // restored (unset in a plain test run)
+  CHECK((after ? std::string(after) : std::string()) ==
+        previous);  // restored (unset in a plain test run)
   CHECK(registry.find(PluginKind::contact, kGoodName) != nullptr);
   CHECK(registry.find(PluginKind::contact, "hertz_mindlin") != nullptr);  // built-in directory too
   bool missing_dir_reported = false;
@@ -260,7 +267,8 @@ TEST_CASE("a scenario can name an extra plugin library and use its model", "[plu
   doc["particles"]["inline"][1]["position"] = {1.5e-3, 0, 0};
 
   const auto scenario = pelletdem::load_scenario(doc, ".", registry);
-  CHECK(scenario.document.at(nlohmann::json::json_pointer("/contact/params/label")) == "null");  // plugin schema default
+  CHECK(scenario.document.at(nlohmann::json::json_pointer("/contact/params/label")) ==
+        "null");  // plugin schema default
   auto sim = pelletdem::build_simulation(scenario, registry);
   REQUIRE(sim);
   CHECK(sim->contact_info.name == kGoodName);
@@ -282,7 +290,8 @@ TEST_CASE("a scenario can name an extra plugin library and use its model", "[plu
   }
 }
 
-TEST_CASE("a scenario naming a missing plugin library is an input error at /plugins/0", "[plugins][scenario]") {
+TEST_CASE("a scenario naming a missing plugin library is an input error at /plugins/0",
+          "[plugins][scenario]") {
   PluginRegistry registry;
   registry.load_directory(PluginRegistry::builtin_directory());
   auto doc = pelletdem::test::minimal_scenario();

@@ -16,7 +16,8 @@ struct Expectation {
   double input, unclipped, clipped;
 };
 // Clipped values from the spec (verified by integrating the contact ODE).
-const Expectation kCases[] = {{0.9, 0.9, 0.902}, {0.5, 0.5, 0.550}, {0.1, 0.1, 0.253}, {1e-4, 1e-4, 0.146}};
+const Expectation kCases[] = {
+    {0.9, 0.9, 0.902}, {0.5, 0.5, 0.550}, {0.1, 0.1, 0.253}, {1e-4, 1e-4, 0.146}};
 
 void set_restitution(nlohmann::json& doc, double e, bool clip) {
   for (auto& it : doc["interactions"]) {
@@ -80,7 +81,9 @@ TEST_CASE("T2b restitution, sphere against a fixed plate", "[hertz][T2b]") {
     for (bool clip : {false, true}) {
       auto doc = test::minimal_scenario();
       doc["particles"]["inline"] = {sphere(Vec3(0, 0, 1e-3), 1e-3, Vec3(0, 0, -1.0))};
-      doc["geometry"] = {{{"name", "plate"}, {"model", "plane"}, {"material", "plate"},
+      doc["geometry"] = {{{"name", "plate"},
+                          {"model", "plane"},
+                          {"material", "plate"},
                           {"params", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}}};
       set_restitution(doc, c.input, clip);
       const double e = measured_restitution(doc, 1.0, true, c.input < 1e-3 ? 8000.0 : 400.0);

@@ -12,9 +12,13 @@ namespace {
 
 nlohmann::json plate_scenario(double mu_s, double mu_r, double restitution) {
   auto doc = test::minimal_scenario();
-  doc["interactions"][1] = {{"materials", {"grain", "plate"}}, {"friction", mu_s}, {"rolling_friction", mu_r},
+  doc["interactions"][1] = {{"materials", {"grain", "plate"}},
+                            {"friction", mu_s},
+                            {"rolling_friction", mu_r},
                             {"restitution", restitution}};
-  doc["geometry"] = {{{"name", "plate"}, {"model", "plane"}, {"material", "plate"},
+  doc["geometry"] = {{{"name", "plate"},
+                      {"model", "plane"},
+                      {"material", "plate"},
                       {"params", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}}};
   return doc;
 }
@@ -28,7 +32,8 @@ double static_overlap(double force) {
 
 }  // namespace
 
-TEST_CASE("T13 constant directional torque decelerates a spinning sphere uniformly", "[hertz][rolling][T13]") {
+TEST_CASE("T13 constant directional torque decelerates a spinning sphere uniformly",
+          "[hertz][rolling][T13]") {
   const double force = 1.0, mu_r = 0.1, w0 = 100.0;
   auto doc = plate_scenario(0.0, mu_r, 0.5);
   const double mass = 2500.0 * 4.0 / 3.0 * kPi * kR * kR * kR;
@@ -49,18 +54,21 @@ TEST_CASE("T13 constant directional torque decelerates a spinning sphere uniform
     if (t_stopped < 0 && w <= 1e-3 * w0) t_stopped = sim->time();
     if (t_stopped > 0) min_w = std::min(min_w, w);
   }
-  INFO("analytic stop " << t_stop << " s, measured " << t_stopped << " s, half-speed at " << t_half);
+  INFO("analytic stop " << t_stop << " s, measured " << t_stopped << " s, half-speed at "
+                        << t_half);
   CHECK(t_half == Approx(0.5 * t_stop).epsilon(0.005));
   CHECK(t_stopped == Approx(t_stop * (1.0 - 1e-3)).epsilon(0.005));
   CHECK(min_w >= -1e-12 * w0);  // no reversal (beyond rounding)
   CHECK(std::abs(sim->particles.angular_velocity[0].x()) < 1e-3 * w0);
 }
 
-TEST_CASE("T14 EPSD rolling spring: M = k_r θ, then the plateau μ_r R_r F_n", "[hertz][rolling][T14]") {
+TEST_CASE("T14 EPSD rolling spring: M = k_r θ, then the plateau μ_r R_r F_n",
+          "[hertz][rolling][T14]") {
   const double mu_r = 0.1, delta = 1e-6, w = 10.0, dt = 1e-7;
   auto doc = plate_scenario(0.0, mu_r, 0.5);
   doc["contact"]["params"] = {{"rolling_model", "epsd"}, {"rolling_damping_ratio", 0.0}};
-  doc["particles"]["inline"] = {sphere(Vec3(0, 0, kR - delta), kR, Vec3::Zero(), Vec3(w, 0, 0), true)};
+  doc["particles"]["inline"] = {
+      sphere(Vec3(0, 0, kR - delta), kR, Vec3::Zero(), Vec3(w, 0, 0), true)};
   doc["time_step"] = {{"mode", "fixed"}, {"value", dt}};
   auto sim = test::build(doc);
 

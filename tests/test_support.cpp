@@ -38,8 +38,8 @@ nlohmann::json minimal_scenario() {
   })");
 }
 
-nlohmann::json bonded_scenario(const nlohmann::json& spheres, double crm, const nlohmann::json& params,
-                               const std::string& model) {
+nlohmann::json bonded_scenario(const nlohmann::json& spheres, double crm,
+                               const nlohmann::json& params, const std::string& model) {
   auto doc = minimal_scenario();
   doc["particles"]["inline"] = spheres;
   nlohmann::json p = {{"youngs_modulus", 0.55e9}, {"poisson_ratio", 0.3}, {"breakage", false}};

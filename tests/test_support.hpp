@@ -31,7 +31,9 @@ struct TouchingChain {
   static double inertia() { return 0.25 * kPi * r * r * r * r; }
   static double polar() { return 2.0 * inertia(); }
   static double shear_modulus() { return youngs / (2.0 * (1.0 + poisson)); }
-  static double phi() { return 12.0 * youngs * inertia() * (10.0 / 9.0) / (shear_modulus() * area() * length * length); }
+  static double phi() {
+    return 12.0 * youngs * inertia() * (10.0 / 9.0) / (shear_modulus() * area() * length * length);
+  }
   static double mass() { return 2500.0 * 4.0 / 3.0 * kPi * r * r * r; }
   static double axial_stiffness() { return youngs * area() / length; }
 };
@@ -40,7 +42,7 @@ struct TouchingChain {
 std::unique_ptr<Simulation> build(const nlohmann::json& doc);
 
 /// Inline sphere entry.
-nlohmann::json sphere(const Vec3& x, double r, const Vec3& v = Vec3::Zero(), const Vec3& w = Vec3::Zero(),
-                      bool kinematic = false);
+nlohmann::json sphere(const Vec3& x, double r, const Vec3& v = Vec3::Zero(),
+                      const Vec3& w = Vec3::Zero(), bool kinematic = false);
 
 }  // namespace pelletdem::test

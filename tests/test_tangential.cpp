@@ -14,10 +14,15 @@ TEST_CASE("T3 tangential stiffness and Coulomb limit", "[hertz][T3]") {
   const double r = 1e-3, delta = 1e-6, speed = 2e-3, mu = 0.5, dt = 1e-8;
   auto doc = test::minimal_scenario();
   doc["materials"]["plate"] = doc["materials"]["grain"];  // like-material pair: G* = 1.7143 GPa
-  doc["interactions"][1] = {{"materials", {"grain", "plate"}}, {"friction", mu}, {"rolling_friction", 0.0},
+  doc["interactions"][1] = {{"materials", {"grain", "plate"}},
+                            {"friction", mu},
+                            {"rolling_friction", 0.0},
                             {"restitution", 1.0}};  // e = 1: no damping
-  doc["particles"]["inline"] = {sphere(Vec3(0, 0, r - delta), r, Vec3(speed, 0, 0), Vec3::Zero(), true)};
-  doc["geometry"] = {{{"name", "plate"}, {"model", "plane"}, {"material", "plate"},
+  doc["particles"]["inline"] = {
+      sphere(Vec3(0, 0, r - delta), r, Vec3(speed, 0, 0), Vec3::Zero(), true)};
+  doc["geometry"] = {{{"name", "plate"},
+                      {"model", "plane"},
+                      {"material", "plate"},
                       {"params", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}}};
   doc["time_step"] = {{"mode", "fixed"}, {"value", dt}};
   auto sim = test::build(doc);

@@ -5,13 +5,13 @@
 // Set-up is not timed; each repeat times `steps` steps; medians are reported.
 #include "bench.hpp"
 
+#include <omp.h>
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <omp.h>
 #include <pelletdem/error.hpp>
 #include <pelletdem/scenario.hpp>
 
@@ -43,7 +43,8 @@ int run_bench(const BenchOptions& o) {
     std::string label;
     if (w == "a" || w == "c") {
       doc = load(o.scenarios + "/tmw_7965_uniaxial_crm1.2.json");
-      label = w == "a" ? "7965 spheres, Timoshenko bonds, uniaxial" : "7965 spheres, Hertz-Mindlin only, uniaxial";
+      label = w == "a" ? "7965 spheres, Timoshenko bonds, uniaxial"
+                       : "7965 spheres, Hertz-Mindlin only, uniaxial";
       if (w == "c") doc["bond"] = nullptr;
     } else if (w == "b") {
       doc = load(o.scenarios + "/tmw_961_uniaxial_crm1.2.json");
@@ -71,7 +72,8 @@ int run_bench(const BenchOptions& o) {
         contact_evals += sim->pair_contacts().size() + sim->wall_contacts().size();
         bond_evals += sim->bonds_created() ? sim->bonds_intact() : 0;
       }
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const PhaseTimes& after = sim->phase_times();
       rates.push_back(o.steps / seconds);
       bond_rates.push_back(static_cast<double>(bond_evals) / seconds);
@@ -98,15 +100,21 @@ int run_bench(const BenchOptions& o) {
                   {"bond_evaluations_per_s", median(bond_rates)},
                   {"contact_evaluations_per_s", median(contact_rates)},
                   {"time_fraction",
-                   {{"neighbor", median(neighbor)}, {"contacts", median(contacts)}, {"bonds", median(bonds)},
+                   {{"neighbor", median(neighbor)},
+                    {"contacts", median(contacts)},
+                    {"bonds", median(bonds)},
                     {"integration", median(integration)}}},
                   {"peak_memory_MB", static_cast<double>(usage.ru_maxrss) / 1024.0}};
-    std::printf("%s  [%s, %d thread(s)]\n  %.0f steps/s, %.3g particle-steps/s, %.3g bond evals/s, %.3g contact evals/s\n"
-                "  time: neighbour %.1f %%, contacts %.1f %%, bonds %.1f %%, integration %.1f %%; peak memory %.0f MB\n",
-                w.c_str(), label.c_str(), o.threads, steps_per_s, entry["particle_steps_per_s"].get<double>(),
-                entry["bond_evaluations_per_s"].get<double>(), entry["contact_evaluations_per_s"].get<double>(),
-                100 * median(neighbor), 100 * median(contacts), 100 * median(bonds), 100 * median(integration),
-                entry["peak_memory_MB"].get<double>());
+    std::printf(
+        "%s  [%s, %d thread(s)]\n  %.0f steps/s, %.3g particle-steps/s, %.3g bond evals/s, %.3g "
+        "contact evals/s\n"
+        "  time: neighbour %.1f %%, contacts %.1f %%, bonds %.1f %%, integration %.1f %%; peak "
+        "memory %.0f MB\n",
+        w.c_str(), label.c_str(), o.threads, steps_per_s,
+        entry["particle_steps_per_s"].get<double>(), entry["bond_evaluations_per_s"].get<double>(),
+        entry["contact_evaluations_per_s"].get<double>(), 100 * median(neighbor),
+        100 * median(contacts), 100 * median(bonds), 100 * median(integration),
+        entry["peak_memory_MB"].get<double>());
     report.push_back(entry);
   }
   if (!o.json.empty()) std::ofstream(o.json) << report.dump(2) << "\n";

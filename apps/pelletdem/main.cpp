@@ -8,15 +8,15 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <pelletdem/error.hpp>
 #include <pelletdem/measured_curve.hpp>
 #include <pelletdem/model_comparison.hpp>
 #include <pelletdem/packing_csv.hpp>
 #include <pelletdem/packing_spec.hpp>
-#include <pelletdem/error.hpp>
-
-#include "bench.hpp"
 #include <pelletdem/run_driver.hpp>
 #include <pelletdem/scenario.hpp>
+
+#include "bench.hpp"
 
 namespace {
 
@@ -29,7 +29,8 @@ constexpr int kExitOther = 4;
 
 void print_results(const nlohmann::json& s) {
   std::cout << "scenario          " << s["scenario"].get<std::string>() << "\n"
-            << "status            " << s["status"].get<std::string>() << " (" << s["stop_reason"].get<std::string>() << ")\n"
+            << "status            " << s["status"].get<std::string>() << " ("
+            << s["stop_reason"].get<std::string>() << ")\n"
             << "particles         " << s["particles"] << "\n"
             << "contacts at end   " << s["contacts"] << "\n"
             << "steps             " << s["steps"] << "\n"
@@ -40,14 +41,15 @@ void print_results(const nlohmann::json& s) {
   if (s.contains("peak_stress_Pa")) {
     const auto& m = s["bonds_broken_by_mode"];
     std::printf("--- %s compression KPIs ---\n", s["protocol"].get<std::string>().c_str());
-    std::printf("peak stress       %.3f MPa (force %.1f N)\n", 1e-6 * s["peak_stress_Pa"].get<double>(),
-                s["peak_force_N"].get<double>());
+    std::printf("peak stress       %.3f MPa (force %.1f N)\n",
+                1e-6 * s["peak_stress_Pa"].get<double>(), s["peak_force_N"].get<double>());
     std::printf("strain at peak    %.4f\n", s["strain_at_peak"].get<double>());
     std::printf("Young's modulus   %.1f MPa\n", 1e-6 * s["youngs_modulus_Pa"].get<double>());
     std::printf("bonds             %zu initial, CN %.3f\n", s["bonds_initial"].get<std::size_t>(),
                 s["coordination_number"].get<double>());
-    std::printf("bonds broken      %zu (tension %zu, compression %zu, shear %zu)\n", s["bonds_broken"].get<std::size_t>(),
-                m["tension"].get<std::size_t>(), m["compression"].get<std::size_t>(), m["shear"].get<std::size_t>());
+    std::printf("bonds broken      %zu (tension %zu, compression %zu, shear %zu)\n",
+                s["bonds_broken"].get<std::size_t>(), m["tension"].get<std::size_t>(),
+                m["compression"].get<std::size_t>(), m["shear"].get<std::size_t>());
   }
   for (const auto& g : s["geometry"]) {
     const auto& f = g["reaction_force_N"];
@@ -61,7 +63,8 @@ int command_run(const std::string& file, const std::string& out, int threads, bo
   registry.load_default_locations();
   for (const auto& f : registry.load_failures()) spdlog::warn("plugin: {}", f);
   const auto scenario = pelletdem::load_scenario_file(file, registry);
-  auto sim = pelletdem::build_simulation(scenario, registry);  // all input checks happen before outputs exist
+  auto sim = pelletdem::build_simulation(scenario,
+                                         registry);  // all input checks happen before outputs exist
   pelletdem::RunOptions options;
   options.out_dir = out.empty() ? fs::path("out") / scenario.name() : fs::path(out);
   options.threads = threads;
@@ -71,7 +74,8 @@ int command_run(const std::string& file, const std::string& out, int threads, bo
     print_results(summary);
     std::cout << "outputs in        " << options.out_dir.string() << "\n";
   } catch (const pelletdem::RunError& e) {
-    spdlog::error("run stopped: {} (summary in {})", e.what(), (options.out_dir / "summary.json").string());
+    spdlog::error("run stopped: {} (summary in {})", e.what(),
+                  (options.out_dir / "summary.json").string());
     return kExitUnstable;
   }
   return 0;
@@ -82,7 +86,8 @@ int command_validate(const std::string& file) {
   registry.load_default_locations();
   const auto scenario = pelletdem::load_scenario_file(file, registry);
   auto sim = pelletdem::build_simulation(scenario, registry);
-  std::cout << file << ": valid (" << sim->particles.size() << " particles, dt = " << sim->dt << " s)\n";
+  std::cout << file << ": valid (" << sim->particles.size() << " particles, dt = " << sim->dt
+            << " s)\n";
   return 0;
 }
 
@@ -92,20 +97,24 @@ int command_pack(const std::string& file, const std::string& out) {
   const auto spec = pelletdem::load_packing_spec(file, registry);
   const auto t0 = std::chrono::steady_clock::now();
   const auto spheres = pelletdem::generate_packing(spec, registry);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const fs::path csv = out.empty() ? fs::path(spec.name + ".csv") : fs::path(out);
   if (csv.has_parent_path()) fs::create_directories(csv.parent_path());
   pelletdem::write_packing_csv(csv, spheres);
-  auto report = pelletdem::packing_report(spheres, spec.container, spec.target_mass, {1.0, 1.1, 1.2, 1.3});
+  auto report =
+      pelletdem::packing_report(spheres, spec.container, spec.target_mass, {1.0, 1.1, 1.2, 1.3});
   report["generation_time_s"] = seconds;
   report["seed"] = spec.seed;
   report["model"] = spec.model;
-  const fs::path distribution = csv.parent_path() / (csv.stem().string() + "_radius_distribution.csv");
+  const fs::path distribution =
+      csv.parent_path() / (csv.stem().string() + "_radius_distribution.csv");
   {
     std::ofstream d(distribution);
     d.precision(10);
     d << "radius_m,cumulative_mass_fraction\n";
-    for (const auto& [r, f] : pelletdem::cumulative_mass_fractions(spheres)) d << r << ',' << f << '\n';
+    for (const auto& [r, f] : pelletdem::cumulative_mass_fractions(spheres))
+      d << r << ',' << f << '\n';
   }
   const fs::path json = csv.parent_path() / (csv.stem().string() + "_report.json");
   std::ofstream(json) << report.dump(2) << "\n";
@@ -115,13 +124,16 @@ int command_pack(const std::string& file, const std::string& out) {
   std::printf("radius range      %.4g - %.4g mm\n", 1e3 * report["min_radius_m"].get<double>(),
               1e3 * report["max_radius_m"].get<double>());
   std::printf("solid volume      %.5g mm^3\n", 1e9 * report["solid_volume_m3"].get<double>());
-  if (report.contains("porosity")) std::printf("porosity          %.2f %%\n", 100.0 * report["porosity"].get<double>());
+  if (report.contains("porosity"))
+    std::printf("porosity          %.2f %%\n", 100.0 * report["porosity"].get<double>());
   if (report.contains("particle_density_kg_m3")) {
-    std::printf("density           %.1f kg/m^3 (for %.4g g)\n", report["particle_density_kg_m3"].get<double>(),
+    std::printf("density           %.1f kg/m^3 (for %.4g g)\n",
+                report["particle_density_kg_m3"].get<double>(),
                 1e3 * report["target_mass_kg"].get<double>());
   }
   for (const auto& c : report["coordination"]) {
-    std::printf("CN at CRM %.2f    %.3f (%zu bonds)\n", c["contact_radius_multiplier"].get<double>(),
+    std::printf("CN at CRM %.2f    %.3f (%zu bonds)\n",
+                c["contact_radius_multiplier"].get<double>(),
                 c["coordination_number"].get<double>(), c["bonds"].get<std::size_t>());
   }
   std::printf("generation time   %.2f s\n", seconds);
@@ -130,7 +142,8 @@ int command_pack(const std::string& file, const std::string& out) {
   return 0;
 }
 
-int command_analyze(const std::string& file, const std::string& protocol, double diameter, double length) {
+int command_analyze(const std::string& file, const std::string& protocol, double diameter,
+                    double length) {
   pelletdem::SpecimenGeometry g{protocol == "diametrical", diameter, length};
   const auto curve = pelletdem::read_measured_curve(file, g);
   const auto a = pelletdem::analyze_curve(curve);
@@ -142,8 +155,8 @@ int command_analyze(const std::string& file, const std::string& protocol, double
   std::printf("samples           %zu\n", curve.size());
   std::printf("peak stress       %.3f MPa\n", 1e-6 * a.peak_stress);
   std::printf("strain at peak    %.4f\n", a.strain_at_peak);
-  std::printf("Young's modulus   %.1f MPa (window %.2f-%.2f of peak, R^2 %.4f)\n", 1e-6 * a.youngs_modulus,
-              a.window_start, a.window_end, a.modulus_r2);
+  std::printf("Young's modulus   %.1f MPa (window %.2f-%.2f of peak, R^2 %.4f)\n",
+              1e-6 * a.youngs_modulus, a.window_start, a.window_end, a.modulus_r2);
   std::printf("secant 20-50 %%    %.1f MPa\n", 1e-6 * a.secant_modulus);
   std::printf("wrote             %s\n", out.string().c_str());
   return 0;
@@ -164,7 +177,8 @@ int command_compare(const std::string& file, const std::string& out) {
     if (!suite.contains(key)) throw InputError(std::string("/") + key, "is required");
   }
   const fs::path base = fs::absolute(file).parent_path();
-  for (const auto& p : suite.value("plugins", nlohmann::json::array())) registry.load_file(base / p.get<std::string>());
+  for (const auto& p : suite.value("plugins", nlohmann::json::array()))
+    registry.load_file(base / p.get<std::string>());
   const auto rows = pelletdem::run_comparison(suite, registry);
   const fs::path dir = out.empty() ? fs::path("out/comparison") : fs::path(out);
   pelletdem::write_comparison(rows, dir);
@@ -172,7 +186,8 @@ int command_compare(const std::string& file, const std::string& out) {
   std::cout << md.rdbuf();
   std::size_t failed = 0;
   for (const auto& r : rows) failed += r.verdict != "pass" && r.verdict != "info";
-  std::cout << "\n" << rows.size() - failed << " rows passed or informational, " << failed
+  std::cout << "\n"
+            << rows.size() - failed << " rows passed or informational, " << failed
             << " not passed; tables in " << dir.string() << "\n";
   return 0;
 }
@@ -192,8 +207,8 @@ int command_plugins(const std::string& schema_name) {
   }
   std::cout << "kind      name                  version  file\n";
   for (const auto& p : registry.plugins()) {
-    std::printf("%-9s %-21s %-8s %s\n", pelletdem::to_string(p.kind), p.name.c_str(), p.version.c_str(),
-                p.file.string().c_str());
+    std::printf("%-9s %-21s %-8s %s\n", pelletdem::to_string(p.kind), p.name.c_str(),
+                p.version.c_str(), p.file.string().c_str());
   }
   for (const auto& f : registry.load_failures()) std::cout << "failed:   " << f << "\n";
   return 0;
@@ -214,24 +229,32 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "No progress output");
   auto* validate = app.add_subcommand("validate", "Validate a scenario without running it");
   validate->add_option("scenario", file, "Scenario JSON file")->required();
-  auto* pack = app.add_subcommand("pack", "Generate a packing and write it as CSV with its statistics");
+  auto* pack =
+      app.add_subcommand("pack", "Generate a packing and write it as CSV with its statistics");
   pack->add_option("spec", file, "Packing specification or scenario JSON file")->required();
   pack->add_option("--out", out, "Output CSV file (default <name>.csv)");
-  auto* analyze = app.add_subcommand("analyze", "KPIs of a measured force-displacement curve (CSV: displacement_m, force_N)");
+  auto* analyze = app.add_subcommand(
+      "analyze", "KPIs of a measured force-displacement curve (CSV: displacement_m, force_N)");
   std::string protocol = "uniaxial";
   double diameter = 6e-3, length = 20e-3;
   analyze->add_option("curve", file, "CSV file")->required();
-  analyze->add_option("--protocol", protocol, "uniaxial or diametrical")->check(CLI::IsMember({"uniaxial", "diametrical"}));
+  analyze->add_option("--protocol", protocol, "uniaxial or diametrical")
+      ->check(CLI::IsMember({"uniaxial", "diametrical"}));
   analyze->add_option("--diameter", diameter, "Specimen diameter, m")->check(CLI::PositiveNumber);
   analyze->add_option("--length", length, "Specimen length, m")->check(CLI::PositiveNumber);
-  auto* compare = app.add_subcommand("compare", "Run the model-comparison suite and write Markdown and CSV tables");
+  auto* compare = app.add_subcommand(
+      "compare", "Run the model-comparison suite and write Markdown and CSV tables");
   compare->add_option("suite", file, "Suite JSON file")->required();
   compare->add_option("--out", out, "Output directory (default out/comparison)");
-  auto* bench = app.add_subcommand("bench", "Benchmark the fixed workloads (a: 7965 bonded, b: 961 bonded, c: 7965 unbonded)");
+  auto* bench = app.add_subcommand(
+      "bench", "Benchmark the fixed workloads (a: 7965 bonded, b: 961 bonded, c: 7965 unbonded)");
   pelletdem::cli::BenchOptions bench_options;
-  bench->add_option("--threads", bench_options.threads, "Worker threads")->check(CLI::PositiveNumber);
-  bench->add_option("--steps", bench_options.steps, "Timed steps per repeat")->check(CLI::PositiveNumber);
-  bench->add_option("--repeats", bench_options.repeats, "Repeats (median reported)")->check(CLI::PositiveNumber);
+  bench->add_option("--threads", bench_options.threads, "Worker threads")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--steps", bench_options.steps, "Timed steps per repeat")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--repeats", bench_options.repeats, "Repeats (median reported)")
+      ->check(CLI::PositiveNumber);
   bench->add_option("--workloads", bench_options.workloads, "Workloads to run");
   bench->add_option("--scenarios", bench_options.scenarios, "Directory of the paper scenarios");
   bench->add_option("--json", bench_options.json, "Write the results as JSON");

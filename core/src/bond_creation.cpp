@@ -35,17 +35,21 @@ std::vector<std::pair<Index, Index>> find_bond_pairs(const ParticleStore& p, dou
 }
 
 double crm_for_coordination_number(const ParticleStore& p, double target_cn, double max_crm) {
-  const auto wanted = static_cast<std::size_t>(std::llround(target_cn * static_cast<double>(p.size())));
+  const auto wanted =
+      static_cast<std::size_t>(std::llround(target_cn * static_cast<double>(p.size())));
   const std::vector<double> ratios = sorted_distance_ratios(p, max_crm);
   if (wanted == 0) throw std::invalid_argument("target coordination number gives zero bonds");
   if (wanted >= ratios.size()) {
     throw std::invalid_argument("target coordination number needs " + std::to_string(wanted) +
-                                " bonds, more than the pairs within CRM " + std::to_string(max_crm));
+                                " bonds, more than the pairs within CRM " +
+                                std::to_string(max_crm));
   }
   const double crm = 0.5 * (ratios[wanted - 1] + ratios[wanted]);
-  if (crm < 1.0) throw std::invalid_argument("target coordination number needs CRM < 1 (spheres overlap)");
+  if (crm < 1.0)
+    throw std::invalid_argument("target coordination number needs CRM < 1 (spheres overlap)");
   if (ratios[wanted - 1] == ratios[wanted]) {
-    throw std::invalid_argument("target coordination number falls between equal distance ratios (ties)");
+    throw std::invalid_argument(
+        "target coordination number falls between equal distance ratios (ties)");
   }
   return crm;
 }

@@ -15,14 +15,15 @@ std::vector<double> bonds_per_particle(const ParticleStore& p, const BondStore& 
   return z;
 }
 
-double bond_eigenvalue_bound(const Eigen::Matrix<double, 12, 12>& k, const ParticleStore& p, Index a, Index b,
-                             const std::vector<double>& z) {
+double bond_eigenvalue_bound(const Eigen::Matrix<double, 12, 12>& k, const ParticleStore& p,
+                             Index a, Index b, const std::vector<double>& z) {
   Eigen::Matrix<double, 12, 1> w;
   w << Vec3::Constant(std::sqrt(z[a] / p.mass[a])), Vec3::Constant(std::sqrt(z[a] / p.inertia[a])),
       Vec3::Constant(std::sqrt(z[b] / p.mass[b])), Vec3::Constant(std::sqrt(z[b] / p.inertia[b]));
   const Eigen::Matrix<double, 12, 12> symmetric = 0.5 * (k + k.transpose());
   const Eigen::Matrix<double, 12, 12> scaled = w.asDiagonal() * symmetric * w.asDiagonal();
-  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>>(scaled, Eigen::EigenvaluesOnly)
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>>(scaled,
+                                                                      Eigen::EigenvaluesOnly)
       .eigenvalues()
       .maxCoeff();
 }

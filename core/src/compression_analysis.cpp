@@ -27,7 +27,8 @@ CurveAnalysis analyze_curve(const std::vector<CurvePoint>& c, const ModulusSetti
   a.valid = a.peak_stress > 0.0;
   if (!a.valid) return a;
   const std::size_t end = a.peak_index;
-  const int windows = static_cast<int>(std::floor((s.start_max - s.start_min) / s.start_step + 1e-9)) + 1;
+  const int windows =
+      static_cast<int>(std::floor((s.start_max - s.start_min) / s.start_step + 1e-9)) + 1;
   for (int w = 0; w < windows; ++w) {
     const double start = s.start_min + w * s.start_step;
     const std::size_t lo = first_at_or_above(c, end, start * a.peak_stress);

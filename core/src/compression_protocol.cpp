@@ -16,12 +16,14 @@ using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
 /// Adds a kinematic plane plate to the simulation; returns its index.
-std::size_t add_plate(Simulation& sim, const PluginRegistry& registry, const std::string& name, const Vec3& point,
-                      const Vec3& normal, const Vec3& velocity, Index material) {
+std::size_t add_plate(Simulation& sim, const PluginRegistry& registry, const std::string& name,
+                      const Vec3& point, const Vec3& normal, const Vec3& velocity, Index material) {
   GeometryEntry entry;
   entry.name = name;
   const PluginInfo* info = registry.find(PluginKind::geometry, "plane");
-  if (!info) throw PluginError("compression protocols need the 'plane' geometry plugin, which is not loaded");
+  if (!info)
+    throw PluginError(
+        "compression protocols need the 'plane' geometry plugin, which is not loaded");
   entry.info = *info;
   entry.material = material;
   entry.object = registry.create<Geometry>(PluginKind::geometry, "plane");
@@ -34,7 +36,8 @@ std::size_t add_plate(Simulation& sim, const PluginRegistry& registry, const std
 
 }  // namespace
 
-CompressionProtocol::CompressionProtocol(CompressionSettings settings, Simulation& sim, const PluginRegistry& registry)
+CompressionProtocol::CompressionProtocol(CompressionSettings settings, Simulation& sim,
+                                         const PluginRegistry& registry)
     : s_(std::move(settings)) {
   axis_ = s_.diametrical ? Vec3::UnitX() : Vec3::UnitZ();
   const auto& p = sim.particles;
@@ -129,13 +132,15 @@ Json CompressionProtocol::finish(const std::filesystem::path& out_dir, const Sim
   {
     std::ofstream out(curve);
     out.precision(12);
-    out << "time_s,plate_gap_m,force_top_N,force_bottom_N,force_N,length_m,strain,stress_Pa,brazilian_stress_Pa,"
-           "bonds_broken,broken_tension,broken_compression,broken_shear,kinetic_energy_J,bond_energy_J\n";
+    out << "time_s,plate_gap_m,force_top_N,force_bottom_N,force_N,length_m,strain,stress_Pa,"
+           "brazilian_stress_Pa,"
+           "bonds_broken,broken_tension,broken_compression,broken_shear,kinetic_energy_J,bond_"
+           "energy_J\n";
     for (const auto& c : samples_) {
-      out << c.time << ',' << c.gap << ',' << c.force_top << ',' << c.force_bottom << ',' << c.force << ','
-          << c.length << ',' << c.strain << ',' << c.stress << ',' << c.brazilian_stress << ',' << c.broken << ','
-          << c.broken_tension << ',' << c.broken_compression << ',' << c.broken_shear << ',' << c.kinetic_energy
-          << ',' << c.bond_energy << '\n';
+      out << c.time << ',' << c.gap << ',' << c.force_top << ',' << c.force_bottom << ',' << c.force
+          << ',' << c.length << ',' << c.strain << ',' << c.stress << ',' << c.brazilian_stress
+          << ',' << c.broken << ',' << c.broken_tension << ',' << c.broken_compression << ','
+          << c.broken_shear << ',' << c.kinetic_energy << ',' << c.bond_energy << '\n';
     }
   }
   std::vector<CurvePoint> points;
@@ -144,7 +149,8 @@ Json CompressionProtocol::finish(const std::filesystem::path& out_dir, const Sim
   Json kpis = analysis.to_json();
   double ke_ratio = 0.0;
   for (std::size_t k = 0; k < samples_.size() && k <= analysis.peak_index; ++k) {
-    if (samples_[k].bond_energy > 0.0) ke_ratio = std::max(ke_ratio, samples_[k].kinetic_energy / samples_[k].bond_energy);
+    if (samples_[k].bond_energy > 0.0)
+      ke_ratio = std::max(ke_ratio, samples_[k].kinetic_energy / samples_[k].bond_energy);
   }
   const auto broken_json = [](const CompressionSample& c) {
     return Json{{"total", c.broken},
@@ -159,44 +165,50 @@ Json CompressionProtocol::finish(const std::filesystem::path& out_dir, const Sim
               {"peak_force_N", samples_.empty() ? 0.0 : samples_[analysis.peak_index].force},
               {"max_kinetic_to_bond_energy_before_peak", ke_ratio}};
   out.update(kpis);
-  if (s_.diametrical && !samples_.empty()) out["peak_brazilian_stress_Pa"] = samples_[analysis.peak_index].brazilian_stress;
+  if (s_.diametrical && !samples_.empty())
+    out["peak_brazilian_stress_Pa"] = samples_[analysis.peak_index].brazilian_stress;
   if (!samples_.empty()) {
     out["bonds_broken_at_peak"] = broken_json(samples_[analysis.peak_index]);
     out["bonds_broken_at_end"] = broken_json(samples_.back());
   }
-  const bool plotted = !samples_.empty() && plot_stress_strain(curve, out_dir / "stress_strain.png", analysis,
-                                                                std::string(s_.diametrical ? "diametrical" : "uniaxial") +
-                                                                    " compression, " + std::to_string(sim.particles.size()) +
-                                                                    " spheres");
+  const bool plotted =
+      !samples_.empty() &&
+      plot_stress_strain(curve, out_dir / "stress_strain.png", analysis,
+                         std::string(s_.diametrical ? "diametrical" : "uniaxial") +
+                             " compression, " + std::to_string(sim.particles.size()) + " spheres");
   out["plot"] = plotted ? Json("stress_strain.png") : Json(nullptr);
   return out;
 }
 
-bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const CurveAnalysis& a, const std::string& title) {
+bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const CurveAnalysis& a,
+                        const std::string& title) {
   FILE* gp = popen("gnuplot 2>/dev/null", "w");
   if (!gp) return false;
   const double e_mpa = a.youngs_modulus * 1e-6, c_mpa = a.modulus_intercept * 1e-6;
-  std::fprintf(gp,
-               "set terminal pngcairo size 900,600 noenhanced\n"
-               "set output '%s'\n"
-               "set datafile separator ','\n"
-               "set title '%s'\n"
-               "set xlabel 'strain (-)'\nset ylabel 'stress (MPa)'\nset grid\nset key top left\n"
-               "E=%.10g; C=%.10g; x0=%.10g; x1=%.10g\n"
-               "line(x) = (x >= x0 && x <= x1) ? C + E*x : 1/0\n"
-               "set samples 400\n"
-               "set label 1 sprintf('peak %%.2f MPa at strain %%.4f', %.10g, %.10g) at %.10g, %.10g "
-               "point pt 7 ps 1.5 offset -12, 1.2\n"
-               "plot '%s' every ::1 using 7:($8/1e6) with lines lw 2 title 'simulated', "
-               "line(x) with lines lw 2 dt 2 title sprintf('E = %%.0f MPa', E)\n",
-               png.string().c_str(), title.c_str(), e_mpa, c_mpa, a.window_strain_begin,
-               a.window_strain_begin + 1.5 * (a.window_strain_end - a.window_strain_begin), a.peak_stress * 1e-6,
-               a.strain_at_peak, a.strain_at_peak, a.peak_stress * 1e-6, curve_csv.string().c_str());
+  std::fprintf(
+      gp,
+      "set terminal pngcairo size 900,600 noenhanced\n"
+      "set output '%s'\n"
+      "set datafile separator ','\n"
+      "set title '%s'\n"
+      "set xlabel 'strain (-)'\nset ylabel 'stress (MPa)'\nset grid\nset key top left\n"
+      "E=%.10g; C=%.10g; x0=%.10g; x1=%.10g\n"
+      "line(x) = (x >= x0 && x <= x1) ? C + E*x : 1/0\n"
+      "set samples 400\n"
+      "set label 1 sprintf('peak %%.2f MPa at strain %%.4f', %.10g, %.10g) at %.10g, %.10g "
+      "point pt 7 ps 1.5 offset -12, 1.2\n"
+      "plot '%s' every ::1 using 7:($8/1e6) with lines lw 2 title 'simulated', "
+      "line(x) with lines lw 2 dt 2 title sprintf('E = %%.0f MPa', E)\n",
+      png.string().c_str(), title.c_str(), e_mpa, c_mpa, a.window_strain_begin,
+      a.window_strain_begin + 1.5 * (a.window_strain_end - a.window_strain_begin),
+      a.peak_stress * 1e-6, a.strain_at_peak, a.strain_at_peak, a.peak_stress * 1e-6,
+      curve_csv.string().c_str());
   const int rc = pclose(gp);
   return rc == 0 && fs::exists(png);
 }
 
-std::unique_ptr<Protocol> make_compression(const Json& j, Simulation& sim, const PluginRegistry& registry) {
+std::unique_ptr<Protocol> make_compression(const Json& j, Simulation& sim,
+                                           const PluginRegistry& registry) {
   CompressionSettings s;
   s.diametrical = j.at("type") == "diametrical";
   s.closing_speed = j.at("closing_speed").get<double>();

@@ -11,7 +11,8 @@
 
 namespace pelletdem {
 
-std::vector<CurvePoint> read_measured_curve(const std::filesystem::path& file, const SpecimenGeometry& g) {
+std::vector<CurvePoint> read_measured_curve(const std::filesystem::path& file,
+                                            const SpecimenGeometry& g) {
   const std::string name = file.filename().string();
   std::ifstream in(file);
   if (!in) throw InputError(name, "cannot open file");
@@ -34,7 +35,9 @@ std::vector<CurvePoint> read_measured_curve(const std::filesystem::path& file, c
     columns = static_cast<std::size_t>(c);
     break;
   }
-  if (col_d < 0 || col_f < 0) throw InputError(name, "line " + std::to_string(line_no) + ": header must name displacement_m and force_N");
+  if (col_d < 0 || col_f < 0)
+    throw InputError(
+        name, "line " + std::to_string(line_no) + ": header must name displacement_m and force_N");
   const double r = 0.5 * g.diameter;
   const double reference = g.diametrical ? g.diameter : g.length;
   std::vector<CurvePoint> curve;
@@ -45,14 +48,17 @@ std::vector<CurvePoint> read_measured_curve(const std::filesystem::path& file, c
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (cells.size() != columns) throw InputError(name, "line " + std::to_string(line_no) + ": expected " + std::to_string(columns) + " columns");
+    if (cells.size() != columns)
+      throw InputError(name, "line " + std::to_string(line_no) + ": expected " +
+                                 std::to_string(columns) + " columns");
     double d = 0.0, f = 0.0;
     const auto parse = [&](const std::string& s, double& v, const char* what) {
       std::string t = s;
       while (!t.empty() && (t.back() == '\r' || t.back() == ' ')) t.pop_back();
       auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
       if (ec != std::errc() || p != t.data() + t.size() || !std::isfinite(v)) {
-        throw InputError(name, "line " + std::to_string(line_no) + ": bad number '" + t + "' in column " + what);
+        throw InputError(
+            name, "line " + std::to_string(line_no) + ": bad number '" + t + "' in column " + what);
       }
     };
     parse(cells[static_cast<std::size_t>(col_d)], d, "displacement_m");

@@ -40,7 +40,8 @@ void NeighborList::rebuild(const ParticleStore& p, const std::vector<std::uint64
     while ((extent / cell).array().floor().cwiseMax(1.0).prod() > max_cells) cell *= 1.5;
     std::array<std::int64_t, 3> dims{};
     for (int a = 0; a < 3; ++a) {
-      dims[static_cast<std::size_t>(a)] = std::max<std::int64_t>(1, static_cast<std::int64_t>(extent[a] / cell));
+      dims[static_cast<std::size_t>(a)] =
+          std::max<std::int64_t>(1, static_cast<std::int64_t>(extent[a] / cell));
     }
     const auto cell_coord = [&](const Vec3& x, int a) {
       const auto c = static_cast<std::int64_t>((x[a] - lo[a]) / cell);
@@ -57,16 +58,20 @@ void NeighborList::rebuild(const ParticleStore& p, const std::vector<std::uint64
     for (std::size_t c = 0; c < static_cast<std::size_t>(total); ++c) start[c + 1] += start[c];
     std::vector<Index> members(n);
     std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) members[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<Index>(i);
+    for (std::size_t i = 0; i < n; ++i)
+      members[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<Index>(i);
 
     std::vector<Index> candidates;
     for (std::size_t i = 0; i < n; ++i) {
       candidates.clear();
       const Vec3& xi = p.position[i];
       const std::int64_t cx = cell_coord(xi, 0), cy = cell_coord(xi, 1), cz = cell_coord(xi, 2);
-      for (std::int64_t z = std::max<std::int64_t>(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z) {
-        for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y) {
-          for (std::int64_t x = std::max<std::int64_t>(0, cx - 1); x <= std::min(dims[0] - 1, cx + 1); ++x) {
+      for (std::int64_t z = std::max<std::int64_t>(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1);
+           ++z) {
+        for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1);
+             ++y) {
+          for (std::int64_t x = std::max<std::int64_t>(0, cx - 1);
+               x <= std::min(dims[0] - 1, cx + 1); ++x) {
             const auto c = static_cast<std::size_t>((z * dims[1] + y) * dims[0] + x);
             for (std::size_t k = start[c]; k < start[c + 1]; ++k) {
               const Index j = members[k];

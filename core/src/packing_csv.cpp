@@ -53,13 +53,18 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const std::string& h = cells[c];
       const int idx = h == "x" ? 0 : h == "y" ? 1 : h == "z" ? 2 : h == "r" ? 3 : -1;
-      if (idx >= 0) col[static_cast<std::size_t>(idx)] = static_cast<int>(c);
-      else if (h != "id") throw InputError(pointer, name + " line " + std::to_string(line_no) + ": unknown column '" + h + "' (expected x,y,z,r and optional id)");
+      if (idx >= 0)
+        col[static_cast<std::size_t>(idx)] = static_cast<int>(c);
+      else if (h != "id")
+        throw InputError(pointer, name + " line " + std::to_string(line_no) + ": unknown column '" +
+                                      h + "' (expected x,y,z,r and optional id)");
     }
     break;
   }
   for (int c : col) {
-    if (c < 0) throw InputError(pointer, name + " line " + std::to_string(line_no) + ": header must name the columns x,y,z,r");
+    if (c < 0)
+      throw InputError(pointer, name + " line " + std::to_string(line_no) +
+                                    ": header must name the columns x,y,z,r");
   }
   static const char* kNames[] = {"x", "y", "z", "r"};
   std::vector<Sphere> spheres;
@@ -69,12 +74,14 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
     const auto cells = split_csv(line);
     const std::string where = name + " line " + std::to_string(line_no) + ": ";
     if (cells.size() != n_cols) {
-      throw InputError(pointer, where + "expected " + std::to_string(n_cols) + " columns, found " + std::to_string(cells.size()));
+      throw InputError(pointer, where + "expected " + std::to_string(n_cols) + " columns, found " +
+                                    std::to_string(cells.size()));
     }
     std::array<double, 4> v{};
     for (std::size_t k = 0; k < 4; ++k) {
       const std::string& cell = cells[static_cast<std::size_t>(col[k])];
-      if (!parse_double(cell, v[k])) throw InputError(pointer, where + "bad number '" + cell + "' in column " + kNames[k]);
+      if (!parse_double(cell, v[k]))
+        throw InputError(pointer, where + "bad number '" + cell + "' in column " + kNames[k]);
     }
     if (!(v[3] > 0.0)) throw InputError(pointer, where + "radius must be > 0");
     spheres.push_back(Sphere{Vec3(v[0], v[1], v[2]), v[3]});
@@ -88,10 +95,12 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
     list.rebuild(store, {});
     for (std::size_t k = 0; k < list.size(); ++k) {
       const Index i = list.first[k], j = list.second[k];
-      const double overlap = store.radius[i] + store.radius[j] - (store.position[j] - store.position[i]).norm();
+      const double overlap =
+          store.radius[i] + store.radius[j] - (store.position[j] - store.position[i]).norm();
       if (overlap > *overlap_tolerance * std::min(store.radius[i], store.radius[j])) {
-        throw InputError(pointer, name + ": spheres " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
-                                      " (data rows) overlap by " + format_number(overlap) + " m, more than the tolerance");
+        throw InputError(pointer, name + ": spheres " + std::to_string(i + 1) + " and " +
+                                      std::to_string(j + 1) + " (data rows) overlap by " +
+                                      format_number(overlap) + " m, more than the tolerance");
       }
     }
   }
@@ -104,7 +113,8 @@ void write_packing_csv(const std::filesystem::path& file, const std::vector<Sphe
   out << "x,y,z,r,id\n";
   for (std::size_t i = 0; i < spheres.size(); ++i) {
     const auto& s = spheres[i];
-    out << s.position.x() << ',' << s.position.y() << ',' << s.position.z() << ',' << s.radius << ',' << i << '\n';
+    out << s.position.x() << ',' << s.position.y() << ',' << s.position.z() << ',' << s.radius
+        << ',' << i << '\n';
   }
   if (!out) throw std::runtime_error("cannot write packing file " + file.string());
 }

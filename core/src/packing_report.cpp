@@ -8,7 +8,8 @@
 
 namespace pelletdem {
 
-std::vector<std::pair<double, double>> cumulative_mass_fractions(const std::vector<Sphere>& spheres) {
+std::vector<std::pair<double, double>> cumulative_mass_fractions(
+    const std::vector<Sphere>& spheres) {
   std::map<double, double> volume_at;
   double total = 0.0;
   for (const auto& s : spheres) {
@@ -25,7 +26,8 @@ std::vector<std::pair<double, double>> cumulative_mass_fractions(const std::vect
   return out;
 }
 
-nlohmann::json packing_report(const std::vector<Sphere>& spheres, const std::optional<CylinderContainer>& container,
+nlohmann::json packing_report(const std::vector<Sphere>& spheres,
+                              const std::optional<CylinderContainer>& container,
                               std::optional<double> target_mass, const std::vector<double>& crms) {
   double r_min = spheres.front().radius, r_max = r_min, solid = 0.0;
   ParticleStore store;
@@ -53,7 +55,8 @@ nlohmann::json packing_report(const std::vector<Sphere>& spheres, const std::opt
     const auto bonds = find_bond_pairs(store, crm).size();
     cn.push_back({{"contact_radius_multiplier", crm},
                   {"bonds", bonds},
-                  {"coordination_number", static_cast<double>(bonds) / static_cast<double>(spheres.size())}});
+                  {"coordination_number",
+                   static_cast<double>(bonds) / static_cast<double>(spheres.size())}});
   }
   report["coordination"] = cn;
   return report;

@@ -35,9 +35,11 @@ PackingSpec load_packing_spec(const std::filesystem::path& file, PluginRegistry&
   }
   PackingSpec spec;
   if (doc.contains("particles")) {  // a scenario
-    const Scenario scenario = load_scenario(doc, std::filesystem::absolute(file).parent_path(), registry);
+    const Scenario scenario =
+        load_scenario(doc, std::filesystem::absolute(file).parent_path(), registry);
     const Json& p = scenario.document["particles"];
-    if (!p.contains("generator")) throw InputError("/particles/generator", "is required to pack from a scenario");
+    if (!p.contains("generator"))
+      throw InputError("/particles/generator", "is required to pack from a scenario");
     spec.name = scenario.name();
     spec.model = p["generator"]["model"].get<std::string>();
     spec.params = p["generator"]["params"];

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/plugin_registry.hpp"
 
+#include <algorithm>
 #include <boost/dll/library_info.hpp>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
-#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -59,7 +59,8 @@ void PluginRegistry::load_file(const fs::path& file) {
       throw PluginError(where + ": plugin ABI mismatch: library exports '" + other +
                         "', this pelletdem needs '" + kTableSymbol + "'; rebuild the plugin");
     }
-    throw PluginError(where + ": not a pelletdem plugin (no exported symbol '" + kTableSymbol + "')");
+    throw PluginError(where + ": not a pelletdem plugin (no exported symbol '" + kTableSymbol +
+                      "')");
   }
   const auto table_fn = lib->get_alias<PluginTableFunction>(kTableSymbol);
   const PluginTable* table = table_fn();
@@ -79,7 +80,8 @@ void PluginRegistry::load_file(const fs::path& file) {
                           "' ignored, already provided by " + existing->file.string());
       continue;
     }
-    infos_.push_back(PluginInfo{e.kind, e.name, e.version, e.summary, e.parameter_schema, canonical});
+    infos_.push_back(
+        PluginInfo{e.kind, e.name, e.version, e.summary, e.parameter_schema, canonical});
     entries_.push_back(&e);
     library_of_.push_back(lib_index);
   }

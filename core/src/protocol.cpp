@@ -5,7 +5,8 @@
 
 namespace pelletdem {
 
-std::unique_ptr<Protocol> make_compression(const nlohmann::json& j, Simulation& sim, const PluginRegistry& registry);
+std::unique_ptr<Protocol> make_compression(const nlohmann::json& j, Simulation& sim,
+                                           const PluginRegistry& registry);
 
 namespace {
 
@@ -18,12 +19,15 @@ class FreeProtocol final : public Protocol {
   std::string stop_reason() const override { return {}; }
   double planned_steps(const Simulation&) const override { return 0.0; }
   double progress(const Simulation&) const override { return 0.0; }
-  nlohmann::json finish(const std::filesystem::path&, const Simulation&) override { return nlohmann::json::object(); }
+  nlohmann::json finish(const std::filesystem::path&, const Simulation&) override {
+    return nlohmann::json::object();
+  }
 };
 
 }  // namespace
 
-std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim, const PluginRegistry& registry) {
+std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim,
+                                        const PluginRegistry& registry) {
   if (protocol.at("type") == "free") return std::make_unique<FreeProtocol>();
   return make_compression(protocol, sim, registry);
 }

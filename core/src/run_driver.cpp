@@ -22,15 +22,17 @@ using Json = nlohmann::json;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-Json vec_json(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+Json vec_json(const Vec3& v) {
+  return Json::array({v.x(), v.y(), v.z()});
+}
 
 /// Removes what a previous run left, so nothing stale can pass for this run's result.
 void clear_previous_outputs(const fs::path& dir) {
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
-    const bool ours = name == "summary.json" || name == "summary.json.tmp" || name == "forces.csv" ||
-                      name == "particles.pvd" || name == "bonds.pvd" || name == "breaks.csv" || name == "curve.csv" ||
-                      name == "stress_strain.png" ||
+    const bool ours = name == "summary.json" || name == "summary.json.tmp" ||
+                      name == "forces.csv" || name == "particles.pvd" || name == "bonds.pvd" ||
+                      name == "breaks.csv" || name == "curve.csv" || name == "stress_strain.png" ||
                       ((name.rfind("particles_", 0) == 0 || name.rfind("bonds_", 0) == 0) &&
                        entry.path().extension() == ".vtp");
     if (ours) fs::remove(entry.path());
@@ -52,9 +54,9 @@ class ForceSeries {
     out_.precision(12);
     out_ << "time_s,step";
     for (const auto& g : sim.geometry) {
-      out_ << ',' << g.name << "_fx_N," << g.name << "_fy_N," << g.name << "_fz_N," << g.name << "_max_overlap_m,"
-           << g.name << "_position_x_m," << g.name << "_position_y_m," << g.name << "_position_z_m," << g.name
-           << "_contacts";
+      out_ << ',' << g.name << "_fx_N," << g.name << "_fy_N," << g.name << "_fz_N," << g.name
+           << "_max_overlap_m," << g.name << "_position_x_m," << g.name << "_position_y_m,"
+           << g.name << "_position_z_m," << g.name << "_contacts";
     }
     out_ << '\n';
   }
@@ -62,8 +64,9 @@ class ForceSeries {
     out_ << sim.time() << ',' << sim.steps();
     for (const auto& g : sim.geometry) {
       const Vec3 a = g.object->anchor();
-      out_ << ',' << g.reaction_force.x() << ',' << g.reaction_force.y() << ',' << g.reaction_force.z() << ','
-           << g.max_overlap << ',' << a.x() << ',' << a.y() << ',' << a.z() << ',' << g.contacts;
+      out_ << ',' << g.reaction_force.x() << ',' << g.reaction_force.y() << ','
+           << g.reaction_force.z() << ',' << g.max_overlap << ',' << a.x() << ',' << a.y() << ','
+           << a.z() << ',' << g.contacts;
     }
     out_ << '\n';
   }
@@ -78,7 +81,8 @@ class BreakLog {
  public:
   explicit BreakLog(const fs::path& file) : out_(file) {
     out_.precision(12);
-    out_ << "time_s,step,particle_a,particle_b,midpoint_x_m,midpoint_y_m,midpoint_z_m,modes,sigma_t_Pa,sigma_c_Pa,"
+    out_ << "time_s,step,particle_a,particle_b,midpoint_x_m,midpoint_y_m,midpoint_z_m,modes,sigma_"
+            "t_Pa,sigma_c_Pa,"
             "tau_Pa,limit_t_Pa,limit_c_Pa,limit_s_Pa,released_energy_J\n";
   }
   void write_new(const Simulation& sim) {
@@ -89,9 +93,10 @@ class BreakLog {
       if (e.modes & kTension) modes += "tension";
       if (e.modes & kCompression) modes += std::string(modes.empty() ? "" : "|") + "compression";
       if (e.modes & kShear) modes += std::string(modes.empty() ? "" : "|") + "shear";
-      out_ << r.time << ',' << r.step << ',' << r.id_first << ',' << r.id_second << ',' << r.midpoint.x() << ','
-           << r.midpoint.y() << ',' << r.midpoint.z() << ',' << modes << ',' << e.sigma_t << ',' << e.sigma_c << ','
-           << e.tau << ',' << e.limit_t << ',' << e.limit_c << ',' << e.limit_s << ',' << e.released_energy << '\n';
+      out_ << r.time << ',' << r.step << ',' << r.id_first << ',' << r.id_second << ','
+           << r.midpoint.x() << ',' << r.midpoint.y() << ',' << r.midpoint.z() << ',' << modes
+           << ',' << e.sigma_t << ',' << e.sigma_c << ',' << e.tau << ',' << e.limit_t << ','
+           << e.limit_c << ',' << e.limit_s << ',' << e.released_energy << '\n';
     }
   }
   void flush() { out_.flush(); }
@@ -112,29 +117,35 @@ Json bond_summary(const Simulation& sim) {
   const auto modes = sim.breaks_by_mode();
   const double n = static_cast<double>(sim.particles.size());
   const double cn = sim.bonds_created() ? static_cast<double>(sim.bonds_initial()) / n : 0.0;
-  return Json{{"model", sim.bond_info.name},
-              {"created", sim.bonds_created()},
-              {"contact_radius_multiplier", sim.bond_creation.contact_radius_multiplier},
-              {"target_coordination_number", sim.bond_creation.target_coordination_number > 0.0
-                                                 ? Json(sim.bond_creation.target_coordination_number)
-                                                 : Json(nullptr)},
-              {"particles_without_bonds", sim.particles_without_bonds()},
-              {"bonds_initial", sim.bonds_initial()},
-              {"coordination_number", cn},
-              {"coordination_number_z", 2.0 * cn},
-              {"bonds_intact", sim.bonds_created() ? sim.bonds_intact() : 0},
-              {"bonds_broken", sim.breaks.size()},
-              {"bonds_removed_with_debris", sim.bonds_removed()},
-              {"bonds_broken_by_mode", {{"tension", modes[0]}, {"compression", modes[1]}, {"shear", modes[2]}}},
-              {"bond_energy_J", sim.bond_energy()},
-              {"dt_bond_limit_s", sim.dt_bond_limit()}};
+  return Json{
+      {"model", sim.bond_info.name},
+      {"created", sim.bonds_created()},
+      {"contact_radius_multiplier", sim.bond_creation.contact_radius_multiplier},
+      {"target_coordination_number", sim.bond_creation.target_coordination_number > 0.0
+                                         ? Json(sim.bond_creation.target_coordination_number)
+                                         : Json(nullptr)},
+      {"particles_without_bonds", sim.particles_without_bonds()},
+      {"bonds_initial", sim.bonds_initial()},
+      {"coordination_number", cn},
+      {"coordination_number_z", 2.0 * cn},
+      {"bonds_intact", sim.bonds_created() ? sim.bonds_intact() : 0},
+      {"bonds_broken", sim.breaks.size()},
+      {"bonds_removed_with_debris", sim.bonds_removed()},
+      {"bonds_broken_by_mode",
+       {{"tension", modes[0]}, {"compression", modes[1]}, {"shear", modes[2]}}},
+      {"bond_energy_J", sim.bond_energy()},
+      {"dt_bond_limit_s", sim.dt_bond_limit()}};
 }
 
-Json make_summary(const Scenario& scenario, const Simulation& sim, double wall, const RunOptions& options,
-                  const std::string& status, const std::string& stop_reason) {
+Json make_summary(const Scenario& scenario, const Simulation& sim, double wall,
+                  const RunOptions& options, const std::string& status,
+                  const std::string& stop_reason) {
   Json plugins = Json::array();
   const auto add_plugin = [&](const PluginInfo& i) {
-    plugins.push_back({{"kind", to_string(i.kind)}, {"name", i.name}, {"version", i.version}, {"file", i.file.string()}});
+    plugins.push_back({{"kind", to_string(i.kind)},
+                       {"name", i.name},
+                       {"version", i.version},
+                       {"file", i.file.string()}});
   };
   add_plugin(sim.contact_info);
   if (sim.bond_model) add_plugin(sim.bond_info);
@@ -149,34 +160,39 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall, 
                         {"contacts", g.contacts}});
   }
   const auto& ph = sim.phase_times();
-  Json summary{{"scenario", scenario.name()},
-              {"status", status},
-              {"stop_reason", stop_reason},
-              {"particles", sim.particles.size()},
-              {"particles_removed", sim.particles_removed()},
-              {"solid_volume_m3", solid_volume(sim.particles)},
-              {"total_mass_kg", std::accumulate(sim.particles.mass.begin(), sim.particles.mass.end(), 0.0)},
-              {"contacts", sim.pair_contacts().size() + sim.wall_contacts().size()},
-              {"particle_contacts", sim.pair_contacts().size()},
-              {"geometry_contacts", sim.wall_contacts().size()},
-              {"steps", sim.steps()},
-              {"dt_s", sim.dt},
-              {"dt_rayleigh_s", rayleigh_timestep(sim.particles, sim.materials)},
-              {"simulated_time_s", sim.time()},
-              {"wall_time_s", wall},
-              {"steps_per_second", wall > 0 ? static_cast<double>(sim.steps()) / wall : 0.0},
-              {"threads", options.threads},
-              {"neighbor_rebuilds", sim.neighbors.rebuild_count()},
-              {"phase_time_s",
-               {{"neighbor", ph.neighbor}, {"contacts", ph.contacts}, {"bonds", ph.bonds}, {"integration", ph.integration}}},
-              {"kinetic_energy_J", sim.kinetic_energy()},
-              {"linear_momentum_kg_m_per_s", vec_json(sim.linear_momentum())},
-              {"plugins", plugins},
-              {"geometry", geometry},
-              {"seed", scenario.document["seed"]},
-              {"bonds", bond_summary(sim)}};
+  Json summary{
+      {"scenario", scenario.name()},
+      {"status", status},
+      {"stop_reason", stop_reason},
+      {"particles", sim.particles.size()},
+      {"particles_removed", sim.particles_removed()},
+      {"solid_volume_m3", solid_volume(sim.particles)},
+      {"total_mass_kg", std::accumulate(sim.particles.mass.begin(), sim.particles.mass.end(), 0.0)},
+      {"contacts", sim.pair_contacts().size() + sim.wall_contacts().size()},
+      {"particle_contacts", sim.pair_contacts().size()},
+      {"geometry_contacts", sim.wall_contacts().size()},
+      {"steps", sim.steps()},
+      {"dt_s", sim.dt},
+      {"dt_rayleigh_s", rayleigh_timestep(sim.particles, sim.materials)},
+      {"simulated_time_s", sim.time()},
+      {"wall_time_s", wall},
+      {"steps_per_second", wall > 0 ? static_cast<double>(sim.steps()) / wall : 0.0},
+      {"threads", options.threads},
+      {"neighbor_rebuilds", sim.neighbors.rebuild_count()},
+      {"phase_time_s",
+       {{"neighbor", ph.neighbor},
+        {"contacts", ph.contacts},
+        {"bonds", ph.bonds},
+        {"integration", ph.integration}}},
+      {"kinetic_energy_J", sim.kinetic_energy()},
+      {"linear_momentum_kg_m_per_s", vec_json(sim.linear_momentum())},
+      {"plugins", plugins},
+      {"geometry", geometry},
+      {"seed", scenario.document["seed"]},
+      {"bonds", bond_summary(sim)}};
   if (sim.bond_model) {  // the bond KPIs also at the top level, as the compression study reads them
-    for (const char* key : {"bonds_initial", "coordination_number", "bonds_broken", "bonds_broken_by_mode"}) {
+    for (const char* key :
+         {"bonds_initial", "coordination_number", "bonds_broken", "bonds_broken_by_mode"}) {
       summary[key] = summary["bonds"][key];
     }
   }
@@ -201,9 +217,11 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   StopCriteria stop;
   if (doc["stop"].contains("end_time")) stop.end_time = doc["stop"]["end_time"].get<double>();
   if (doc["stop"].contains("max_steps")) stop.max_steps = doc["stop"]["max_steps"].get<double>();
-  if (doc["stop"].contains("max_wall_time")) stop.max_wall_time = doc["stop"]["max_wall_time"].get<double>();
+  if (doc["stop"].contains("max_wall_time"))
+    stop.max_wall_time = doc["stop"]["max_wall_time"].get<double>();
   double planned_steps = std::min(stop.max_steps, std::ceil(stop.end_time / sim.dt));
-  if (sim.protocol->planned_steps(sim) > 0.0) planned_steps = std::min(planned_steps, sim.protocol->planned_steps(sim));
+  if (sim.protocol->planned_steps(sim) > 0.0)
+    planned_steps = std::min(planned_steps, sim.protocol->planned_steps(sim));
   if (!std::isfinite(planned_steps)) {
     throw InputError("/stop", "needs end_time or max_steps (or a compression protocol)");
   }
@@ -215,20 +233,24 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   VtkSeries vtk(options.out_dir);
   std::optional<BreakLog> break_log;
   if (sim.bond_model) break_log.emplace(options.out_dir / "breaks.csv");
-  const auto bond_frame = [&]() -> const BondStore* { return sim.bonds_created() ? &sim.bonds : nullptr; };
+  const auto bond_frame = [&]() -> const BondStore* {
+    return sim.bonds_created() ? &sim.bonds : nullptr;
+  };
   const auto vtk_frames = doc["output"]["vtk_frames"].get<std::uint64_t>();
   const auto force_rows = doc["output"]["force_samples"].get<std::uint64_t>();
   const auto every = [&](std::uint64_t count) {
-    return count == 0 ? std::numeric_limits<std::uint64_t>::max()
-                      : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(planned_steps) / count);
+    return count == 0
+               ? std::numeric_limits<std::uint64_t>::max()
+               : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(planned_steps) / count);
   };
   const std::uint64_t vtk_every = every(vtk_frames);
   const std::uint64_t force_every = every(force_rows);
 
   if (!options.quiet) {
-    spdlog::info("{}: {} particles, {} geometries, dt = {:.4g} s (Rayleigh {:.4g} s), about {:.0f} steps",
-                 scenario.name(), sim.particles.size(), sim.geometry.size(), sim.dt,
-                 rayleigh_timestep(sim.particles, sim.materials), planned_steps);
+    spdlog::info(
+        "{}: {} particles, {} geometries, dt = {:.4g} s (Rayleigh {:.4g} s), about {:.0f} steps",
+        scenario.name(), sim.particles.size(), sim.geometry.size(), sim.dt,
+        rayleigh_timestep(sim.particles, sim.materials), planned_steps);
   }
   const auto t0 = Clock::now();
   auto last_report = t0;
@@ -262,8 +284,10 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
       if (n % vtk_every == 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
       if (n % 256 == 0) {
         if (!warned_contact_step && sim.dt > 0.3 * sim.contact_period_bound()) {
-          spdlog::warn("step {}: dt = {:.4g} s exceeds 0.3 of the shortest Hertz contact period bound {:.4g} s",
-                       n, sim.dt, sim.contact_period_bound());
+          spdlog::warn(
+              "step {}: dt = {:.4g} s exceeds 0.3 of the shortest Hertz contact period bound "
+              "{:.4g} s",
+              n, sim.dt, sim.contact_period_bound());
           warned_contact_step = true;
         }
         const auto now = Clock::now();
@@ -275,10 +299,11 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
         }
         if (!options.quiet && since >= options.progress_interval_s) {
           const double rate = static_cast<double>(n - last_steps) / since;
-          const double frac = std::min(1.0, std::max(stop.fraction(sim), sim.protocol->progress(sim)));
+          const double frac =
+              std::min(1.0, std::max(stop.fraction(sim), sim.protocol->progress(sim)));
           const double eta = rate > 0 ? (planned_steps - static_cast<double>(n)) / rate : 0.0;
-          spdlog::info("{:5.1f} % | step {} | t = {:.4g} s | {:.0f} steps/s | ETA {:.0f} s", 100.0 * frac, n,
-                       sim.time(), rate, eta);
+          spdlog::info("{:5.1f} % | step {} | t = {:.4g} s | {:.0f} steps/s | ETA {:.0f} s",
+                       100.0 * frac, n, sim.time(), rate, eta);
           last_report = now;
           last_steps = n;
         }
@@ -297,14 +322,16 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
     throw;
   }
   // A compression run that ended on a stop criterion before failing did not fail.
-  if (status == "completed" && sim.protocol->status() != "completed") status = sim.protocol->status();
+  if (status == "completed" && sim.protocol->status() != "completed")
+    status = sim.protocol->status();
   forces.write(sim);
   forces.flush();
   if (break_log) {
     break_log->write_new(sim);
     break_log->flush();
   }
-  if (vtk_frames > 0 && sim.steps() % vtk_every != 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
+  if (vtk_frames > 0 && sim.steps() % vtk_every != 0)
+    vtk.write_frame(sim.time(), sim.particles, bond_frame());
   Json summary = make_summary(scenario, sim, elapsed(), options, status, stop_reason);
   summary["vtk_frames"] = vtk.frames();
   summary.update(sim.protocol->finish(options.out_dir, sim));

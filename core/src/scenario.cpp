@@ -20,15 +20,18 @@ namespace {
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
-Vec3 to_vec3(const Json& a) { return Vec3(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()); }
+Vec3 to_vec3(const Json& a) {
+  return Vec3(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>());
+}
 
 /// Validates `/…/params` of a model reference against the plugin's schema and fills defaults.
-void validate_model(Json& ref, PluginKind kind, const std::string& pointer, const PluginRegistry& registry) {
+void validate_model(Json& ref, PluginKind kind, const std::string& pointer,
+                    const PluginRegistry& registry) {
   const std::string name = ref.at("model").get<std::string>();
   const PluginInfo* info = registry.find(kind, name);
   if (!info) {
-    throw InputError(pointer + "/model", std::string("unknown ") + to_string(kind) + " model '" + name +
-                                             "' (loaded: " + registry.names(kind) + ")");
+    throw InputError(pointer + "/model", std::string("unknown ") + to_string(kind) + " model '" +
+                                             name + "' (loaded: " + registry.names(kind) + ")");
   }
   if (!ref.contains("params")) ref["params"] = Json::object();
   const Json schema = parse_schema_text(info->parameter_schema.c_str(), name);
@@ -57,9 +60,11 @@ void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& regist
     if (name.empty()) throw InputError("/materials", "material names must not be empty");
   }
   Json& particles = doc["particles"];
-  const int sources = static_cast<int>(particles.contains("inline")) + static_cast<int>(particles.contains("file")) +
+  const int sources = static_cast<int>(particles.contains("inline")) +
+                      static_cast<int>(particles.contains("file")) +
                       static_cast<int>(particles.contains("generator"));
-  if (sources != 1) throw InputError("/particles", "exactly one of 'inline', 'file', 'generator' is required");
+  if (sources != 1)
+    throw InputError("/particles", "exactly one of 'inline', 'file', 'generator' is required");
   require_material(doc, particles.at("material").get<std::string>(), "/particles/material");
 
   std::set<std::string> particle_materials{particles.at("material").get<std::string>()};
@@ -75,7 +80,8 @@ void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& regist
   }
   if (particles.contains("file")) {
     const fs::path path = base_dir / particles["file"]["path"].get<std::string>();
-    if (!fs::is_regular_file(path)) throw InputError("/particles/file/path", "file not found: " + path.string());
+    if (!fs::is_regular_file(path))
+      throw InputError("/particles/file/path", "file not found: " + path.string());
   }
   if (particles.contains("generator")) {
     validate_model(particles["generator"], PluginKind::packing, "/particles/generator", registry);
@@ -87,8 +93,11 @@ void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& regist
       throw InputError("/bond/model", "is required (a bond model name) unless /bond is null");
     }
     validate_model(doc["bond"], PluginKind::bond, "/bond", registry);
-    if (doc["bond"].contains("contact_radius_multiplier") && doc["bond"].contains("target_coordination_number")) {
-      throw InputError("/bond/target_coordination_number", "give either contact_radius_multiplier or target_coordination_number, not both");
+    if (doc["bond"].contains("contact_radius_multiplier") &&
+        doc["bond"].contains("target_coordination_number")) {
+      throw InputError(
+          "/bond/target_coordination_number",
+          "give either contact_radius_multiplier or target_coordination_number, not both");
     }
   }
 
@@ -98,7 +107,8 @@ void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& regist
     Json& g = doc["geometry"][k];
     const std::string ptr = "/geometry/" + std::to_string(k);
     if (!geometry_names.insert(g["name"].get<std::string>()).second) {
-      throw InputError(ptr + "/name", "duplicate geometry name '" + g["name"].get<std::string>() + "'");
+      throw InputError(ptr + "/name",
+                       "duplicate geometry name '" + g["name"].get<std::string>() + "'");
     }
     require_material(doc, g["material"].get<std::string>(), ptr + "/material");
     geometry_materials.insert(g["material"].get<std::string>());
@@ -110,7 +120,8 @@ void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& regist
     if (!protocol.contains("plate_material")) {
       throw InputError("/protocol/plate_material", "is required for a compression protocol");
     }
-    require_material(doc, protocol["plate_material"].get<std::string>(), "/protocol/plate_material");
+    require_material(doc, protocol["plate_material"].get<std::string>(),
+                     "/protocol/plate_material");
     geometry_materials.insert(protocol["plate_material"].get<std::string>());
   }
 
@@ -127,7 +138,8 @@ void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& regist
   }
   const auto require_pair = [&](const std::string& a, const std::string& b) {
     if (!defined.count(std::minmax(a, b))) {
-      throw InputError("/interactions", "missing interaction between materials '" + a + "' and '" + b + "'");
+      throw InputError("/interactions",
+                       "missing interaction between materials '" + a + "' and '" + b + "'");
     }
   };
   for (const auto& a : particle_materials) {
@@ -145,11 +157,13 @@ void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& regist
   if (doc.contains("domain")) {
     const Json& d = doc["domain"];
     if (d.contains("min") != d.contains("max")) {
-      throw InputError(d.contains("min") ? "/domain/max" : "/domain/min", "is required with the other corner");
+      throw InputError(d.contains("min") ? "/domain/max" : "/domain/min",
+                       "is required with the other corner");
     }
     if (d.contains("min")) {
       const Vec3 lo = to_vec3(d["min"]), hi = to_vec3(d["max"]);
-      if (!((lo.array() < hi.array()).all())) throw InputError("/domain/max", "must exceed /domain/min in every component");
+      if (!((lo.array() < hi.array()).all()))
+        throw InputError("/domain/max", "must exceed /domain/min in every component");
     }
   }
 }
@@ -188,19 +202,23 @@ Scenario load_scenario_file(const fs::path& file, PluginRegistry& registry) {
   return load_scenario(std::move(doc), fs::absolute(file).parent_path(), registry);
 }
 
-std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const PluginRegistry& registry) {
+std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
+                                             const PluginRegistry& registry) {
   const Json& doc = scenario.document;
   auto sim = std::make_unique<Simulation>();
 
   for (const auto& [name, m] : doc["materials"].items()) {
-    sim->materials.add(Material{name, m["youngs_modulus"].get<double>(), m["poisson_ratio"].get<double>(),
-                                m["density"].get<double>()});
+    sim->materials.add(Material{name, m["youngs_modulus"].get<double>(),
+                                m["poisson_ratio"].get<double>(), m["density"].get<double>()});
   }
-  const auto material_index = [&](const Json& name) { return *sim->materials.find(name.get<std::string>()); };
+  const auto material_index = [&](const Json& name) {
+    return *sim->materials.find(name.get<std::string>());
+  };
   for (const auto& it : doc["interactions"]) {
-    sim->materials.set_interaction(material_index(it["materials"][0]), material_index(it["materials"][1]),
-                                   InteractionProperties{it["friction"].get<double>(), it["rolling_friction"].get<double>(),
-                                                         it["restitution"].get<double>()});
+    sim->materials.set_interaction(
+        material_index(it["materials"][0]), material_index(it["materials"][1]),
+        InteractionProperties{it["friction"].get<double>(), it["rolling_friction"].get<double>(),
+                              it["restitution"].get<double>()});
   }
 
   // Particles.
@@ -232,22 +250,31 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
     std::vector<Sphere> spheres;
     if (pj.contains("file")) {
       std::optional<double> tol;
-      if (pj["file"].contains("overlap_tolerance")) tol = pj["file"]["overlap_tolerance"].get<double>();
-      spheres = read_packing_csv(scenario.base_dir / pj["file"]["path"].get<std::string>(), "/particles/file/path", tol);
+      if (pj["file"].contains("overlap_tolerance"))
+        tol = pj["file"]["overlap_tolerance"].get<double>();
+      spheres = read_packing_csv(scenario.base_dir / pj["file"]["path"].get<std::string>(),
+                                 "/particles/file/path", tol);
     } else {
-      auto gen = registry.create<PackingGenerator>(PluginKind::packing, pj["generator"]["model"].get<std::string>());
-      configure_with_pointer("/particles/generator/params", [&] { gen->configure(pj["generator"]["params"]); });
+      auto gen = registry.create<PackingGenerator>(PluginKind::packing,
+                                                   pj["generator"]["model"].get<std::string>());
+      configure_with_pointer("/particles/generator/params",
+                             [&] { gen->configure(pj["generator"]["params"]); });
       spheres = gen->generate(doc["seed"].get<std::uint64_t>());
-      if (spheres.empty()) throw InputError("/particles/generator", "the generator produced no spheres");
+      if (spheres.empty())
+        throw InputError("/particles/generator", "the generator produced no spheres");
     }
-    for (const auto& s : spheres) inits.push_back(ParticleInit{s.position, s.radius, Vec3::Zero(), Vec3::Zero(), default_material, false});
+    for (const auto& s : spheres)
+      inits.push_back(
+          ParticleInit{s.position, s.radius, Vec3::Zero(), Vec3::Zero(), default_material, false});
   }
   if (pj.contains("target_mass")) {
-    // Density from the packing's actual solid volume, so the pellet has the target mass (spec §5.6).
+    // Density from the packing's actual solid volume, so the pellet has the target mass (spec
+    // §5.6).
     double volume = 0.0;
     for (const auto& init : inits) {
       if (init.material != default_material) {
-        throw InputError("/particles/target_mass", "needs every particle to use /particles/material");
+        throw InputError("/particles/target_mass",
+                         "needs every particle to use /particles/material");
       }
       volume += 4.0 / 3.0 * kPi * init.radius * init.radius * init.radius;
     }
@@ -257,9 +284,11 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
   for (const auto& init : inits) sim->particles.add(init, sim->materials[init.material].density);
 
   // Models and geometry.
-  sim->contact_info = *registry.find(PluginKind::contact, doc["contact"]["model"].get<std::string>());
+  sim->contact_info =
+      *registry.find(PluginKind::contact, doc["contact"]["model"].get<std::string>());
   sim->contact_model = registry.create<ContactModel>(PluginKind::contact, sim->contact_info.name);
-  configure_with_pointer("/contact/params", [&] { sim->contact_model->configure(doc["contact"]["params"]); });
+  configure_with_pointer("/contact/params",
+                         [&] { sim->contact_model->configure(doc["contact"]["params"]); });
   for (std::size_t k = 0; k < doc["geometry"].size(); ++k) {
     const Json& g = doc["geometry"][k];
     GeometryEntry entry;
@@ -267,7 +296,8 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
     entry.info = *registry.find(PluginKind::geometry, g["model"].get<std::string>());
     entry.material = material_index(g["material"]);
     entry.object = registry.create<Geometry>(PluginKind::geometry, entry.info.name);
-    configure_with_pointer("/geometry/" + std::to_string(k) + "/params", [&] { entry.object->configure(g["params"]); });
+    configure_with_pointer("/geometry/" + std::to_string(k) + "/params",
+                           [&] { entry.object->configure(g["params"]); });
     sim->geometry.push_back(std::move(entry));
   }
   sim->seed = doc["seed"].get<std::uint64_t>();
@@ -296,8 +326,9 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
   if (sim->fixed_dt) {
     sim->dt = ts["value"].get<double>();
     if (sim->dt > dt_rayleigh) {
-      throw InputError("/time_step/value", "time step " + format_number(sim->dt) + " s exceeds the stable limit " +
-                                               format_number(dt_rayleigh) + " s (Rayleigh time step, paper Eq. 20)");
+      throw InputError("/time_step/value",
+                       "time step " + format_number(sim->dt) + " s exceeds the stable limit " +
+                           format_number(dt_rayleigh) + " s (Rayleigh time step, paper Eq. 20)");
     }
   } else {
     sim->dt = ts["rayleigh_fraction"].get<double>() * dt_rayleigh;
@@ -312,7 +343,8 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
     }
   }
 
-  // Domain: given, or the initial extent of particles and geometry anchors enlarged by its size on every side.
+  // Domain: given, or the initial extent of particles and geometry anchors enlarged by its size on
+  // every side.
   sim->remove_escaped = doc.contains("domain") && doc["domain"]["on_exit"] == "remove";
   if (doc.contains("domain") && doc["domain"].contains("min")) {
     sim->domain_min = to_vec3(doc["domain"]["min"]);
@@ -336,9 +368,11 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
   // Input problems that only show with the particles in place are input errors, not run errors.
   for (std::size_t i = 0; i < sim->particles.size(); ++i) {
     const Vec3& x = sim->particles.position[i];
-    if ((x.array() < sim->domain_min.array()).any() || (x.array() > sim->domain_max.array()).any()) {
-      throw InputError("/domain", "particle " + std::to_string(i) + " at (" + format_number(x.x()) + ", " +
-                                      format_number(x.y()) + ", " + format_number(x.z()) + ") m lies outside the domain");
+    if ((x.array() < sim->domain_min.array()).any() ||
+        (x.array() > sim->domain_max.array()).any()) {
+      throw InputError("/domain", "particle " + std::to_string(i) + " at (" + format_number(x.x()) +
+                                      ", " + format_number(x.y()) + ", " + format_number(x.z()) +
+                                      ") m lies outside the domain");
     }
   }
   {
@@ -348,8 +382,8 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const Plu
       const Index i = close.first[k], j = close.second[k];
       const double d = (sim->particles.position[j] - sim->particles.position[i]).norm();
       if (d <= 1e-9 * (sim->particles.radius[i] + sim->particles.radius[j])) {
-        throw InputError("/particles", "particles " + std::to_string(i) + " and " + std::to_string(j) +
-                                           " have coincident centres");
+        throw InputError("/particles", "particles " + std::to_string(i) + " and " +
+                                           std::to_string(j) + " have coincident centres");
       }
     }
   }

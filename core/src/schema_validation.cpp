@@ -34,9 +34,12 @@ std::string to_pointer(const std::vector<std::string>& tokens) {
   for (const auto& t : tokens) {
     p += '/';
     for (char c : t) {
-      if (c == '~') p += "~0";
-      else if (c == '/') p += "~1";
-      else p += c;
+      if (c == '~')
+        p += "~0";
+      else if (c == '/')
+        p += "~1";
+      else
+        p += c;
     }
   }
   return p;
@@ -51,7 +54,8 @@ const Json* resolve(const Json& root, const Json* node) {
   return node;
 }
 
-/// The schema that governs the instance at `tokens` (following properties, additionalProperties, items).
+/// The schema that governs the instance at `tokens` (following properties, additionalProperties,
+/// items).
 const Json* schema_at(const Json& root, const std::vector<std::string>& tokens) {
   const Json* node = resolve(root, &root);
   for (const auto& t : tokens) {
@@ -60,7 +64,8 @@ const Json* schema_at(const Json& root, const std::vector<std::string>& tokens) 
       node = &(*node)["properties"][t];
     } else if (node->contains("items") && (*node)["items"].is_object()) {
       node = &(*node)["items"];
-    } else if (node->contains("additionalProperties") && (*node)["additionalProperties"].is_object()) {
+    } else if (node->contains("additionalProperties") &&
+               (*node)["additionalProperties"].is_object()) {
       node = &(*node)["additionalProperties"];
     } else {
       return nullptr;
@@ -81,9 +86,13 @@ std::string range_rule(const Json& node) {
   const bool has_hi = node.contains("maximum") || node.contains("exclusiveMaximum");
   const bool lo_open = node.contains("exclusiveMinimum");
   const bool hi_open = node.contains("exclusiveMaximum");
-  const std::string lo = has_lo ? number_text(node.at(lo_open ? "exclusiveMinimum" : "minimum")) : "";
-  const std::string hi = has_hi ? number_text(node.at(hi_open ? "exclusiveMaximum" : "maximum")) : "";
-  if (has_lo && has_hi) return "must be in " + std::string(lo_open ? "(" : "[") + lo + ", " + hi + (hi_open ? ")" : "]");
+  const std::string lo =
+      has_lo ? number_text(node.at(lo_open ? "exclusiveMinimum" : "minimum")) : "";
+  const std::string hi =
+      has_hi ? number_text(node.at(hi_open ? "exclusiveMaximum" : "maximum")) : "";
+  if (has_lo && has_hi)
+    return "must be in " + std::string(lo_open ? "(" : "[") + lo + ", " + hi +
+           (hi_open ? ")" : "]");
   if (has_lo) return std::string("must be ") + (lo_open ? "> " : ">= ") + lo;
   if (has_hi) return std::string("must be ") + (hi_open ? "< " : "<= ") + hi;
   return "is out of range";
@@ -94,7 +103,8 @@ std::string range_rule(const Json& node) {
 std::string quoted_name(const std::string& description, const std::string& marker) {
   const auto begin = description.find(marker);
   const auto end = description.rfind('\'');
-  if (begin == std::string::npos || end == std::string::npos || end < begin + marker.size()) return {};
+  if (begin == std::string::npos || end == std::string::npos || end < begin + marker.size())
+    return {};
   return description.substr(begin + marker.size(), end - begin - marker.size());
 }
 
@@ -117,27 +127,35 @@ std::pair<std::string, std::string> describe(const Json& schema, std::vector<std
   if (node && node->is_object()) {
     if (d.find("'type' constraint") != std::string::npos && node->contains("type")) {
       const Json& t = (*node)["type"];
-      return {to_pointer(tokens), "must be of type " + (t.is_string() ? t.get<std::string>() : t.dump())};
+      return {to_pointer(tokens),
+              "must be of type " + (t.is_string() ? t.get<std::string>() : t.dump())};
     }
     if (d.find("enum") != std::string::npos && node->contains("enum")) {
       return {to_pointer(tokens), "must be one of " + (*node)["enum"].dump()};
     }
-    if (d.find("Expected number") != std::string::npos) return {to_pointer(tokens), range_rule(*node)};
+    if (d.find("Expected number") != std::string::npos)
+      return {to_pointer(tokens), range_rule(*node)};
     if (d.find("Array should contain") != std::string::npos) {
       const auto lo = node->value("minItems", 0);
       const auto hi = node->value("maxItems", -1);
-      if (lo == hi) return {to_pointer(tokens), "must have exactly " + std::to_string(lo) + " items"};
-      return {to_pointer(tokens), "must have " + std::to_string(lo) + (hi >= 0 ? " to " + std::to_string(hi) : " or more") + " items"};
+      if (lo == hi)
+        return {to_pointer(tokens), "must have exactly " + std::to_string(lo) + " items"};
+      return {to_pointer(tokens), "must have " + std::to_string(lo) +
+                                      (hi >= 0 ? " to " + std::to_string(hi) : " or more") +
+                                      " items"};
     }
-    if (d.find("String should be no fewer") != std::string::npos) return {to_pointer(tokens), "must not be empty"};
-    if (d.find("Object should have no fewer") != std::string::npos) return {to_pointer(tokens), "must not be empty"};
+    if (d.find("String should be no fewer") != std::string::npos)
+      return {to_pointer(tokens), "must not be empty"};
+    if (d.find("Object should have no fewer") != std::string::npos)
+      return {to_pointer(tokens), "must not be empty"};
   }
   return {to_pointer(tokens), d};
 }
 
 }  // namespace
 
-void validate_against_schema(const Json& schema, const Json& instance, const std::string& pointer_prefix) {
+void validate_against_schema(const Json& schema, const Json& instance,
+                             const std::string& pointer_prefix) {
   valijson::Schema compiled;
   valijson::SchemaParser parser;
   valijson::adapters::NlohmannJsonAdapter schema_adapter(schema);
@@ -164,7 +182,8 @@ void validate_against_schema(const Json& schema, const Json& instance, const std
       found = true;
     }
   }
-  if (!found) throw InputError(pointer_prefix.empty() ? "/" : pointer_prefix, "does not match the schema");
+  if (!found)
+    throw InputError(pointer_prefix.empty() ? "/" : pointer_prefix, "does not match the schema");
   auto [pointer, rule] = describe(schema, best_tokens, best_description);
   const std::string full = pointer_prefix + pointer;
   throw InputError(full.empty() ? "/" : full, rule);
@@ -179,17 +198,21 @@ void apply_schema_defaults(const Json& schema, Json& instance) {
       if (value.is_object() && node->contains("properties")) {
         for (const auto& [key, sub] : (*node)["properties"].items()) {
           const Json* s = resolve(root, &sub);
-          // A "default" may sit beside a "$ref" (draft 7 ignores siblings for validation, not for us).
+          // A "default" may sit beside a "$ref" (draft 7 ignores siblings for validation, not for
+          // us).
           const Json* with_default = sub.is_object() && sub.contains("default") ? &sub : s;
-          if (!value.contains(key) && with_default->is_object() && with_default->contains("default")) {
+          if (!value.contains(key) && with_default->is_object() &&
+              with_default->contains("default")) {
             value[key] = (*with_default)["default"];
           }
           if (value.contains(key)) fill(s, value[key]);
         }
       }
-      if (value.is_object() && node->contains("additionalProperties") && (*node)["additionalProperties"].is_object()) {
+      if (value.is_object() && node->contains("additionalProperties") &&
+          (*node)["additionalProperties"].is_object()) {
         for (auto& [key, sub] : value.items()) {
-          if (!(node->contains("properties") && (*node)["properties"].contains(key))) fill(&(*node)["additionalProperties"], sub);
+          if (!(node->contains("properties") && (*node)["properties"].contains(key)))
+            fill(&(*node)["additionalProperties"], sub);
         }
       }
       if (value.is_array() && node->contains("items") && (*node)["items"].is_object()) {

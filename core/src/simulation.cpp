@@ -74,7 +74,8 @@ void Simulation::compute_loads(double history_dt) {
   auto t0 = Clock::now();
   particles.zero_loads();
   if (gravity.squaredNorm() > 0.0) {
-    for (std::size_t i = 0; i < particles.size(); ++i) particles.force[i] = particles.mass[i] * gravity;
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      particles.force[i] = particles.mass[i] * gravity;
   }
   for (std::size_t i = 0; i < applied_force.size(); ++i) particles.force[i] += applied_force[i];
   for (std::size_t i = 0; i < applied_torque.size(); ++i) particles.torque[i] += applied_torque[i];
@@ -105,7 +106,10 @@ void Simulation::create_bonds() {
   }
   for (const auto& [i, j] : find_bond_pairs(particles, bond_creation.contact_radius_multiplier)) {
     // α is the particle with the lower stable id.
-    if (particles.id[i] < particles.id[j]) bonds.add(i, j); else bonds.add(j, i);
+    if (particles.id[i] < particles.id[j])
+      bonds.add(i, j);
+    else
+      bonds.add(j, i);
   }
   bond_model->initialize(particles, bonds, seed);
   excluded_pairs_.clear();
@@ -120,7 +124,8 @@ void Simulation::create_bonds() {
   dt_bond_limit_ = bonds.size() > 0 ? bond_model->critical_timestep(particles, bonds)
                                     : std::numeric_limits<double>::infinity();
   if (fixed_dt && dt > dt_bond_limit_) {
-    throw RunError(steps_, "time step " + format_number(dt) + " s exceeds the bond stability limit " +
+    throw RunError(steps_, "time step " + format_number(dt) +
+                               " s exceeds the bond stability limit " +
                                format_number(dt_bond_limit_) + " s");
   }
   if (!fixed_dt) dt = std::min(dt, bond_fraction * dt_bond_limit_);
@@ -141,8 +146,9 @@ void Simulation::compute_bonds(double history_dt) {
   }
   for (const BreakEvent& e : new_breaks_) {
     const Index i = bonds.first[e.bond], j = bonds.second[e.bond];
-    breaks.push_back(BreakRecord{e, time_ + history_dt, steps_ + (history_dt > 0.0 ? 1 : 0), particles.id[i],
-                                 particles.id[j], 0.5 * (particles.position[i] + particles.position[j])});
+    breaks.push_back(BreakRecord{e, time_ + history_dt, steps_ + (history_dt > 0.0 ? 1 : 0),
+                                 particles.id[i], particles.id[j],
+                                 0.5 * (particles.position[i] + particles.position[j])});
     // From the next step the pair is an ordinary contact pair with fresh history.
     const auto key = NeighborList::key(std::min(i, j), std::max(i, j));
     const auto it = std::lower_bound(excluded_pairs_.begin(), excluded_pairs_.end(), key);
@@ -157,8 +163,12 @@ void Simulation::apply_local_damping() {
     for (int a = 0; a < 3; ++a) {
       const double v = particles.velocity[i][a];
       const double w = particles.angular_velocity[i][a];
-      if (v != 0.0) particles.force[i][a] -= local_damping * std::abs(particles.force[i][a]) * (v > 0 ? 1.0 : -1.0);
-      if (w != 0.0) particles.torque[i][a] -= local_damping * std::abs(particles.torque[i][a]) * (w > 0 ? 1.0 : -1.0);
+      if (v != 0.0)
+        particles.force[i][a] -=
+            local_damping * std::abs(particles.force[i][a]) * (v > 0 ? 1.0 : -1.0);
+      if (w != 0.0)
+        particles.torque[i][a] -=
+            local_damping * std::abs(particles.torque[i][a]) * (w > 0 ? 1.0 : -1.0);
     }
   }
 }
@@ -199,7 +209,8 @@ void Simulation::gather_pairs() {
       continue;
     }
     const double d = std::sqrt(d2);
-    pairs_.push(i, j, dx / d, d, reach - d, neighbors.tangential_spring[k], neighbors.rolling_spring[k]);
+    pairs_.push(i, j, dx / d, d, reach - d, neighbors.tangential_spring[k],
+                neighbors.rolling_spring[k]);
     pair_source_.push_back(static_cast<std::uint32_t>(k));
   }
 }
@@ -259,10 +270,14 @@ void Simulation::check_health() {
   removed_flag_.resize(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (removed_flag_[i]) continue;
-    const bool finite = p.position[i].allFinite() && p.velocity[i].allFinite() && p.angular_velocity[i].allFinite();
+    const bool finite =
+        p.position[i].allFinite() && p.velocity[i].allFinite() && p.angular_velocity[i].allFinite();
     const std::string who = "particle " + std::to_string(p.id[i]);
-    if (!finite) throw RunError(steps_, who + " has a non-finite position or velocity (numerical instability)");
-    if ((p.position[i].array() < domain_min.array()).any() || (p.position[i].array() > domain_max.array()).any()) {
+    if (!finite)
+      throw RunError(steps_,
+                     who + " has a non-finite position or velocity (numerical instability)");
+    if ((p.position[i].array() < domain_min.array()).any() ||
+        (p.position[i].array() > domain_max.array()).any()) {
       if (remove_escaped) {
         // Debris: freeze it where it left; outside the domain it meets nothing again. Its
         // remaining bonds go with it, counted apart from the bonds that broke.
@@ -280,8 +295,8 @@ void Simulation::check_health() {
         p.angular_velocity[i].setZero();
         continue;
       }
-      throw RunError(steps_, who + " left the domain " + format_vec(domain_min) + "-" + format_vec(domain_max) +
-                                 " at " + format_vec(p.position[i]));
+      throw RunError(steps_, who + " left the domain " + format_vec(domain_min) + "-" +
+                                 format_vec(domain_max) + " at " + format_vec(p.position[i]));
     }
     if (dt > 0.0 && p.velocity[i].norm() * dt > 0.5 * p.radius[i]) {
       throw RunError(steps_, who + " moves more than half its radius per step (speed " +

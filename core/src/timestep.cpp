@@ -11,7 +11,8 @@ double rayleigh_timestep(const ParticleStore& p, const MaterialTable& materials)
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Material& m = materials[p.material[i]];
     const double g = m.shear_modulus();
-    const double value = kPi * p.radius[i] * std::sqrt(m.density / g) / (0.1631 * m.poisson_ratio + 0.8766);
+    const double value =
+        kPi * p.radius[i] * std::sqrt(m.density / g) / (0.1631 * m.poisson_ratio + 0.8766);
     dt = std::min(dt, value);
   }
   return dt;

@@ -9,7 +9,8 @@ namespace pelletdem {
 namespace {
 
 void vector_array(std::ofstream& out, const char* name, const std::vector<Vec3>& v) {
-  out << "        <DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  out << "        <DataArray type=\"Float64\" Name=\"" << name
+      << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const auto& x : v) out << "          " << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
   out << "        </DataArray>\n";
 }
@@ -53,21 +54,23 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
-void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p, const BondStore& bonds) {
+void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
+                     const BondStore& bonds) {
   std::ofstream out(file);
   out.precision(9);
   const std::size_t n = bonds.size();
   out << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
       << "  <PolyData>\n"
-      << "    <Piece NumberOfPoints=\"" << p.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"" << n
-      << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+      << "    <Piece NumberOfPoints=\"" << p.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\""
+      << n << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
       << "      <Points>\n";
   vector_array(out, "position", p.position);
   out << "      </Points>\n"
       << "      <CellData Scalars=\"state\">\n"
       << "        <DataArray type=\"Int32\" Name=\"state\" format=\"ascii\">\n";
-  for (std::size_t b = 0; b < n; ++b) out << "          " << static_cast<int>(bonds.intact[b]) << '\n';
+  for (std::size_t b = 0; b < n; ++b)
+    out << "          " << static_cast<int>(bonds.intact[b]) << '\n';
   out << "        </DataArray>\n";
   const auto scalar = [&](const char* name, const std::vector<double>& v) {
     out << "        <DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
@@ -80,7 +83,8 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p, 
   out << "      </CellData>\n"
       << "      <Lines>\n"
       << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (std::size_t b = 0; b < n; ++b) out << "          " << bonds.first[b] << ' ' << bonds.second[b] << '\n';
+  for (std::size_t b = 0; b < n; ++b)
+    out << "          " << bonds.first[b] << ' ' << bonds.second[b] << '\n';
   out << "        </DataArray>\n"
       << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
   for (std::size_t b = 0; b < n; ++b) out << "          " << 2 * (b + 1) << '\n';
@@ -94,12 +98,14 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p, 
 
 namespace {
 
-void write_pvd(const std::filesystem::path& file, const std::vector<std::pair<double, std::string>>& entries) {
+void write_pvd(const std::filesystem::path& file,
+               const std::vector<std::pair<double, std::string>>& entries) {
   std::ofstream pvd(file);
   pvd.precision(12);
   pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
   for (const auto& [t, name] : entries) {
-    pvd << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << name << "\"/>\n";
+    pvd << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << name
+        << "\"/>\n";
   }
   pvd << "  </Collection>\n</VTKFile>\n";
 }

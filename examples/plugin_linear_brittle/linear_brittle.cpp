@@ -4,7 +4,8 @@
 //   N = k (L − L0)   (tension > 0), loads on the particles: F_α = +N n, F_β = −N n,
 //   n = (x_β − x_α)/L; the bond breaks when N ≥ F_t (tension) or −N ≥ F_c (compression).
 // A central force carries no moment, so angular momentum is conserved exactly.
-// Stability: one spring between lumped shares m/z of its particles, Δt ≤ 2/sqrt(k(z_α/m_α + z_β/m_β)).
+// Stability: one spring between lumped shares m/z of its particles, Δt ≤ 2/sqrt(k(z_α/m_α +
+// z_β/m_β)).
 #include <boost/dll/alias.hpp>
 #include <cmath>
 #include <limits>
@@ -32,16 +33,19 @@ class LinearBrittle final : public pelletdem::BondModel {
     bonds.state.resize(bonds.size() * kStride);
     std::vector<double> z(p.size(), 0.0);
     for (std::size_t b = 0; b < bonds.size(); ++b) {
-      bonds.state[b * kStride + kLength] = (p.position[bonds.second[b]] - p.position[bonds.first[b]]).norm();
+      bonds.state[b * kStride + kLength] =
+          (p.position[bonds.second[b]] - p.position[bonds.first[b]]).norm();
       z[bonds.first[b]] += 1.0;
       z[bonds.second[b]] += 1.0;
     }
     for (std::size_t b = 0; b < bonds.size(); ++b) {
-      const double lambda = k_ * (z[bonds.first[b]] / p.mass[bonds.first[b]] + z[bonds.second[b]] / p.mass[bonds.second[b]]);
+      const double lambda = k_ * (z[bonds.first[b]] / p.mass[bonds.first[b]] +
+                                  z[bonds.second[b]] / p.mass[bonds.second[b]]);
       lambda_max_ = std::max(lambda_max_, lambda);
     }
   }
-  void evaluate(const pelletdem::BondContext& ctx, BondStore& bonds, std::vector<pelletdem::BreakEvent>& breaks) override {
+  void evaluate(const pelletdem::BondContext& ctx, BondStore& bonds,
+                std::vector<pelletdem::BreakEvent>& breaks) override {
     const auto& p = ctx.particles;
     for (std::size_t b = 0; b < bonds.size(); ++b) {  // one call per step, the whole batch
       if (!bonds.intact[b]) continue;
@@ -60,7 +64,8 @@ class LinearBrittle final : public pelletdem::BondModel {
       if (modes != 0) {
         bonds.intact[b] = 0;
         breaks.push_back(pelletdem::BreakEvent{b, modes, force, -force, 0.0, tensile_, compressive_,
-                                               std::numeric_limits<double>::infinity(), 0.5 * force * force / k_});
+                                               std::numeric_limits<double>::infinity(),
+                                               0.5 * force * force / k_});
         continue;
       }
       bonds.force_on_first[b] = force * n;
@@ -70,7 +75,8 @@ class LinearBrittle final : public pelletdem::BondModel {
     }
   }
   double critical_timestep(const pelletdem::ParticleStore&, const BondStore&) const override {
-    return lambda_max_ > 0.0 ? 2.0 / std::sqrt(lambda_max_) : std::numeric_limits<double>::infinity();
+    return lambda_max_ > 0.0 ? 2.0 / std::sqrt(lambda_max_)
+                             : std::numeric_limits<double>::infinity();
   }
   double strain_energy(const BondStore& bonds) const override {
     double e = 0.0;
@@ -85,10 +91,13 @@ class LinearBrittle final : public pelletdem::BondModel {
   double k_ = 0.0, tensile_ = 0.0, compressive_ = 0.0, lambda_max_ = 0.0;
 };
 
-pelletdem::PluginObject* make_linear_brittle() { return new LinearBrittle(); }
+pelletdem::PluginObject* make_linear_brittle() {
+  return new LinearBrittle();
+}
 
 }  // namespace
 
-PELLETDEM_PLUGIN_TABLE(pelletdem::PluginEntry{pelletdem::PluginKind::bond, "linear_brittle", "0.1.0",
-                                              "Example: linear elastic-brittle central spring",
-                                              pelletdem_schema_linear_brittle, &make_linear_brittle})
+PELLETDEM_PLUGIN_TABLE(pelletdem::PluginEntry{
+    pelletdem::PluginKind::bond, "linear_brittle", "0.1.0",
+    "Example: linear elastic-brittle central spring", pelletdem_schema_linear_brittle,
+    &make_linear_brittle})

@@ -15,7 +15,8 @@ std::vector<std::pair<Index, Index>> find_bond_pairs(const ParticleStore& partic
 /// The CRM giving exactly round(target_cn · N) bonds: midway between the two sorted distance
 /// ratios around that count (spec §6). Throws std::invalid_argument if the CRM would be < 1
 /// or the count cannot be reached with CRM ≤ max_crm.
-double crm_for_coordination_number(const ParticleStore& particles, double target_cn, double max_crm = 3.0);
+double crm_for_coordination_number(const ParticleStore& particles, double target_cn,
+                                   double max_crm = 3.0);
 
 /// Distance ratios d_ij/(r_i + r_j) of all pairs with ratio < max_ratio, sorted ascending.
 std::vector<double> sorted_distance_ratios(const ParticleStore& particles, double max_ratio);

@@ -33,17 +33,17 @@ struct BondStore {
 /// A bond that broke in this step, as the model measured it.
 struct BreakEvent {
   std::size_t bond = 0;
-  std::uint8_t modes = 0;           ///< BreakMode flags met in the breaking step
-  double sigma_t = 0.0;             ///< largest tensile normal stress, Pa
-  double sigma_c = 0.0;             ///< largest compressive normal stress, Pa
-  double tau = 0.0;                 ///< largest shear stress, Pa
+  std::uint8_t modes = 0;                              ///< BreakMode flags met in the breaking step
+  double sigma_t = 0.0;                                ///< largest tensile normal stress, Pa
+  double sigma_c = 0.0;                                ///< largest compressive normal stress, Pa
+  double tau = 0.0;                                    ///< largest shear stress, Pa
   double limit_t = 0.0, limit_c = 0.0, limit_s = 0.0;  ///< the bond's strengths, Pa
-  double released_energy = 0.0;     ///< elastic energy stored in the bond, J
+  double released_energy = 0.0;                        ///< elastic energy stored in the bond, J
 };
 
 struct BondContext {
   const ParticleStore& particles;  ///< positions at n+1, velocities at n+½
-  double dt;                       ///< s; increments are dt·v½ and dt·w½ (0 for the initial evaluation)
+  double dt;  ///< s; increments are dt·v½ and dt·w½ (0 for the initial evaluation)
 };
 
 class BondModel : public PluginObject {
@@ -54,9 +54,11 @@ class BondModel : public PluginObject {
   /// change when particles are renumbered.
   virtual void initialize(const ParticleStore& particles, BondStore& bonds, std::uint64_t seed) = 0;
   /// Loads of every intact bond; bonds that fail are marked broken (no load applied) and reported.
-  virtual void evaluate(const BondContext& ctx, BondStore& bonds, std::vector<BreakEvent>& breaks) = 0;
+  virtual void evaluate(const BondContext& ctx, BondStore& bonds,
+                        std::vector<BreakEvent>& breaks) = 0;
   /// Stable time-step bound of the bond network (s).
-  virtual double critical_timestep(const ParticleStore& particles, const BondStore& bonds) const = 0;
+  virtual double critical_timestep(const ParticleStore& particles,
+                                   const BondStore& bonds) const = 0;
   /// Elastic energy stored in the intact bonds (J).
   virtual double strain_energy(const BondStore& bonds) const = 0;
 };

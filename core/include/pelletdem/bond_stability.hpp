@@ -15,7 +15,8 @@ namespace pelletdem {
 std::vector<double> bonds_per_particle(const ParticleStore& particles, const BondStore& bonds);
 
 /// λ_max of one bond's 12×12 stiffness (DOF [d_α θ_α d_β θ_β]) with the lumped mass shares.
-double bond_eigenvalue_bound(const Eigen::Matrix<double, 12, 12>& stiffness, const ParticleStore& particles,
-                             Index alpha, Index beta, const std::vector<double>& bonds_of);
+double bond_eigenvalue_bound(const Eigen::Matrix<double, 12, 12>& stiffness,
+                             const ParticleStore& particles, Index alpha, Index beta,
+                             const std::vector<double>& bonds_of);
 
 }  // namespace pelletdem

@@ -17,7 +17,8 @@ enum class StrengthTruncation { reject, clamp };
 template <class Generator>
 double draw_strength(Generator& rng, double mean, double cov, StrengthTruncation mode) {
   if (cov == 0.0) return mean;
-  if (mode == StrengthTruncation::clamp) return std::clamp(mean * (1.0 + cov * rng.normal()), 0.0, 2.0 * mean);
+  if (mode == StrengthTruncation::clamp)
+    return std::clamp(mean * (1.0 + cov * rng.normal()), 0.0, 2.0 * mean);
   for (;;) {
     const double n = rng.normal();
     if (std::abs(cov * n) <= 1.0) return mean * (1.0 + cov * n);
@@ -26,13 +27,15 @@ double draw_strength(Generator& rng, double mean, double cov, StrengthTruncation
 
 /// Seed of a bond's private stream: the scenario seed and the bond's end positions and radii,
 /// taken in a canonical (lexicographic) order so renumbering the particles changes nothing.
-inline std::uint64_t bond_stream_seed(std::uint64_t seed, const Vec3& xa, double ra, const Vec3& xb, double rb) {
+inline std::uint64_t bond_stream_seed(std::uint64_t seed, const Vec3& xa, double ra, const Vec3& xb,
+                                      double rb) {
   const auto bits = [](double v) {
     std::uint64_t u;
     std::memcpy(&u, &v, sizeof u);
     return u;
   };
-  const bool a_first = std::lexicographical_compare(xa.data(), xa.data() + 3, xb.data(), xb.data() + 3);
+  const bool a_first =
+      std::lexicographical_compare(xa.data(), xa.data() + 3, xb.data(), xb.data() + 3);
   const Vec3& p = a_first ? xa : xb;
   const Vec3& q = a_first ? xb : xa;
   std::uint64_t h = hash_combine(0x70656c6c6574ULL, seed);

@@ -18,9 +18,9 @@ struct CurvePoint {
 };
 
 struct ModulusSettings {
-  double window = 0.30;       ///< window height as a fraction of σ_f
-  double start_min = 0.10;    ///< first window start, fraction of σ_f
-  double start_max = 0.60;    ///< last window start
+  double window = 0.30;     ///< window height as a fraction of σ_f
+  double start_min = 0.10;  ///< first window start, fraction of σ_f
+  double start_max = 0.60;  ///< last window start
   double start_step = 0.05;
   std::size_t min_samples = 5;
 };
@@ -28,9 +28,9 @@ struct ModulusSettings {
 struct CurveAnalysis {
   bool valid = false;
   std::size_t peak_index = 0;
-  double peak_stress = 0.0;     ///< Pa
-  double strain_at_peak = 0.0;  ///< -
-  double youngs_modulus = 0.0;  ///< Pa (0 if no window had enough samples)
+  double peak_stress = 0.0;        ///< Pa
+  double strain_at_peak = 0.0;     ///< -
+  double youngs_modulus = 0.0;     ///< Pa (0 if no window had enough samples)
   double modulus_intercept = 0.0;  ///< Pa, the fit's a
   double modulus_r2 = 0.0;
   double window_start = 0.0, window_end = 0.0;  ///< fractions of σ_f of the chosen window
@@ -39,6 +39,7 @@ struct CurveAnalysis {
   nlohmann::json to_json() const;
 };
 
-CurveAnalysis analyze_curve(const std::vector<CurvePoint>& curve, const ModulusSettings& settings = {});
+CurveAnalysis analyze_curve(const std::vector<CurvePoint>& curve,
+                            const ModulusSettings& settings = {});
 
 }  // namespace pelletdem

@@ -19,16 +19,16 @@ namespace pelletdem {
 
 struct CompressionSettings {
   bool diametrical = false;
-  double closing_speed = 0.01;          ///< m/s, relative (or per plate with each_plate)
-  bool each_plate = false;              ///< closing_speed applies to each plate (spec A16)
+  double closing_speed = 0.01;  ///< m/s, relative (or per plate with each_plate)
+  bool each_plate = false;      ///< closing_speed applies to each plate (spec A16)
   std::string plate_material;
-  double sample_every_closing = 0.2e-6; ///< m of plate closing per sample
+  double sample_every_closing = 0.2e-6;  ///< m of plate closing per sample
   double drop_fraction = 0.2;
   int drop_samples = 5;
-  double min_failure_strain = 0.005;    ///< the drop criterion is armed beyond this strain
+  double min_failure_strain = 0.005;  ///< the drop criterion is armed beyond this strain
   double max_strain = 0.3;
-  double pellet_diameter = 6e-3;        ///< m, nominal (stress formulas)
-  double pellet_length = 20e-3;         ///< m, nominal
+  double pellet_diameter = 6e-3;  ///< m, nominal (stress formulas)
+  double pellet_length = 20e-3;   ///< m, nominal
 };
 
 struct CompressionSample {
@@ -39,7 +39,8 @@ struct CompressionSample {
 
 class CompressionProtocol final : public Protocol {
  public:
-  CompressionProtocol(CompressionSettings settings, Simulation& sim, const PluginRegistry& registry);
+  CompressionProtocol(CompressionSettings settings, Simulation& sim,
+                      const PluginRegistry& registry);
   void after_step(Simulation& sim) override;
   bool finished() const override { return finished_; }
   std::string status() const override { return status_; }
@@ -71,7 +72,8 @@ class CompressionProtocol final : public Protocol {
   std::vector<CompressionSample> samples_;
 };
 
-/// Writes stress_strain.png with gnuplot (curve, peak, modulus line); false if gnuplot is unavailable.
+/// Writes stress_strain.png with gnuplot (curve, peak, modulus line); false if gnuplot is
+/// unavailable.
 bool plot_stress_strain(const std::filesystem::path& curve_csv, const std::filesystem::path& png,
                         const CurveAnalysis& analysis, const std::string& title);
 

@@ -10,18 +10,18 @@ namespace pelletdem {
 
 /// Particle–particle contacts (physical spheres overlap, pair not bonded).
 struct PairContactBatch {
-  std::vector<Index> first;   ///< particle i (i < j)
-  std::vector<Index> second;  ///< particle j
-  std::vector<Vec3> normal;   ///< unit vector from i to j
+  std::vector<Index> first;      ///< particle i (i < j)
+  std::vector<Index> second;     ///< particle j
+  std::vector<Vec3> normal;      ///< unit vector from i to j
   std::vector<double> distance;  ///< centre distance d, m
   std::vector<double> overlap;   ///< δ_n = r_i + r_j − d > 0, m
   // History, read and updated by the model (global components).
   std::vector<Vec3> tangential_spring;  ///< δ_t, m
   std::vector<Vec3> rolling_spring;     ///< elastic rolling moment M_k, N·m
   // Output loads.
-  std::vector<Vec3> force_on_first;     ///< N; the load on j is its negative
-  std::vector<Vec3> torque_on_first;    ///< N·m
-  std::vector<Vec3> torque_on_second;   ///< N·m
+  std::vector<Vec3> force_on_first;    ///< N; the load on j is its negative
+  std::vector<Vec3> torque_on_first;   ///< N·m
+  std::vector<Vec3> torque_on_second;  ///< N·m
 
   std::size_t size() const { return first.size(); }
   void clear();

@@ -26,8 +26,10 @@ class ContactModel : public PluginObject {
   /// Precomputes per-material-pair constants (called once before the run).
   virtual void prepare(const MaterialTable& materials) = 0;
   /// Computes loads and updates history for the whole batch.
-  virtual void evaluate(const ContactContext& ctx, PairContactBatch& pairs, WallContactBatch& walls) = 0;
-  /// Smallest contact oscillation period bound 2·sqrt(m*/S_n) over the batch (s), for the runtime guard.
+  virtual void evaluate(const ContactContext& ctx, PairContactBatch& pairs,
+                        WallContactBatch& walls) = 0;
+  /// Smallest contact oscillation period bound 2·sqrt(m*/S_n) over the batch (s), for the runtime
+  /// guard.
   virtual double contact_period_bound(const ContactContext& ctx, const PairContactBatch& pairs,
                                       const WallContactBatch& walls) const = 0;
 };

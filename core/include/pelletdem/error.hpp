@@ -12,7 +12,9 @@ namespace pelletdem {
 class InputError : public std::runtime_error {
  public:
   InputError(std::string pointer, std::string rule)
-      : std::runtime_error(pointer + ": " + rule), pointer_(std::move(pointer)), rule_(std::move(rule)) {}
+      : std::runtime_error(pointer + ": " + rule),
+        pointer_(std::move(pointer)),
+        rule_(std::move(rule)) {}
   const std::string& pointer() const { return pointer_; }
   const std::string& rule() const { return rule_; }
 
@@ -31,7 +33,9 @@ class PluginError : public std::runtime_error {
 class RunError : public std::runtime_error {
  public:
   RunError(std::uint64_t step, std::string cause)
-      : std::runtime_error("step " + std::to_string(step) + ": " + cause), step_(step), cause_(std::move(cause)) {}
+      : std::runtime_error("step " + std::to_string(step) + ": " + cause),
+        step_(step),
+        cause_(std::move(cause)) {}
   std::uint64_t step() const { return step_; }
   const std::string& cause() const { return cause_; }
 

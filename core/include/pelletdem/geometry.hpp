@@ -13,12 +13,14 @@ class Geometry : public PluginObject {
  public:
   virtual void configure(const nlohmann::json& params) = 0;
   /// Appends every particle that touches this geometry (one call per geometry per step).
-  virtual void detect(const ParticleStore& particles, Index wall_index, WallContactBatch& out) const = 0;
+  virtual void detect(const ParticleStore& particles, Index wall_index,
+                      WallContactBatch& out) const = 0;
   /// Moves the geometry by its prescribed velocity over dt.
   virtual void advance(double dt) = 0;
   virtual Vec3 velocity() const = 0;
   virtual void set_velocity(const Vec3& v) = 0;
-  /// A point on the geometry and its inward normal (into the particle side), for protocols and output.
+  /// A point on the geometry and its inward normal (into the particle side), for protocols and
+  /// output.
   virtual Vec3 anchor() const = 0;
   virtual Vec3 inward_normal() const = 0;
   /// Signed distance of a point from the surface, positive on the particle side.

@@ -35,7 +35,9 @@ class MaterialTable {
 
   void set_interaction(Index a, Index b, const InteractionProperties& p);
   bool has_interaction(Index a, Index b) const { return defined_[a * size() + b] != 0; }
-  const InteractionProperties& interaction(Index a, Index b) const { return props_[a * size() + b]; }
+  const InteractionProperties& interaction(Index a, Index b) const {
+    return props_[a * size() + b];
+  }
 
  private:
   std::vector<Material> materials_;

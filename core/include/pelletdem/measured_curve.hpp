@@ -16,6 +16,7 @@ struct SpecimenGeometry {
 };
 
 /// Reads the CSV; errors name the line (InputError with pointer "<file>").
-std::vector<CurvePoint> read_measured_curve(const std::filesystem::path& file, const SpecimenGeometry& g);
+std::vector<CurvePoint> read_measured_curve(const std::filesystem::path& file,
+                                            const SpecimenGeometry& g);
 
 }  // namespace pelletdem

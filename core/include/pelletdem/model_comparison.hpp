@@ -15,17 +15,18 @@ namespace pelletdem {
 struct ComparisonRow {
   std::string case_name;
   std::string model;
-  std::string quantity;    ///< what was measured, with its unit
+  std::string quantity;  ///< what was measured, with its unit
   double measured = 0.0;
   double reference = 0.0;  ///< analytic value (NaN where there is none)
   double error = 0.0;      ///< relative error (absolute where the reference is 0)
   double tolerance = 0.0;
-  std::string verdict;     ///< "pass", "fail", or "info" (no reference)
+  std::string verdict;  ///< "pass", "fail", or "info" (no reference)
 };
 
 /// Runs the suite (schemas/comparison_suite.schema.json): {"models": [{"model", "params"}],
 /// "cases": [names], "compression": {...} optional}. Throws InputError for a bad suite.
-std::vector<ComparisonRow> run_comparison(const nlohmann::json& suite, const PluginRegistry& registry);
+std::vector<ComparisonRow> run_comparison(const nlohmann::json& suite,
+                                          const PluginRegistry& registry);
 
 /// Writes comparison.md and comparison.csv into `dir`.
 void write_comparison(const std::vector<ComparisonRow>& rows, const std::filesystem::path& dir);

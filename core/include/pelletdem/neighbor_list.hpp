@@ -12,9 +12,9 @@ namespace pelletdem {
 
 class NeighborList {
  public:
-  std::vector<Index> first;              ///< i < j
+  std::vector<Index> first;  ///< i < j
   std::vector<Index> second;
-  std::vector<Vec3> tangential_spring;   ///< contact history per pair (zero while apart)
+  std::vector<Vec3> tangential_spring;  ///< contact history per pair (zero while apart)
   std::vector<Vec3> rolling_spring;
 
   void set_skin(double skin) { skin_ = skin; }
@@ -26,7 +26,8 @@ class NeighborList {
   void invalidate() { reference_position_.clear(); }
   /// True if some particle moved more than half the skin since the last build.
   bool needs_rebuild(const ParticleStore& particles) const;
-  /// Rebuilds from a cell list; pairs whose key is in `excluded` (sorted keys, e.g. bonded pairs) are skipped.
+  /// Rebuilds from a cell list; pairs whose key is in `excluded` (sorted keys, e.g. bonded pairs)
+  /// are skipped.
   void rebuild(const ParticleStore& particles, const std::vector<std::uint64_t>& excluded);
 
   static std::uint64_t key(Index i, Index j) { return (static_cast<std::uint64_t>(i) << 32) | j; }

@@ -11,7 +11,8 @@
 namespace pelletdem {
 
 /// Reads a packing; throws InputError(pointer, "<file> line N: <what>") on bad content.
-/// With `overlap_tolerance`, a pair overlapping by more than that fraction of the smaller radius is an error.
+/// With `overlap_tolerance`, a pair overlapping by more than that fraction of the smaller radius is
+/// an error.
 std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const std::string& pointer,
                                      std::optional<double> overlap_tolerance = std::nullopt);
 /// Writes `x,y,z,r,id` with 17 significant digits (exact round trip).

@@ -18,10 +18,12 @@ struct CylinderContainer {
 };
 
 /// Cumulative mass fraction (equal density) at each distinct radius, ascending.
-std::vector<std::pair<double, double>> cumulative_mass_fractions(const std::vector<Sphere>& spheres);
+std::vector<std::pair<double, double>> cumulative_mass_fractions(
+    const std::vector<Sphere>& spheres);
 
 /// The report as JSON (SI units in the keys). CN = bonds/particles at each CRM.
-nlohmann::json packing_report(const std::vector<Sphere>& spheres, const std::optional<CylinderContainer>& container,
+nlohmann::json packing_report(const std::vector<Sphere>& spheres,
+                              const std::optional<CylinderContainer>& container,
                               std::optional<double> target_mass, const std::vector<double>& crms);
 
 }  // namespace pelletdem

@@ -16,7 +16,7 @@ struct PackingSpec {
   std::string model;
   nlohmann::json params;  ///< validated, defaults filled
   std::uint64_t seed = 1;
-  std::optional<double> target_mass;          ///< kg
+  std::optional<double> target_mass;           ///< kg
   std::optional<CylinderContainer> container;  ///< from params "diameter" and "length" when present
 };
 

@@ -9,29 +9,29 @@ namespace pelletdem {
 
 /// Initial state of one sphere, as read from a scenario, a file or a generator.
 struct ParticleInit {
-  Vec3 position = Vec3::Zero();        ///< m
-  double radius = 0.0;                 ///< m
-  Vec3 velocity = Vec3::Zero();        ///< m/s
-  Vec3 angular_velocity = Vec3::Zero();///< rad/s
+  Vec3 position = Vec3::Zero();          ///< m
+  double radius = 0.0;                   ///< m
+  Vec3 velocity = Vec3::Zero();          ///< m/s
+  Vec3 angular_velocity = Vec3::Zero();  ///< rad/s
   Index material = 0;
-  bool kinematic = false;              ///< prescribed v, w (not integrated)
+  bool kinematic = false;  ///< prescribed v, w (not integrated)
 };
 
 class ParticleStore {
  public:
-  std::vector<Vec3> position;          ///< m
-  std::vector<Vec3> velocity;          ///< m/s
-  std::vector<Vec3> angular_velocity;  ///< rad/s
-  std::vector<Vec3> force;             ///< N, zeroed every step
-  std::vector<Vec3> torque;            ///< N·m, zeroed every step
-  std::vector<double> radius;          ///< m
-  std::vector<double> mass;            ///< kg
-  std::vector<double> inv_mass;        ///< 1/kg (0 for kinematic particles)
-  std::vector<double> inertia;         ///< kg·m², solid sphere 2/5 m r²
-  std::vector<double> inv_inertia;     ///< 1/(kg·m²) (0 for kinematic particles)
-  std::vector<Index> material;         ///< index into the MaterialTable
-  std::vector<std::uint8_t> kinematic; ///< 1 = prescribed motion
-  std::vector<std::uint64_t> id;       ///< stable id (input order), survives reordering
+  std::vector<Vec3> position;           ///< m
+  std::vector<Vec3> velocity;           ///< m/s
+  std::vector<Vec3> angular_velocity;   ///< rad/s
+  std::vector<Vec3> force;              ///< N, zeroed every step
+  std::vector<Vec3> torque;             ///< N·m, zeroed every step
+  std::vector<double> radius;           ///< m
+  std::vector<double> mass;             ///< kg
+  std::vector<double> inv_mass;         ///< 1/kg (0 for kinematic particles)
+  std::vector<double> inertia;          ///< kg·m², solid sphere 2/5 m r²
+  std::vector<double> inv_inertia;      ///< 1/(kg·m²) (0 for kinematic particles)
+  std::vector<Index> material;          ///< index into the MaterialTable
+  std::vector<std::uint8_t> kinematic;  ///< 1 = prescribed motion
+  std::vector<std::uint64_t> id;        ///< stable id (input order), survives reordering
 
   std::size_t size() const { return position.size(); }
   /// Appends a sphere of the given density (kg/m³); returns its index.

@@ -18,12 +18,13 @@
 #endif
 
 /// Compiler, language and library versions that must match between the core and a plugin.
-#define PELLETDEM_BUILD_STAMP                                                          \
+#define PELLETDEM_BUILD_STAMP                                                             \
   "pelletdem-abi-" PELLETDEM_STRINGIFY(PELLETDEM_PLUGIN_ABI) " gcc-" PELLETDEM_STRINGIFY( \
       __GNUC__) "." PELLETDEM_STRINGIFY(__GNUC_MINOR__) " cxx-" PELLETDEM_STRINGIFY(__cplusplus)
 
 #define PELLETDEM_PLUGIN_TABLE_PREFIX "pelletdem_plugin_table_v"
-#define PELLETDEM_PLUGIN_TABLE_SYMBOL PELLETDEM_CONCAT(pelletdem_plugin_table_v, PELLETDEM_PLUGIN_ABI)
+#define PELLETDEM_PLUGIN_TABLE_SYMBOL \
+  PELLETDEM_CONCAT(pelletdem_plugin_table_v, PELLETDEM_PLUGIN_ABI)
 
 namespace pelletdem {
 
@@ -60,15 +61,15 @@ using PluginTableFunction = const PluginTable*();
 
 /// Declares the plugin table of a library. Use once per plugin library:
 ///   PELLETDEM_PLUGIN_TABLE(entry_a, entry_b)
-#define PELLETDEM_PLUGIN_TABLE(...)                                                        \
-  namespace {                                                                              \
-  const ::pelletdem::PluginEntry pelletdem_plugin_entries[] = {__VA_ARGS__};              \
-  const ::pelletdem::PluginTable* pelletdem_plugin_table_function() {                      \
-    static const ::pelletdem::PluginTable table{                                           \
-        PELLETDEM_PLUGIN_ABI, PELLETDEM_BUILD_STAMP,                                       \
-        sizeof(pelletdem_plugin_entries) / sizeof(pelletdem_plugin_entries[0]),           \
-        pelletdem_plugin_entries};                                                         \
-    return &table;                                                                         \
-  }                                                                                        \
-  }                                                                                        \
+#define PELLETDEM_PLUGIN_TABLE(...)                                             \
+  namespace {                                                                   \
+  const ::pelletdem::PluginEntry pelletdem_plugin_entries[] = {__VA_ARGS__};    \
+  const ::pelletdem::PluginTable* pelletdem_plugin_table_function() {           \
+    static const ::pelletdem::PluginTable table{                                \
+        PELLETDEM_PLUGIN_ABI, PELLETDEM_BUILD_STAMP,                            \
+        sizeof(pelletdem_plugin_entries) / sizeof(pelletdem_plugin_entries[0]), \
+        pelletdem_plugin_entries};                                              \
+    return &table;                                                              \
+  }                                                                             \
+  }                                                                             \
   BOOST_DLL_ALIAS(pelletdem_plugin_table_function, PELLETDEM_PLUGIN_TABLE_SYMBOL)

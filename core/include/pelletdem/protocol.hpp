@@ -31,7 +31,9 @@ class Protocol {
   virtual nlohmann::json finish(const std::filesystem::path& out_dir, const Simulation& sim) = 0;
 };
 
-/// Makes the scenario's protocol; compression protocols add their plates to `sim` (before initialize()).
-std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim, const PluginRegistry& registry);
+/// Makes the scenario's protocol; compression protocols add their plates to `sim` (before
+/// initialize()).
+std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim,
+                                        const PluginRegistry& registry);
 
 }  // namespace pelletdem

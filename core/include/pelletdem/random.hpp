@@ -27,7 +27,9 @@ class SplitMix64 {
 };
 
 /// Mixes a value into a running hash (SplitMix64 finaliser).
-inline std::uint64_t hash_combine(std::uint64_t h, std::uint64_t v) { return SplitMix64(h ^ v)(); }
+inline std::uint64_t hash_combine(std::uint64_t h, std::uint64_t v) {
+  return SplitMix64(h ^ v)();
+}
 
 template <class Engine>
 class BasicRng {

@@ -24,9 +24,11 @@ const nlohmann::json& scenario_schema();
 /// Reads and validates a scenario file; loads the plugins it names into `registry`.
 Scenario load_scenario_file(const std::filesystem::path& file, PluginRegistry& registry);
 /// Validates an in-memory document (tests, generated scenarios).
-Scenario load_scenario(nlohmann::json document, const std::filesystem::path& base_dir, PluginRegistry& registry);
+Scenario load_scenario(nlohmann::json document, const std::filesystem::path& base_dir,
+                       PluginRegistry& registry);
 
 /// Makes the simulation: particles, materials, models, geometry, time step. Throws InputError.
-std::unique_ptr<Simulation> build_simulation(const Scenario& scenario, const PluginRegistry& registry);
+std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
+                                             const PluginRegistry& registry);
 
 }  // namespace pelletdem

@@ -43,7 +43,7 @@ struct PhaseTimes {
 /// A bond break with the kernel's bookkeeping (when, where, which particles).
 struct BreakRecord {
   BreakEvent event;
-  double time = 0.0;         ///< s
+  double time = 0.0;  ///< s
   std::uint64_t step = 0;
   std::uint64_t id_first = 0, id_second = 0;  ///< stable particle ids
   Vec3 midpoint = Vec3::Zero();               ///< m
@@ -51,9 +51,9 @@ struct BreakRecord {
 
 /// Bond creation settings (spec §3.1).
 struct BondCreation {
-  double contact_radius_multiplier = 1.0;  ///< CRM ≥ 1 (the one used, once bonds exist)
-  double target_coordination_number = 0.0; ///< > 0: choose the CRM that reaches this CN
-  double time = 0.0;                       ///< s; bonds form once, at the first step with t ≥ time
+  double contact_radius_multiplier = 1.0;   ///< CRM ≥ 1 (the one used, once bonds exist)
+  double target_coordination_number = 0.0;  ///< > 0: choose the CRM that reaches this CN
+  double time = 0.0;  ///< s; bonds form once, at the first step with t ≥ time
 };
 
 class Simulation {
@@ -69,18 +69,20 @@ class Simulation {
   PluginInfo bond_info;
   BondCreation bond_creation;
   BondStore bonds;
-  std::vector<BreakRecord> breaks;     ///< every break so far, in order
+  std::vector<BreakRecord> breaks;  ///< every break so far, in order
   std::uint64_t seed = 1;
-  std::vector<Vec3> applied_force;     ///< constant external force per particle, N (empty = none)
-  std::vector<Vec3> applied_torque;    ///< constant external torque per particle, N·m (empty = none)
+  std::vector<Vec3> applied_force;   ///< constant external force per particle, N (empty = none)
+  std::vector<Vec3> applied_torque;  ///< constant external torque per particle, N·m (empty = none)
   double local_damping = 0.0;
-  bool fixed_dt = false;               ///< dt given by the scenario (refused, not reduced, if unstable)
-  double bond_fraction = 0.8;          ///< auto dt ≤ bond_fraction · bond stability bound          ///< local non-viscous damping α_d (0 = off), spec §3.4
+  bool fixed_dt = false;        ///< dt given by the scenario (refused, not reduced, if unstable)
+  double bond_fraction = 0.8;   ///< auto dt ≤ bond_fraction · bond stability bound          ///<
+                                ///< local non-viscous damping α_d (0 = off), spec §3.4
   Vec3 gravity = Vec3::Zero();  ///< m/s²
   double dt = 0.0;              ///< s
   Vec3 domain_min = Vec3::Constant(-1e300);
   Vec3 domain_max = Vec3::Constant(1e300);
-  bool remove_escaped = false;  ///< particles leaving the domain are frozen and counted (debris), not an error
+  bool remove_escaped =
+      false;  ///< particles leaving the domain are frozen and counted (debris), not an error
 
   /// Builds the neighbour list and computes the loads of the initial state (no history increment).
   void initialize();

@@ -10,12 +10,14 @@
 
 namespace pelletdem {
 
-/// Writes one frame: points at the centres; point data id, radius, velocity, angular_velocity, force.
+/// Writes one frame: points at the centres; point data id, radius, velocity, angular_velocity,
+/// force.
 void write_particles_vtp(const std::filesystem::path& file, const ParticleStore& particles);
 
 /// Writes the bond network: one line per bond between the current centres; cell data
 /// state (1 intact, 0 broken) and the stress/strength ratios per mode.
-void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& particles, const BondStore& bonds);
+void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& particles,
+                     const BondStore& bonds);
 
 class VtkSeries {
  public:

@@ -31,14 +31,14 @@ namespace pelletdem::parallel_bond {
 namespace {
 
 enum Slot : std::size_t {
-  kNormal = 0,   // contact normal of the previous step (3)
-  kN = 3,        // normal force, tension > 0
-  kFs = 4,       // shear force on B (3, global)
-  kMt = 7,       // twisting moment on B about n
-  kMb = 8,       // bending moment on B (3, global)
+  kNormal = 0,  // contact normal of the previous step (3)
+  kN = 3,       // normal force, tension > 0
+  kFs = 4,      // shear force on B (3, global)
+  kMt = 7,      // twisting moment on B about n
+  kMb = 8,      // bending moment on B (3, global)
   kRadius = 11,
-  kKn = 12,      // normal stiffness per area, Pa/m
-  kKs = 13,      // shear stiffness per area, Pa/m
+  kKn = 12,  // normal stiffness per area, Pa/m
+  kKs = 13,  // shear stiffness per area, Pa/m
   kLimitT = 14,
   kLimitS = 15,
   kStride = 16
@@ -46,7 +46,7 @@ enum Slot : std::size_t {
 
 struct Parameters {
   bool beam_equivalent = false;
-  double kn = 0.0, ks = 0.0;        // Pa/m
+  double kn = 0.0, ks = 0.0;  // Pa/m
   double youngs = 0.0, poisson = 0.0;
   double radius_multiplier = 1.0;
   double tensile = 35e6, shear = 15e6, tensile_cov = 0.8, shear_cov = 0.8;
@@ -69,15 +69,17 @@ struct Section {
   double area, inertia, polar;
 };
 
-Section section(double r) { return {kPi * r * r, 0.25 * kPi * r * r * r * r, 0.5 * kPi * r * r * r * r}; }
+Section section(double r) {
+  return {kPi * r * r, 0.25 * kPi * r * r * r * r, 0.5 * kPi * r * r * r * r};
+}
 
 /// Loads on A and B (force, moment) of one bond; updates its state from the step's kinematics.
 struct Loads {
   Vec3 fa, ma, fb, mb;
 };
 
-Loads advance(double* s, const Vec3& xa, double ra, const Vec3& va, const Vec3& wa, const Vec3& xb, double rb,
-              const Vec3& vb, const Vec3& wb, double dt) {
+Loads advance(double* s, const Vec3& xa, double ra, const Vec3& va, const Vec3& wa, const Vec3& xb,
+              double rb, const Vec3& vb, const Vec3& wb, double dt) {
   const Vec3 d = xb - xa;
   const double length = d.norm();
   const Vec3 n = d / length;
@@ -132,7 +134,8 @@ Stress stresses(const double* s) {
   const double r = s[kRadius];
   const double mb = std::sqrt(s[kMb] * s[kMb] + s[kMb + 1] * s[kMb + 1] + s[kMb + 2] * s[kMb + 2]);
   const double fs = std::sqrt(s[kFs] * s[kFs] + s[kFs + 1] * s[kFs + 1] + s[kFs + 2] * s[kFs + 2]);
-  return {s[kN] / sec.area + mb * r / sec.inertia, fs / sec.area + std::abs(s[kMt]) * r / sec.polar};
+  return {s[kN] / sec.area + mb * r / sec.inertia,
+          fs / sec.area + std::abs(s[kMt]) * r / sec.polar};
 }
 
 double stored_energy(const double* s) {
@@ -148,13 +151,17 @@ class ParallelBond final : public BondModel {
     const bool given = j.contains("normal_stiffness") || j.contains("shear_stiffness");
     const bool beam = j.contains("youngs_modulus") || j.contains("poisson_ratio");
     if (given == beam) {
-      throw InputError("/normal_stiffness", "give normal_stiffness and shear_stiffness, or youngs_modulus and poisson_ratio");
+      throw InputError(
+          "/normal_stiffness",
+          "give normal_stiffness and shear_stiffness, or youngs_modulus and poisson_ratio");
     }
     if (given && !(j.contains("normal_stiffness") && j.contains("shear_stiffness"))) {
-      throw InputError(j.contains("normal_stiffness") ? "/shear_stiffness" : "/normal_stiffness", "is required");
+      throw InputError(j.contains("normal_stiffness") ? "/shear_stiffness" : "/normal_stiffness",
+                       "is required");
     }
     if (beam && !(j.contains("youngs_modulus") && j.contains("poisson_ratio"))) {
-      throw InputError(j.contains("youngs_modulus") ? "/poisson_ratio" : "/youngs_modulus", "is required");
+      throw InputError(j.contains("youngs_modulus") ? "/poisson_ratio" : "/youngs_modulus",
+                       "is required");
     }
     p_.beam_equivalent = beam;
     if (given) {
@@ -169,7 +176,8 @@ class ParallelBond final : public BondModel {
     p_.shear = j.at("shear_strength").get<double>();
     p_.tensile_cov = j.at("tensile_cov").get<double>();
     p_.shear_cov = j.at("shear_cov").get<double>();
-    p_.truncation = j.at("strength_truncation") == "clamp" ? StrengthTruncation::clamp : StrengthTruncation::reject;
+    p_.truncation = j.at("strength_truncation") == "clamp" ? StrengthTruncation::clamp
+                                                           : StrengthTruncation::reject;
     p_.breakage = j.at("breakage").get<bool>();
   }
 
@@ -199,8 +207,8 @@ class ParallelBond final : public BondModel {
         std::copy(s, s + kStride, probe);
         Vec3 u[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
         u[c / 3][c % 3] = 1e-12;  // small, so the geometry does not change
-        const Loads l = advance(probe, p.position[i] + u[0], p.radius[i], u[0], u[1], p.position[j] + u[2], p.radius[j],
-                                u[2], u[3], 1.0);
+        const Loads l = advance(probe, p.position[i] + u[0], p.radius[i], u[0], u[1],
+                                p.position[j] + u[2], p.radius[j], u[2], u[3], 1.0);
         Eigen::Matrix<double, 12, 1> col;
         col << l.fa, l.ma, l.fb, l.mb;
         k.col(c) = -col / 1e-12;
@@ -210,7 +218,8 @@ class ParallelBond final : public BondModel {
     omega_max_ = std::sqrt(lambda_max);
   }
 
-  void evaluate(const BondContext& ctx, BondStore& bonds, std::vector<BreakEvent>& breaks) override {
+  void evaluate(const BondContext& ctx, BondStore& bonds,
+                std::vector<BreakEvent>& breaks) override {
     const ParticleStore& p = ctx.particles;
     broke_now_.assign(bonds.size(), 0);
     const auto count = static_cast<std::ptrdiff_t>(bonds.size());
@@ -220,8 +229,9 @@ class ParallelBond final : public BondModel {
       if (!bonds.intact[b]) continue;
       double* s = &bonds.state[b * kStride];
       const Index i = bonds.first[b], j = bonds.second[b];
-      const Loads l = advance(s, p.position[i], p.radius[i], p.velocity[i], p.angular_velocity[i], p.position[j],
-                              p.radius[j], p.velocity[j], p.angular_velocity[j], ctx.dt);
+      const Loads l =
+          advance(s, p.position[i], p.radius[i], p.velocity[i], p.angular_velocity[i],
+                  p.position[j], p.radius[j], p.velocity[j], p.angular_velocity[j], ctx.dt);
       const Stress st = stresses(s);
       bonds.ratio_tension[b] = st.sigma / s[kLimitT];
       bonds.ratio_compression[b] = 0.0;
@@ -247,7 +257,8 @@ class ParallelBond final : public BondModel {
       const Stress st = stresses(s);
       const double sigma_c = st.sigma - 2.0 * s[kN] / section(s[kRadius]).area;  // −N/A + |M_b| R̄/I
       breaks.push_back(BreakEvent{b, broke_now_[b], st.sigma, sigma_c, st.tau, s[kLimitT],
-                                  std::numeric_limits<double>::infinity(), s[kLimitS], stored_energy(s)});
+                                  std::numeric_limits<double>::infinity(), s[kLimitS],
+                                  stored_energy(s)});
     }
   }
 
@@ -269,7 +280,9 @@ class ParallelBond final : public BondModel {
   std::vector<std::uint8_t> broke_now_;
 };
 
-PluginObject* make_parallel_bond() { return new ParallelBond(); }
+PluginObject* make_parallel_bond() {
+  return new ParallelBond();
+}
 
 }  // namespace
 }  // namespace pelletdem::parallel_bond

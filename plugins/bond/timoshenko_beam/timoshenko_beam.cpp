@@ -32,20 +32,20 @@
 // with lumped mass shares m/z, I/z (z = bonds of the particle), times sqrt(1+ξ²) − ξ.
 #include "timoshenko_beam.hpp"
 
-#include <pelletdem/bond_stability.hpp>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <pelletdem/bond_stability.hpp>
 
 namespace pelletdem::timoshenko_beam {
 namespace {
 
 // Layout of a bond's state block.
 enum Slot : std::size_t {
-  kE1 = 0,     // bond axis of the previous step (3)
-  kE2 = 3,     // second frame vector (3); e3 = e1 × e2
-  kF = 6,      // accumulated loads on the particles, local [F_α M_α F_β M_β] (12)
-  kU = 18,     // accumulated local deformation (12), for the stored energy
+  kE1 = 0,  // bond axis of the previous step (3)
+  kE2 = 3,  // second frame vector (3); e3 = e1 × e2
+  kF = 6,   // accumulated loads on the particles, local [F_α M_α F_β M_β] (12)
+  kU = 18,  // accumulated local deformation (12), for the stored energy
   kL0 = 30,
   kRb = 31,
   kLimitT = 32,
@@ -72,7 +72,8 @@ using Vec12 = Eigen::Matrix<double, 12, 1>;
 }
 
 /// Rotation of v about the unit axis k by the angle whose cosine and sine are given.
-[[gnu::always_inline]] inline Vec3 rotate(const Vec3& v, const Vec3& k, double cos_angle, double sin_angle) {
+[[gnu::always_inline]] inline Vec3 rotate(const Vec3& v, const Vec3& k, double cos_angle,
+                                          double sin_angle) {
   return v * cos_angle + k.cross(v) * sin_angle + k * (k.dot(v) * (1.0 - cos_angle));
 }
 
@@ -111,12 +112,15 @@ struct Stresses {
   const double twist = std::abs(f[3]);
   const double bend = std::sqrt(std::max(f[4] * f[4] + f[5] * f[5], f[10] * f[10] + f[11] * f[11]));
   const double bending_stress = bend * r_b / inertia;
-  return Stresses{axial / area + bending_stress, -axial / area + bending_stress, shear / area + twist * r_b / polar};
+  return Stresses{axial / area + bending_stress, -axial / area + bending_stress,
+                  shear / area + twist * r_b / polar};
 }
 
 /// Makes v unit length when it already nearly is (|v|² = 1 − ε): one Newton step for
 /// 1/sqrt, error O(ε²), no square root or division in the bond loop.
-[[gnu::always_inline]] inline Vec3 renormalize(const Vec3& v) { return v * (1.5 - 0.5 * v.squaredNorm()); }
+[[gnu::always_inline]] inline Vec3 renormalize(const Vec3& v) {
+  return v * (1.5 - 0.5 * v.squaredNorm());
+}
 
 /// Unit vector perpendicular to e, built from the global axis least parallel to e.
 Vec3 perpendicular(const Vec3& e) {
@@ -131,7 +135,8 @@ BeamStiffness beam_stiffness(const Parameters& p, double r_b, double length) {
   const double area = kPi * r_b * r_b;
   const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
   const double g = p.youngs_modulus / (2.0 * (1.0 + p.poisson_ratio));
-  const double phi = 12.0 * p.youngs_modulus * inertia * p.shear_form_factor / (g * area * length * length);
+  const double phi =
+      12.0 * p.youngs_modulus * inertia * p.shear_form_factor / (g * area * length * length);
   const double k = p.youngs_modulus * inertia / length;
   const double c = 1.0 + phi;
   return BeamStiffness{p.youngs_modulus * area / length,
@@ -163,7 +168,8 @@ void TimoshenkoBeam::configure(const nlohmann::json& j) {
   params_.compressive_cov = j.at("compressive_cov").get<double>();
   params_.tensile_cov = j.at("tensile_cov").get<double>();
   params_.shear_cov = j.at("shear_cov").get<double>();
-  params_.truncation = j.at("strength_truncation") == "clamp" ? StrengthTruncation::clamp : StrengthTruncation::reject;
+  params_.truncation = j.at("strength_truncation") == "clamp" ? StrengthTruncation::clamp
+                                                              : StrengthTruncation::reject;
   params_.shared_normal_draw = j.at("shared_normal_draw").get<bool>();
   params_.breakage = j.at("breakage").get<bool>();
   params_.axial_total_form = j.at("axial_total_form").get<bool>();
@@ -201,9 +207,11 @@ void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::u
     // Strengths from a stream keyed by the bond's geometry: independent of numbering and order.
     KeyedRng rng(bond_stream_seed(seed, p.position[i], p.radius[i], p.position[j], p.radius[j]));
     if (params_.shared_normal_draw) {
-      const double cov_max = std::max({params_.tensile_cov, params_.compressive_cov, params_.shear_cov});
+      const double cov_max =
+          std::max({params_.tensile_cov, params_.compressive_cov, params_.shear_cov});
       double n = rng.normal();
-      while (params_.truncation == StrengthTruncation::reject && std::abs(cov_max * n) > 1.0) n = rng.normal();
+      while (params_.truncation == StrengthTruncation::reject && std::abs(cov_max * n) > 1.0)
+        n = rng.normal();
       const auto limit = [&](double mean, double cov) {
         return std::clamp(mean * (1.0 + cov * n), 0.0, 2.0 * mean);
       };
@@ -211,17 +219,22 @@ void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::u
       s[kLimitC] = limit(params_.compressive_strength, params_.compressive_cov);
       s[kLimitS] = limit(params_.shear_strength, params_.shear_cov);
     } else {
-      s[kLimitT] = draw_strength(rng, params_.tensile_strength, params_.tensile_cov, params_.truncation);
-      s[kLimitC] = draw_strength(rng, params_.compressive_strength, params_.compressive_cov, params_.truncation);
-      s[kLimitS] = draw_strength(rng, params_.shear_strength, params_.shear_cov, params_.truncation);
+      s[kLimitT] =
+          draw_strength(rng, params_.tensile_strength, params_.tensile_cov, params_.truncation);
+      s[kLimitC] = draw_strength(rng, params_.compressive_strength, params_.compressive_cov,
+                                 params_.truncation);
+      s[kLimitS] =
+          draw_strength(rng, params_.shear_strength, params_.shear_cov, params_.truncation);
     }
 
     // Element eigenvalue bound with lumped mass shares (spec §1.3).
-    lambda_max = std::max(lambda_max, bond_eigenvalue_bound(stiffness_matrix(k), p, i, j, bonds_of));
+    lambda_max =
+        std::max(lambda_max, bond_eigenvalue_bound(stiffness_matrix(k), p, i, j, bonds_of));
   }
   omega_max_ = std::sqrt(lambda_max);
-  stiffness_damping_beta_ =
-      params_.stiffness_damping && omega_max_ > 0.0 ? 2.0 * params_.damping_ratio / omega_max_ : 0.0;
+  stiffness_damping_beta_ = params_.stiffness_damping && omega_max_ > 0.0
+                                ? 2.0 * params_.damping_ratio / omega_max_
+                                : 0.0;
 }
 
 double TimoshenkoBeam::critical_timestep(const ParticleStore&, const BondStore&) const {
@@ -230,7 +243,8 @@ double TimoshenkoBeam::critical_timestep(const ParticleStore&, const BondStore&)
   return 2.0 / omega_max_ * (std::sqrt(1.0 + xi * xi) - xi);
 }
 
-void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds, std::vector<BreakEvent>& breaks) {
+void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
+                              std::vector<BreakEvent>& breaks) {
   const ParticleStore& p = ctx.particles;
   const double dt = ctx.dt;
   broke_now_.assign(bonds.size(), 0);
@@ -323,7 +337,8 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds, std::vec
     const double* s = &bonds.state[b * kStride];
     const Stresses st = bond_stresses(s + kF, s[kRb]);
     const Vec12 u = Eigen::Map<const Vec12>(s + kU);
-    breaks.push_back(BreakEvent{b, broke_now_[b], st.sigma_t, st.sigma_c, st.tau, s[kLimitT], s[kLimitC], s[kLimitS],
+    breaks.push_back(BreakEvent{b, broke_now_[b], st.sigma_t, st.sigma_c, st.tau, s[kLimitT],
+                                s[kLimitC], s[kLimitS],
                                 0.5 * u.dot(apply_stiffness(load_stiffness(s), u))});
   }
 }

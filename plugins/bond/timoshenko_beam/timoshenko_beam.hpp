@@ -50,7 +50,7 @@ class TimoshenkoBeam final : public BondModel {
  private:
   Parameters params_;
   std::vector<std::uint8_t> broke_now_;  ///< modes of bonds breaking in this step
-  double omega_max_ = 0.0;               ///< highest bond frequency bound, rad/s (set by initialize)
+  double omega_max_ = 0.0;  ///< highest bond frequency bound, rad/s (set by initialize)
   double stiffness_damping_beta_ = 0.0;  ///< β_R = 2ξ/ω_max
 };
 

@@ -54,11 +54,11 @@ Vec3 reproject(const Vec3& spring, const Vec3& n) {
 
 /// Everything the normal and tangential parts share for one contact.
 struct Kinematics {
-  Vec3 n;         // unit normal from the first body to the second
-  double delta;   // overlap
-  double r_eff;   // R*
-  double m_eff;   // m*
-  Vec3 v_c;       // relative velocity of the first body w.r.t. the second at the contact point
+  Vec3 n;        // unit normal from the first body to the second
+  double delta;  // overlap
+  double r_eff;  // R*
+  double m_eff;  // m*
+  Vec3 v_c;      // relative velocity of the first body w.r.t. the second at the contact point
 };
 
 struct Loads {
@@ -68,8 +68,8 @@ struct Loads {
 };
 
 /// Normal and tangential force on the first body; updates the tangential spring.
-Loads normal_and_tangential(const Kinematics& k, const PairConstants& c, const Parameters& p, double dt,
-                            Vec3& spring) {
+Loads normal_and_tangential(const Kinematics& k, const PairConstants& c, const Parameters& p,
+                            double dt, Vec3& spring) {
   const double sqrt_rd = std::sqrt(k.r_eff * k.delta);
   const double s_n = 2.0 * c.e_star * sqrt_rd;
   const double v_n = k.v_c.dot(k.n);
@@ -118,7 +118,8 @@ Vec3 epsd_torque(double mu_r, double f_n, double s_n, double r_roll, double i_ro
   return moment - c_r * w_t;
 }
 
-PairConstants pair_constants(const Material& a, const Material& b, const InteractionProperties& ip) {
+PairConstants pair_constants(const Material& a, const Material& b,
+                             const InteractionProperties& ip) {
   PairConstants c;
   c.e_star = 1.0 / ((1.0 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
                     (1.0 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
@@ -133,7 +134,8 @@ PairConstants pair_constants(const Material& a, const Material& b, const Interac
 }  // namespace
 
 void HertzMindlin::configure(const nlohmann::json& params) {
-  params_.rolling = params.at("rolling_model").get<std::string>() == "epsd" ? RollingModel::epsd : RollingModel::cdt;
+  params_.rolling = params.at("rolling_model").get<std::string>() == "epsd" ? RollingModel::epsd
+                                                                            : RollingModel::cdt;
   params_.clip_attractive_normal = params.at("clip_attractive_normal").get<bool>();
   params_.limit_rolling_torque = params.at("limit_rolling_torque").get<bool>();
   params_.rolling_damping_ratio = params.at("rolling_damping_ratio").get<double>();
@@ -145,13 +147,15 @@ void HertzMindlin::prepare(const MaterialTable& materials) {
   for (Index a = 0; a < n_materials_; ++a) {
     for (Index b = 0; b < n_materials_; ++b) {
       if (materials.has_interaction(a, b)) {
-        table_[a * n_materials_ + b] = pair_constants(materials[a], materials[b], materials.interaction(a, b));
+        table_[a * n_materials_ + b] =
+            pair_constants(materials[a], materials[b], materials.interaction(a, b));
       }
     }
   }
 }
 
-void HertzMindlin::evaluate(const ContactContext& ctx, PairContactBatch& pairs, WallContactBatch& walls) {
+void HertzMindlin::evaluate(const ContactContext& ctx, PairContactBatch& pairs,
+                            WallContactBatch& walls) {
   evaluate_pairs(ctx, pairs);
   evaluate_walls(ctx, walls);
 }
@@ -223,8 +227,9 @@ void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b
                       params_.limit_rolling_torque);
     } else if (c.mu_r > 0.0) {
       t += epsd_torque(c.mu_r, loads.f_n, loads.s_n, p.radius[i],
-                       p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i], n, p.angular_velocity[i],
-                       ctx.dt, params_.rolling_damping_ratio, b.rolling_spring[k]);
+                       p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i], n,
+                       p.angular_velocity[i], ctx.dt, params_.rolling_damping_ratio,
+                       b.rolling_spring[k]);
     }
     b.torque_on_particle[k] = t;
   }
@@ -238,7 +243,8 @@ double HertzMindlin::contact_period_bound(const ContactContext& ctx, const PairC
     const Index i = pairs.first[k], j = pairs.second[k];
     const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
     const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-    const double s_n = 2.0 * constants(p.material[i], p.material[j]).e_star * std::sqrt(r_eff * pairs.overlap[k]);
+    const double s_n =
+        2.0 * constants(p.material[i], p.material[j]).e_star * std::sqrt(r_eff * pairs.overlap[k]);
     bound = std::min(bound, 2.0 * std::sqrt(m_eff / s_n));
   }
   for (std::size_t k = 0; k < walls.size(); ++k) {

@@ -13,15 +13,15 @@ enum class RollingModel { cdt, epsd };
 struct Parameters {
   RollingModel rolling = RollingModel::cdt;
   bool clip_attractive_normal = false;
-  bool limit_rolling_torque = true;     ///< CDT: |τ| ≤ I|w|/Δt (stop, never reverse, in one step)
-  double rolling_damping_ratio = 0.3;   ///< EPSD η_r
+  bool limit_rolling_torque = true;  ///< CDT: |τ| ≤ I|w|/Δt (stop, never reverse, in one step)
+  double rolling_damping_ratio = 0.3;  ///< EPSD η_r
 };
 
 /// Constants of one material pair, computed once in prepare().
 struct PairConstants {
-  double e_star = 0.0;   ///< effective Young's modulus E*, Pa
-  double g_star = 0.0;   ///< effective shear modulus G*, Pa
-  double beta = 0.0;     ///< ln(e)/sqrt(ln²e + π²), ≤ 0
+  double e_star = 0.0;  ///< effective Young's modulus E*, Pa
+  double g_star = 0.0;  ///< effective shear modulus G*, Pa
+  double beta = 0.0;    ///< ln(e)/sqrt(ln²e + π²), ≤ 0
   double mu_s = 0.0;
   double mu_r = 0.0;
 };
@@ -30,7 +30,8 @@ class HertzMindlin final : public ContactModel {
  public:
   void configure(const nlohmann::json& params) override;
   void prepare(const MaterialTable& materials) override;
-  void evaluate(const ContactContext& ctx, PairContactBatch& pairs, WallContactBatch& walls) override;
+  void evaluate(const ContactContext& ctx, PairContactBatch& pairs,
+                WallContactBatch& walls) override;
   double contact_period_bound(const ContactContext& ctx, const PairContactBatch& pairs,
                               const WallContactBatch& walls) const override;
 

@@ -7,7 +7,9 @@
 extern const char pelletdem_schema_hertz_mindlin[];
 
 namespace {
-pelletdem::PluginObject* make_hertz_mindlin() { return new pelletdem::hertz_mindlin::HertzMindlin(); }
+pelletdem::PluginObject* make_hertz_mindlin() {
+  return new pelletdem::hertz_mindlin::HertzMindlin();
+}
 }  // namespace
 
 PELLETDEM_PLUGIN_TABLE(pelletdem::PluginEntry{

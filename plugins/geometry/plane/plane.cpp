@@ -11,7 +11,9 @@ extern const char pelletdem_schema_plane[];
 namespace pelletdem {
 namespace {
 
-Vec3 to_vec3(const nlohmann::json& a) { return Vec3(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()); }
+Vec3 to_vec3(const nlohmann::json& a) {
+  return Vec3(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>());
+}
 
 class Plane final : public Geometry {
  public:
@@ -19,7 +21,8 @@ class Plane final : public Geometry {
     point_ = to_vec3(params.at("point"));
     normal_ = to_vec3(params.at("normal"));
     const double len = normal_.norm();
-    if (!(len > 0.0) || !std::isfinite(len)) throw InputError("/normal", "must be a non-zero vector");
+    if (!(len > 0.0) || !std::isfinite(len))
+      throw InputError("/normal", "must be a non-zero vector");
     normal_ /= len;
     velocity_ = to_vec3(params.at("velocity"));
   }
@@ -43,11 +46,14 @@ class Plane final : public Geometry {
   Vec3 velocity_ = Vec3::Zero();
 };
 
-PluginObject* make_plane() { return new Plane(); }
+PluginObject* make_plane() {
+  return new Plane();
+}
 
 }  // namespace
 }  // namespace pelletdem
 
-PELLETDEM_PLUGIN_TABLE(pelletdem::PluginEntry{pelletdem::PluginKind::geometry, "plane", "1.0.0",
-                                              "Rigid one-sided plane (plate) with prescribed velocity",
-                                              pelletdem_schema_plane, &pelletdem::make_plane})
+PELLETDEM_PLUGIN_TABLE(pelletdem::PluginEntry{
+    pelletdem::PluginKind::geometry, "plane", "1.0.0",
+    "Rigid one-sided plane (plate) with prescribed velocity", pelletdem_schema_plane,
+    &pelletdem::make_plane})

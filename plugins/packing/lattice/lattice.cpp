@@ -23,7 +23,8 @@ class Lattice final : public PackingGenerator {
     origin_ = Vec3(o.at(0).get<double>(), o.at(1).get<double>(), o.at(2).get<double>());
     // Two neighbours may move towards each other by 2·jitter along one axis.
     if (spacing_ < 2.0 * radius_ + 2.0 * jitter_) {
-      throw InputError("/spacing", "must be at least 2*radius + 2*jitter so spheres cannot overlap");
+      throw InputError("/spacing",
+                       "must be at least 2*radius + 2*jitter so spheres cannot overlap");
     }
   }
   std::vector<Sphere> generate(std::uint64_t seed) override {
@@ -52,11 +53,14 @@ class Lattice final : public PackingGenerator {
   Vec3 origin_ = Vec3::Zero();
 };
 
-PluginObject* make_lattice() { return new Lattice(); }
+PluginObject* make_lattice() {
+  return new Lattice();
+}
 
 }  // namespace
 }  // namespace pelletdem
 
-PELLETDEM_PLUGIN_TABLE(pelletdem::PluginEntry{pelletdem::PluginKind::packing, "lattice", "1.0.0",
-                                              "Simple-cubic lattice of equal spheres, optional seeded jitter",
-                                              pelletdem_schema_lattice, &pelletdem::make_lattice})
+PELLETDEM_PLUGIN_TABLE(pelletdem::PluginEntry{
+    pelletdem::PluginKind::packing, "lattice", "1.0.0",
+    "Simple-cubic lattice of equal spheres, optional seeded jitter", pelletdem_schema_lattice,
+    &pelletdem::make_lattice})
