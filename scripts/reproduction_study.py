@@ -4,7 +4,7 @@
 
   scripts/reproduction_study.py [--pelletdem build/bin/pelletdem] [--threads N]
                                 [--packings 961 2202 ...] [--variants crm1.2 cn3.49 ...]
-                                [--tests uniaxial diametrical] [--reuse]
+                                [--tests uniaxial diametrical] [--reuse] [--report-only]
 
 Each run is `pelletdem run scenarios/paper/tmw_<N>_<test>_<variant>.json --out out/study/<name>`;
 --reuse skips runs whose summary.json already exists. The report compares our KPIs with
@@ -30,6 +30,7 @@ ap.add_argument("--packings", type=int, nargs="*", default=[961, 2202, 3134, 568
 ap.add_argument("--variants", nargs="*", default=["crm1.2", "cn3.49", "cn4.19", "cn4.72"])
 ap.add_argument("--tests", nargs="*", default=["uniaxial", "diametrical"])
 ap.add_argument("--reuse", action="store_true")
+ap.add_argument("--report-only", action="store_true", help="write the report from the runs already done")
 args = ap.parse_args()
 
 out_root = root / "out" / "study"
@@ -40,7 +41,7 @@ for n in args.packings:
             name = f"tmw_{n}_{test}_{variant}"
             out = out_root / name
             summary = out / "summary.json"
-            if not (args.reuse and summary.exists()):
+            if not args.report_only and not (args.reuse and summary.exists()):
                 t0 = time.time()
                 print(f"running {name} ...", flush=True)
                 rc = subprocess.call([args.pelletdem, "run", str(root / "scenarios" / "paper" / f"{name}.json"),
@@ -62,19 +63,34 @@ lines = ["# Reproduction of the paper's simulations", "",
          "stiffness-proportional damping ξ_b = 0.1 (the paper reports none, spec A10), plates closing at 10 mm/s",
          "(relative, spec A16), Δt = min(0.25 Δt_Rayleigh, 0.8 Δt_bond). KPIs by spec §7.4–7.5.", "",
          "## Table 5 (CRM 1.2): ours beside the paper", "",
-         "| N | test | σ_f ours (MPa) | σ_f paper | ε_f ours | ε_f paper | E ours (MPa) | E paper | CN | status | wall time (s) |",
-         "|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| N | test | σ_f ours (MPa) | σ_f paper | ours/paper | ε_f ours | ε_f paper | E ours (MPa) | E paper | ours/paper | CN | status | wall time (s) |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 for n in args.packings:
     for test in args.tests:
         s = results.get(f"tmw_{n}_{test}_crm1.2")
         p = table5[n][test]
         if s is None:
-            lines.append(f"| {n} | {test} | not run | {p['stress_MPa']} | – | {p['strain']} | – | {p['E_MPa']} | – | – | – |")
+            lines.append(f"| {n} | {test} | not run | {p['stress_MPa']} | – | – | {p['strain']} | – | {p['E_MPa']} | – | – | – | – |")
             continue
-        lines.append(f"| {n} | {test} | {fmt(kpi(s, 'peak_stress_Pa', 1e-6))} | {p['stress_MPa']} | "
-                     f"{fmt(kpi(s, 'strain_at_peak'), 3)} | {p['strain']} | {fmt(kpi(s, 'youngs_modulus_Pa', 1e-6), 0)} | "
-                     f"{p['E_MPa']} | {fmt(s.get('coordination_number'), 2)} | {s['status']} | {fmt(s['wall_time_s'], 0)} |")
-lines += ["", "## Broken-bond modes (Fig. 13): fractions of the initial bonds at the end of each run", "",
+        sigma, e_mod = kpi(s, 'peak_stress_Pa', 1e-6), kpi(s, 'youngs_modulus_Pa', 1e-6)
+        lines.append(f"| {n} | {test} | {fmt(sigma)} | {p['stress_MPa']} | {fmt(sigma / p['stress_MPa'])} | "
+                     f"{fmt(kpi(s, 'strain_at_peak'), 3)} | {p['strain']} | {fmt(e_mod, 0)} | "
+                     f"{p['E_MPa']} | {fmt(e_mod / p['E_MPa'])} | {fmt(s.get('coordination_number'), 2)} | {s['status']} | "
+                     f"{fmt(s['wall_time_s'], 0)} |")
+lines += ["", "Rows marked \"not run\" have not been computed yet (`make study` runs them; a 7965-sphere test takes",
+          "about an hour on 2 cores, see docs/performance.md).", "",
+          "## Where we differ, and why we may",
+          "",
+          "- The packings are ours, not the paper's GiD packings (spec A22/A23): same N, radius range and porosity,",
+          "  but a different arrangement, so a different bond network at CRM 1.2 (our CN is in the table).",
+          "- Bonded pairs get no Hertz–Mindlin force while bonded (spec A3). A bond that breaks while its spheres",
+          "  overlap then releases the whole Hertz energy at once; this ejects grains (removed as debris) and may",
+          "  weaken the network compared with a model where contact and bond act in parallel.",
+          "- Bond damping is not reported in the paper; we use stiffness-proportional ξ_b = 0.1 (spec A10).",
+          "- Strength limits are a truncated normal by rejection (spec A12); the paper's generator is unknown.",
+          "- Our failure-mode fractions show tension as the largest mode, but compression and shear are not minor,",
+          "  where the paper reports tension dominating; the A3 choice above is the first suspect.",
+          "", "## Broken-bond modes (Fig. 13): fractions of the initial bonds at the end of each run", "",
           "| run | bonds | broken | tension | compression | shear |", "|---|---|---|---|---|---|"]
 for name, s in sorted(results.items()):
     b = s["bonds_broken_by_mode"]
@@ -109,5 +125,12 @@ plot '{data}' using {column}:(strcol(1) eq 'uniaxial' ? $5 : 1/0) with points pt
     if results and subprocess.run(["gnuplot"], input=script, text=True).returncode == 0:
         plots.append(png)
 lines += [f"![{p}]({p})" for p in plots]
+lines += ["", "## Stress-strain curves of the runs", ""]
+for name in sorted(results):
+    png = out_root / name / "stress_strain.png"
+    if png.exists():
+        target = docs / f"reproduction_{name}.png"
+        target.write_bytes(png.read_bytes())
+        lines.append(f"![{name}]({target.name})")
 (docs / "reproduction.md").write_text("\n".join(lines) + "\n")
 print(f"wrote {docs / 'reproduction.md'} ({len(results)} runs)")
