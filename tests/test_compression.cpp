@@ -173,8 +173,8 @@ TEST_CASE("A short uniaxial compression fails, stops on the force drop and write
                         "bonds.pvd", "particles_000000.vtp", "bonds_000000.vtp"}) {
     CHECK(std::filesystem::exists(options.out_dir / f));
   }
-  if (summary["plot"].is_string())
-    CHECK(std::filesystem::file_size(options.out_dir / "stress_strain.png") > 1000);
+  REQUIRE(summary["plot"].is_string());  // gnuplot comes with the project's dependencies
+  CHECK(std::filesystem::file_size(options.out_dir / "stress_strain.png") > 1000);
   // The curve's last samples are below 80 % of the peak force (the stop criterion).
   std::ifstream curve(options.out_dir / "curve.csv");
   std::string line;
