@@ -4,6 +4,7 @@
 // of the attractive normal force.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <functional>
 
 #include "test_support.hpp"
 
@@ -54,17 +55,14 @@ double measured_restitution(nlohmann::json doc, double v_rel, bool wall, double 
   return 0.0;
 }
 
-}  // namespace
-
-TEST_CASE("T2 restitution, head-on sphere pair", "[hertz][T2]") {
+/// Runs every restitution case (both clip settings) on the set-up `make_doc` builds and checks
+/// the spec's tolerances: 1 %, or 2e-6 absolute for the unclipped e = 1e-4.
+void check_all_restitutions(const std::function<nlohmann::json()>& make_doc, bool wall) {
   for (const auto& c : kCases) {
     for (bool clip : {false, true}) {
-      auto doc = test::minimal_scenario();
-      // Touching at t = 0, approaching at 1 m/s relative.
-      doc["particles"]["inline"] = {sphere(Vec3::Zero(), 1e-3, Vec3(0.5, 0, 0)),
-                                    sphere(Vec3(2e-3, 0, 0), 1e-3, Vec3(-0.5, 0, 0))};
+      auto doc = make_doc();
       set_restitution(doc, c.input, clip);
-      const double e = measured_restitution(doc, 1.0, false, c.input < 1e-3 ? 8000.0 : 400.0);
+      const double e = measured_restitution(doc, 1.0, wall, c.input < 1e-3 ? 8000.0 : 400.0);
       const double expected = clip ? c.clipped : c.unclipped;
       INFO("input e = " << c.input << ", clip = " << clip << ", measured " << e);
       if (!clip && c.input < 1e-3) {
@@ -76,24 +74,30 @@ TEST_CASE("T2 restitution, head-on sphere pair", "[hertz][T2]") {
   }
 }
 
+}  // namespace
+
+TEST_CASE("T2 restitution, head-on sphere pair", "[hertz][T2]") {
+  check_all_restitutions(
+      [] {
+        auto doc = test::minimal_scenario();
+        // Touching at t = 0, approaching at 1 m/s relative.
+        doc["particles"]["inline"] = {sphere(Vec3::Zero(), 1e-3, Vec3(0.5, 0, 0)),
+                                      sphere(Vec3(2e-3, 0, 0), 1e-3, Vec3(-0.5, 0, 0))};
+        return doc;
+      },
+      false);
+}
+
 TEST_CASE("T2b restitution, sphere against a fixed plate", "[hertz][T2b]") {
-  for (const auto& c : kCases) {
-    for (bool clip : {false, true}) {
-      auto doc = test::minimal_scenario();
-      doc["particles"]["inline"] = {sphere(Vec3(0, 0, 1e-3), 1e-3, Vec3(0, 0, -1.0))};
-      doc["geometry"] = {{{"name", "plate"},
-                          {"model", "plane"},
-                          {"material", "plate"},
-                          {"params", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}}};
-      set_restitution(doc, c.input, clip);
-      const double e = measured_restitution(doc, 1.0, true, c.input < 1e-3 ? 8000.0 : 400.0);
-      const double expected = clip ? c.clipped : c.unclipped;
-      INFO("input e = " << c.input << ", clip = " << clip << ", measured " << e);
-      if (!clip && c.input < 1e-3) {
-        CHECK(std::abs(e - expected) < 2e-6);
-      } else {
-        CHECK(e == Approx(expected).epsilon(0.01));
-      }
-    }
-  }
+  check_all_restitutions(
+      [] {
+        auto doc = test::minimal_scenario();
+        doc["particles"]["inline"] = {sphere(Vec3(0, 0, 1e-3), 1e-3, Vec3(0, 0, -1.0))};
+        doc["geometry"] = {{{"name", "plate"},
+                            {"model", "plane"},
+                            {"material", "plate"},
+                            {"params", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}}};
+        return doc;
+      },
+      true);
 }
