@@ -172,3 +172,24 @@ TEST_CASE("A bonded pair never receives a Hertz-Mindlin force, and after breakin
   CHECK(sim->pair_contacts().size() == 1);
   CHECK(sim->pair_contacts().tangential_spring[0].norm() == 0.0);  // fresh history
 }
+
+TEST_CASE("contact_while_bonded adds the Hertz force of overlapping bonded spheres (A3 option)",
+          "[bond][hertz]") {
+  // Two kinematic bonded spheres at rest at overlap δ: the bond is unstrained (L = L0), so
+  // the only load is Hertz's F = 4/3 E* sqrt(R*) δ^1.5 when the option is on, and none when off.
+  const double delta = 2e-5;
+  const double e_star = 15e9 / (2.0 * (1.0 - 0.25 * 0.25));
+  const double hertz = 4.0 / 3.0 * e_star * std::sqrt(0.5 * Chain::r) * std::pow(delta, 1.5);
+  for (const bool on : {false, true}) {
+    auto doc = test::bonded_scenario(
+        {sphere(Vec3::Zero(), Chain::r, Vec3::Zero(), Vec3::Zero(), true),
+         sphere(Vec3(2.0 * Chain::r - delta, 0, 0), Chain::r, Vec3::Zero(), Vec3::Zero(), true)},
+        1.0001, kExactStrengths);
+    doc["bond"]["contact_while_bonded"] = on;
+    auto sim = test::build(doc);
+    REQUIRE(sim->bonds.size() == 1);
+    CHECK(sim->pair_contacts().size() == (on ? 1u : 0u));
+    CHECK(sim->particles.force[1].x() == Approx(on ? hertz : 0.0).epsilon(1e-12).margin(1e-12));
+    CHECK((sim->particles.force[0] + sim->particles.force[1]).norm() < 1e-12 * hertz);
+  }
+}

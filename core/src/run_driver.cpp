@@ -124,6 +124,7 @@ Json bond_summary(const Simulation& sim) {
       {"target_coordination_number", sim.bond_creation.target_coordination_number > 0.0
                                          ? Json(sim.bond_creation.target_coordination_number)
                                          : Json(nullptr)},
+      {"contact_while_bonded", sim.bond_creation.contact_while_bonded},
       {"particles_without_bonds", sim.particles_without_bonds()},
       {"bonds_initial", sim.bonds_initial()},
       {"coordination_number", cn},

@@ -310,6 +310,7 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
     sim->bond_creation.contact_radius_multiplier = b.value("contact_radius_multiplier", 1.0);
     sim->bond_creation.target_coordination_number = b.value("target_coordination_number", 0.0);
     sim->bond_creation.time = b["creation_time"].get<double>();
+    sim->bond_creation.contact_while_bonded = b["contact_while_bonded"].get<bool>();
   }
 
   sim->protocol = make_protocol(doc["protocol"], *sim, registry);  // may add plates

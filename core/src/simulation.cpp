@@ -113,7 +113,7 @@ void Simulation::create_bonds() {
   }
   bond_model->initialize(particles, bonds, seed);
   excluded_pairs_.clear();
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
+  for (std::size_t b = 0; b < bonds.size() && !bond_creation.contact_while_bonded; ++b) {
     excluded_pairs_.push_back(NeighborList::key(std::min(bonds.first[b], bonds.second[b]),
                                                 std::max(bonds.first[b], bonds.second[b])));
   }

@@ -54,6 +54,9 @@ struct BondCreation {
   double contact_radius_multiplier = 1.0;   ///< CRM ≥ 1 (the one used, once bonds exist)
   double target_coordination_number = 0.0;  ///< > 0: choose the CRM that reaches this CN
   double time = 0.0;  ///< s; bonds form once, at the first step with t ≥ time
+  /// Spec A3: false (default) = no Hertz–Mindlin force between bonded particles; true = the
+  /// contact law also acts where bonded spheres physically overlap (EDEM-style, in parallel).
+  bool contact_while_bonded = false;
 };
 
 class Simulation {
