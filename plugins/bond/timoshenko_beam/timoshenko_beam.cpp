@@ -37,52 +37,35 @@
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_stability.hpp>
 
+#include "beam_kernel.hpp"
+
 namespace pelletdem::timoshenko_beam {
 namespace {
 
-// Layout of a bond's state block.
-enum Slot : std::size_t {
-  kE1 = 0,  // bond axis of the previous step (3)
-  kE2 = 3,  // second frame vector (3); e3 = e1 × e2
-  kF = 6,   // accumulated loads on the particles, local [F_α M_α F_β M_β] (12)
-  kU = 18,  // accumulated local deformation (12), for the stored energy
-  kL0 = 30,
-  kRb = 31,
-  kLimitT = 32,
-  kLimitC = 33,
-  kLimitS = 34,
-  kKAxial = 35,
-  kKShear = 36,
-  kKCoupling = 37,
-  kKTorsion = 38,
-  kKNear = 39,
-  kKFar = 40,
-  kStride = 41
-};
-
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 
-/// The smallest rotation taking unit vector `from` to unit vector `to`, applied to v:
-/// Rodrigues with cos φ = from·to and sin φ·k = from × to, written without trigonometry
-/// ((1 − cos φ)/sin² φ = 1/(1 + cos φ)); exact, and regular as φ → 0.
-[[gnu::always_inline]] inline Vec3 swing(const Vec3& v, const Vec3& from, const Vec3& to) {
-  const Vec3 a = from.cross(to);
-  const double c = from.dot(to);
-  return c * v + a.cross(v) + a * (a.dot(v) / (1.0 + c));
+/// Column accessor of the structure-of-arrays state (beam_kernel.hpp).
+struct Columns {
+  double* state;
+  std::size_t count;
+  double& operator()(std::size_t column, std::size_t bond) const {
+    return state[column * count + bond];
+  }
+};
+
+BeamStiffness load_stiffness(const Columns& s, std::size_t b) {
+  return BeamStiffness{s(kKAxial, b),   s(kKShear, b), s(kKCoupling, b),
+                       s(kKTorsion, b), s(kKNear, b),  s(kKFar, b)};
 }
 
-/// Rotation of v about the unit axis k by the angle whose cosine and sine are given.
-[[gnu::always_inline]] inline Vec3 rotate(const Vec3& v, const Vec3& k, double cos_angle,
-                                          double sin_angle) {
-  return v * cos_angle + k.cross(v) * sin_angle + k * (k.dot(v) * (1.0 - cos_angle));
+Vec12 column_block(const Columns& s, std::size_t first_column, std::size_t b) {
+  Vec12 v;
+  for (int c = 0; c < 12; ++c) v[c] = s(first_column + static_cast<std::size_t>(c), b);
+  return v;
 }
 
-BeamStiffness load_stiffness(const double* s) {
-  return BeamStiffness{s[kKAxial], s[kKShear], s[kKCoupling], s[kKTorsion], s[kKNear], s[kKFar]};
-}
-
-/// K·u for the block structure of K (no 12×12 product).
-[[gnu::always_inline]] inline Vec12 apply_stiffness(const BeamStiffness& k, const Vec12& u) {
+/// K·u for the block structure of K (no 12×12 product); the kernel inlines the same.
+Vec12 apply_stiffness(const BeamStiffness& k, const Vec12& u) {
   const Vec3 da = u.segment<3>(0), ta = u.segment<3>(3), db = u.segment<3>(6), tb = u.segment<3>(9);
   const Vec3 dd = da - db;
   const Vec3 ts = ta + tb;
@@ -103,7 +86,7 @@ struct Stresses {
   double sigma_t, sigma_c, tau;
 };
 
-[[gnu::always_inline]] inline Stresses bond_stresses(const double* f, double r_b) {
+Stresses bond_stresses(const Vec12& f, double r_b) {
   const double area = kPi * r_b * r_b;
   const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
   const double polar = 2.0 * inertia;
@@ -114,12 +97,6 @@ struct Stresses {
   const double bending_stress = bend * r_b / inertia;
   return Stresses{axial / area + bending_stress, -axial / area + bending_stress,
                   shear / area + twist * r_b / polar};
-}
-
-/// Makes v unit length when it already nearly is (|v|² = 1 − ε): one Newton step for
-/// 1/sqrt, error O(ε²), no square root or division in the bond loop.
-[[gnu::always_inline]] inline Vec3 renormalize(const Vec3& v) {
-  return v * (1.5 - 0.5 * v.squaredNorm());
 }
 
 /// Unit vector perpendicular to e, built from the global axis least parallel to e.
@@ -178,12 +155,12 @@ void TimoshenkoBeam::configure(const nlohmann::json& j) {
 }
 
 void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::uint64_t seed) {
-  bonds.state_stride = kStride;
-  bonds.state.assign(bonds.size() * kStride, 0.0);
+  bonds.state_stride = kColumns;
+  bonds.state.assign(bonds.size() * kColumns, 0.0);
+  const Columns s{bonds.state.data(), bonds.size()};
   const std::vector<double> bonds_of = bonds_per_particle(p, bonds);
   double lambda_max = 0.0;
   for (std::size_t b = 0; b < bonds.size(); ++b) {
-    double* s = &bonds.state[b * kStride];
     const Index i = bonds.first[b], j = bonds.second[b];
     const Vec3 d = p.position[j] - p.position[i];
     const double length = d.norm();
@@ -191,18 +168,18 @@ void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::u
     const Vec3 e1 = d / length;
     const Vec3 e2 = perpendicular(e1);
     for (int a = 0; a < 3; ++a) {
-      s[kE1 + a] = e1[a];
-      s[kE2 + a] = e2[a];
+      s(kE1 + static_cast<std::size_t>(a), b) = e1[a];
+      s(kE2 + static_cast<std::size_t>(a), b) = e2[a];
     }
-    s[kL0] = length;
-    s[kRb] = r_b;
+    s(kL0, b) = length;
+    s(kRb, b) = r_b;
     const BeamStiffness k = beam_stiffness(params_, r_b, length);
-    s[kKAxial] = k.axial;
-    s[kKShear] = k.shear;
-    s[kKCoupling] = k.coupling;
-    s[kKTorsion] = k.torsion;
-    s[kKNear] = k.bend_near;
-    s[kKFar] = k.bend_far;
+    s(kKAxial, b) = k.axial;
+    s(kKShear, b) = k.shear;
+    s(kKCoupling, b) = k.coupling;
+    s(kKTorsion, b) = k.torsion;
+    s(kKNear, b) = k.bend_near;
+    s(kKFar, b) = k.bend_far;
 
     // Strengths from a stream keyed by the bond's geometry: independent of numbering and order.
     KeyedRng rng(bond_stream_seed(seed, p.position[i], p.radius[i], p.position[j], p.radius[j]));
@@ -215,15 +192,15 @@ void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::u
       const auto limit = [&](double mean, double cov) {
         return std::clamp(mean * (1.0 + cov * n), 0.0, 2.0 * mean);
       };
-      s[kLimitT] = limit(params_.tensile_strength, params_.tensile_cov);
-      s[kLimitC] = limit(params_.compressive_strength, params_.compressive_cov);
-      s[kLimitS] = limit(params_.shear_strength, params_.shear_cov);
+      s(kLimitT, b) = limit(params_.tensile_strength, params_.tensile_cov);
+      s(kLimitC, b) = limit(params_.compressive_strength, params_.compressive_cov);
+      s(kLimitS, b) = limit(params_.shear_strength, params_.shear_cov);
     } else {
-      s[kLimitT] =
+      s(kLimitT, b) =
           draw_strength(rng, params_.tensile_strength, params_.tensile_cov, params_.truncation);
-      s[kLimitC] = draw_strength(rng, params_.compressive_strength, params_.compressive_cov,
-                                 params_.truncation);
-      s[kLimitS] =
+      s(kLimitC, b) = draw_strength(rng, params_.compressive_strength, params_.compressive_cov,
+                                    params_.truncation);
+      s(kLimitS, b) =
           draw_strength(rng, params_.shear_strength, params_.shear_cov, params_.truncation);
     }
 
@@ -246,110 +223,61 @@ double TimoshenkoBeam::critical_timestep(const ParticleStore&, const BondStore&)
 void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
                               std::vector<BreakEvent>& breaks) {
   const ParticleStore& p = ctx.particles;
-  const double dt = ctx.dt;
-  broke_now_.assign(bonds.size(), 0);
-  const auto count = static_cast<std::ptrdiff_t>(bonds.size());
-  // Each bond reads the particles and writes only its own state and output slots, so the
-  // loop runs in parallel with results independent of the thread count.
-#pragma omp parallel for schedule(static) if (count > 64)
-  for (std::ptrdiff_t bb = 0; bb < count; ++bb) {
-    const auto b = static_cast<std::size_t>(bb);
-    if (!bonds.intact[b]) continue;
-    double* s = &bonds.state[b * kStride];
-    const Index i = bonds.first[b], j = bonds.second[b];
-    const BeamStiffness k = load_stiffness(s);
-    const Vec3 e1(s[kE1], s[kE1 + 1], s[kE1 + 2]);
-    const Vec3 e2(s[kE2], s[kE2 + 1], s[kE2 + 2]);
-    const Vec3 chord = p.position[j] - p.position[i];
-    const double length = chord.norm();
-    const Vec3 n = chord / length;
-
-    // Swing of the axis e1 → n (the half swing takes e1 to the bisector), and the twist
-    // ψ = ½(ω½_α + ω½_β)·n Δt about it; one sincos of ψ/2 gives both ψ/2 and ψ.
-    const Vec3 e1m = (e1 + n).normalized();
-    const double psi = 0.5 * (p.angular_velocity[i] + p.angular_velocity[j]).dot(n) * dt;
-    double sin_half = 0.0, cos_half = 1.0;
-    if (psi != 0.0) {
-      sin_half = std::sin(0.5 * psi);
-      cos_half = std::cos(0.5 * psi);
-    }
-    const double sin_full = 2.0 * sin_half * cos_half, cos_full = 1.0 - 2.0 * sin_half * sin_half;
-
-    // Mid-step frame, for projecting the increments.
-    Vec3 e2m = rotate(swing(e2, e1, e1m), e1m, cos_half, sin_half);
-    e2m = renormalize(e2m - e2m.dot(e1m) * e1m);
-    const Vec3 e3m = e1m.cross(e2m);
-
-    // New frame, which the accumulated loads follow.
-    Vec3 e2n = rotate(swing(e2, e1, n), n, cos_full, sin_full);
-    e2n = renormalize(e2n - e2n.dot(n) * n);
-    const Vec3 e3n = n.cross(e2n);
-
-    const auto local = [&](const Vec3& v) { return Vec3(e1m.dot(v), e2m.dot(v), e3m.dot(v)); };
-    Vec12 du;
-    du << local(dt * p.velocity[i]), local(dt * p.angular_velocity[i]), local(dt * p.velocity[j]),
-        local(dt * p.angular_velocity[j]);
-    const Vec12 k_du = apply_stiffness(k, du);
-    Eigen::Map<Vec12> f(s + kF);
-    Eigen::Map<Vec12> u(s + kU);
-    f -= k_du;
-    u += du;
-    if (params_.axial_total_form) {
-      const double stretch = length - s[kL0];
-      f[0] = k.axial * stretch;
-      f[6] = -f[0];
-      u[6] = u[0] + stretch;
-    }
-    for (int a = 0; a < 3; ++a) {
-      s[kE1 + a] = n[a];
-      s[kE2 + a] = e2n[a];
-    }
-
-    const Stresses st = bond_stresses(s + kF, s[kRb]);
-    bonds.ratio_tension[b] = st.sigma_t / s[kLimitT];
-    bonds.ratio_compression[b] = st.sigma_c / s[kLimitC];
-    bonds.ratio_shear[b] = st.tau / s[kLimitS];
-    if (params_.breakage) {
-      std::uint8_t modes = 0;
-      if (st.sigma_t >= s[kLimitT]) modes |= kTension;
-      if (st.sigma_c >= s[kLimitC]) modes |= kCompression;
-      if (st.tau >= s[kLimitS]) modes |= kShear;
-      if (modes != 0) {
-        bonds.intact[b] = 0;  // no load in the breaking step (LAMMPS behaviour)
-        broke_now_[b] = modes;
-        continue;
-      }
-    }
-
-    Vec12 loads = f;
-    if (stiffness_damping_beta_ > 0.0 && dt > 0.0) loads -= (stiffness_damping_beta_ / dt) * k_du;
-    const auto global = [&](int at) {
-      return Vec3(n * loads[at] + e2n * loads[at + 1] + e3n * loads[at + 2]);
-    };
-    bonds.force_on_first[b] = global(0);
-    bonds.torque_on_first[b] = global(3);
-    bonds.force_on_second[b] = global(6);
-    bonds.torque_on_second[b] = global(9);
+  broke_now_.resize(bonds.size());
+  live_mask_.resize(bonds.size());
+  for (std::size_t b = 0; b < bonds.size(); ++b)
+    live_mask_[b] = std::uint64_t{0} - std::uint64_t{bonds.intact[b] != 0};
+  const KernelArgs args{bonds.first.data(),
+                        bonds.second.data(),
+                        live_mask_.data(),
+                        p.position.data()->data(),
+                        p.velocity.data()->data(),
+                        p.angular_velocity.data()->data(),
+                        bonds.state.data(),
+                        bonds.size(),
+                        bonds.force_on_first.data()->data(),
+                        bonds.torque_on_first.data()->data(),
+                        bonds.force_on_second.data()->data(),
+                        bonds.torque_on_second.data()->data(),
+                        bonds.ratio_tension.data(),
+                        bonds.ratio_compression.data(),
+                        bonds.ratio_shear.data(),
+                        broke_now_.data(),
+                        ctx.dt,
+                        ctx.dt > 0.0 ? stiffness_damping_beta_ / ctx.dt : 0.0,
+                        params_.axial_total_form,
+                        params_.breakage};
+  // Fixed-size chunks: each bond reads the particles and writes only its own slots, and
+  // every kernel clone computes the same IEEE operations, so the split and the thread
+  // count do not change the results.
+  constexpr std::size_t kChunk = 512;
+  const auto chunks = static_cast<std::ptrdiff_t>((bonds.size() + kChunk - 1) / kChunk);
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const auto begin = static_cast<std::size_t>(c) * kChunk;
+    update_bonds(args, begin, std::min(begin + kChunk, bonds.size()));
   }
-  // Break records in bond order, from the loads of the breaking step.
+  // Break records in bond order, from the loads of the breaking step; no load is applied
+  // in the breaking step (LAMMPS behaviour).
+  const Columns s{bonds.state.data(), bonds.size()};
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (!broke_now_[b]) continue;
-    const double* s = &bonds.state[b * kStride];
-    const Stresses st = bond_stresses(s + kF, s[kRb]);
-    const Vec12 u = Eigen::Map<const Vec12>(s + kU);
-    breaks.push_back(BreakEvent{b, broke_now_[b], st.sigma_t, st.sigma_c, st.tau, s[kLimitT],
-                                s[kLimitC], s[kLimitS],
-                                0.5 * u.dot(apply_stiffness(load_stiffness(s), u))});
+    bonds.intact[b] = 0;
+    const Stresses st = bond_stresses(column_block(s, kF, b), s(kRb, b));
+    const Vec12 u = column_block(s, kU, b);
+    breaks.push_back(BreakEvent{b, static_cast<std::uint8_t>(broke_now_[b]), st.sigma_t, st.sigma_c,
+                                st.tau, s(kLimitT, b), s(kLimitC, b), s(kLimitS, b),
+                                0.5 * u.dot(apply_stiffness(load_stiffness(s, b), u))});
   }
 }
 
 double TimoshenkoBeam::strain_energy(const BondStore& bonds) const {
+  const Columns s{const_cast<double*>(bonds.state.data()), bonds.size()};
   double energy = 0.0;
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (!bonds.intact[b]) continue;
-    const double* s = &bonds.state[b * kStride];
-    const Vec12 u = Eigen::Map<const Vec12>(s + kU);
-    energy += 0.5 * u.dot(apply_stiffness(load_stiffness(s), u));
+    const Vec12 u = column_block(s, kU, b);
+    energy += 0.5 * u.dot(apply_stiffness(load_stiffness(s, b), u));
   }
   return energy;
 }

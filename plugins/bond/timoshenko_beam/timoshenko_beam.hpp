@@ -49,7 +49,8 @@ class TimoshenkoBeam final : public BondModel {
 
  private:
   Parameters params_;
-  std::vector<std::uint8_t> broke_now_;  ///< modes of bonds breaking in this step
+  std::vector<std::uint64_t> broke_now_;  ///< modes of bonds breaking in this step
+  std::vector<std::uint64_t> live_mask_;  ///< all ones for an intact bond (kernel input)
   double omega_max_ = 0.0;  ///< highest bond frequency bound, rad/s (set by initialize)
   double stiffness_damping_beta_ = 0.0;  ///< β_R = 2ξ/ω_max
 };

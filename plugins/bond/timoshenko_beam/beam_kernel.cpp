@@ -1,0 +1,272 @@
+// SPDX-License-Identifier: MIT
+//
+// Vectorised Timoshenko beam bond update (EBPM: Brown, Chen & Ooi 2014, Granular Matter
+// 16:299–311; the target paper's Eqs. 7–19; pelletdem spec §3.3–3.5). Per bond and step:
+//   n = (x_β − x_α)/|x_β − x_α|,  e1m = (e1 + n)/|e1 + n|,  ψ = ½(ω_α + ω_β)·n Δt,
+//   mid-step frame (e1m, e2m, e3m) = swing e1 → e1m, then twist ψ/2 about e1m;
+//   new frame (n, e2n, e3n)        = swing e1 → n,   then twist ψ   about n;
+//   Δu = [Δt v_α, Δt ω_α, Δt v_β, Δt ω_β] in the mid-step frame,  f ← f − K Δu,  u ← u + Δu,
+//   total-form axial force N = (E_b A/L0)(L − L0) if chosen;
+//   σ_t = N/A + M_b r_b/I,  σ_c = −N/A + M_b r_b/I,  τ = V/A + M_t r_b/J  (break flags);
+//   loads on the particles = (f − β_R K Δu/Δt) in the new frame.
+// The swing is Rodrigues with cos φ = a·b and sin φ k = a × b, without trigonometry;
+// sin/cos of the twist come from Taylor polynomials after reduction by π/2.
+//
+// How it vectorises: state is one column per component (structure of arrays), the body
+// has no branches (selects only), sqrt needs -fno-math-errno, and each instruction-set
+// clone runs the same IEEE operations in the same order (-ffp-contract=off), so the AVX-512,
+// AVX2 and baseline code give bit-identical results.
+#include "beam_kernel.hpp"
+
+#include <bit>
+#include <cmath>
+
+#include "pelletdem/bond_model.hpp"
+
+namespace pelletdem::timoshenko_beam {
+namespace {
+
+struct V3 {
+  double x, y, z;
+};
+[[gnu::always_inline]] inline V3 operator+(V3 a, V3 b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+[[gnu::always_inline]] inline V3 operator-(V3 a, V3 b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+[[gnu::always_inline]] inline V3 operator*(V3 a, double s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+[[gnu::always_inline]] inline double dot(V3 a, V3 b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+[[gnu::always_inline]] inline V3 cross(V3 a, V3 b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+[[gnu::always_inline]] inline V3 load3(const double* p, std::size_t k) {
+  return {p[3 * k], p[3 * k + 1], p[3 * k + 2]};
+}
+[[gnu::always_inline]] inline void store3(double* p, std::size_t k, V3 v) {
+  p[3 * k] = v.x;
+  p[3 * k + 1] = v.y;
+  p[3 * k + 2] = v.z;
+}
+
+/// The smallest rotation taking unit `from` to unit `to`, applied to v ((1−c)/s² = 1/(1+c)).
+[[gnu::always_inline]] inline V3 swing(V3 v, V3 from, V3 to) {
+  const V3 a = cross(from, to);
+  const double c = dot(from, to);
+  return v * c + cross(a, v) + a * (dot(a, v) / (1.0 + c));
+}
+
+/// Rotation of v about the unit axis k by the angle with the given cosine and sine.
+[[gnu::always_inline]] inline V3 rotate(V3 v, V3 k, double c, double s) {
+  return v * c + cross(k, v) * s + k * (dot(k, v) * (1.0 - c));
+}
+
+/// Makes v unit length when |v|² = 1 − ε: one Newton step for 1/sqrt, error O(ε²).
+[[gnu::always_inline]] inline V3 renormalize(V3 v) {
+  return v * (1.5 - 0.5 * dot(v, v));
+}
+
+/// live ? a : b through a bit mask (all ones or zero), so the compiler keeps the store
+/// unconditional and the loop free of branches.
+[[gnu::always_inline]] inline double blend(std::uint64_t mask, double a, double b) {
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) |
+                               (std::bit_cast<std::uint64_t>(b) & ~mask));
+}
+
+/// c ? a : b without a branch.
+[[gnu::always_inline]] inline double select(bool c, double a, double b) {
+  return blend(std::uint64_t{0} - std::uint64_t{c}, a, b);
+}
+
+/// x rounded to the nearest integer (ties to even) for |x| < 2^51, without a libm call.
+[[gnu::always_inline]] inline double round_near(double x) {
+  constexpr double kShift = 6755399441055744.0;  // 1.5 · 2^52
+  return (x + kShift) - kShift;
+}
+
+/// sin and cos of x: x = k π/2 + r (Cody–Waite), Taylor to r^15 / r^16 on |r| ≤ π/4
+/// (truncation below 1e-16), quadrant by selects.
+[[gnu::always_inline]] inline void sincos_poly(double x, double& sin_x, double& cos_x) {
+  constexpr double kTwoOverPi = 0.63661977236758134308;
+  constexpr double kPiOver2Hi = 1.5707963267948966;
+  constexpr double kPiOver2Lo = 6.123233995736766e-17;
+  const double k = round_near(x * kTwoOverPi);
+  const double r = (x - k * kPiOver2Hi) - k * kPiOver2Lo;
+  const double r2 = r * r;
+  const double s =
+      r * (1.0 + r2 * (-1.0 / 6 +
+                       r2 * (1.0 / 120 + r2 * (-1.0 / 5040 +
+                                               r2 * (1.0 / 362880 +
+                                                     r2 * (-1.0 / 39916800 +
+                                                           r2 * (1.0 / 6227020800 +
+                                                                 r2 * (-1.0 / 1307674368000))))))));
+  const double c =
+      1.0 +
+      r2 * (-0.5 +
+            r2 * (1.0 / 24 +
+                  r2 * (-1.0 / 720 +
+                        r2 * (1.0 / 40320 +
+                              r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600 +
+                                                           r2 * (-1.0 / 87178291200 +
+                                                                 r2 * (1.0 / 20922789888000))))))));
+  const double m = k - 4.0 * round_near(0.25 * k);  // quadrant in {−2, −1, 0, 1, 2}
+  sin_x = select(m == 0.0, s, select(m == 1.0, c, select(m == -1.0, -c, -s)));
+  cos_x = select(m == 0.0, c, select(m == 1.0, -s, select(m == -1.0, s, -c)));
+}
+
+}  // namespace
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void update_bonds(const KernelArgs& a,
+                                                                               std::size_t begin,
+                                                                               std::size_t end) {
+  const std::size_t n_b = a.bond_count;
+  double* const __restrict st = a.state;
+  const auto col = [&](std::size_t c) { return st + c * n_b; };
+  double* const __restrict e1c = col(kE1);
+  double* const __restrict e2c = col(kE2);
+  double* const __restrict fc = col(kF);
+  double* const __restrict uc = col(kU);
+  const double* const __restrict l0c = col(kL0);
+  const double* const __restrict rbc = col(kRb);
+  const double* const __restrict ltc = col(kLimitT);
+  const double* const __restrict lcc = col(kLimitC);
+  const double* const __restrict lsc = col(kLimitS);
+  const double* const __restrict kac = col(kKAxial);
+  const double* const __restrict ksc = col(kKShear);
+  const double* const __restrict kcc = col(kKCoupling);
+  const double* const __restrict ktc = col(kKTorsion);
+  const double* const __restrict knc = col(kKNear);
+  const double* const __restrict kfc = col(kKFar);
+  const Index* const __restrict first = a.first;
+  const Index* const __restrict second = a.second;
+  const std::uint64_t* const __restrict live_mask = a.live_mask;
+  const double* const __restrict pos = a.position;
+  const double* const __restrict vel = a.velocity;
+  const double* const __restrict omg = a.angular_velocity;
+  double* const __restrict ffa = a.force_on_first;
+  double* const __restrict tfa = a.torque_on_first;
+  double* const __restrict ffb = a.force_on_second;
+  double* const __restrict tfb = a.torque_on_second;
+  double* const __restrict rt = a.ratio_tension;
+  double* const __restrict rc = a.ratio_compression;
+  double* const __restrict rs = a.ratio_shear;
+  std::uint64_t* const __restrict broke = a.broke_now;
+  const double dt = a.dt;
+  const double damp = a.damping_per_dt;
+  const bool total_form = a.axial_total_form;
+  const bool breakage = a.breakage;
+
+#pragma GCC ivdep
+  for (std::size_t b = begin; b < end; ++b) {
+    const std::uint64_t live = live_mask[b];
+    const std::size_t i = first[b], j = second[b];
+    const V3 e1{e1c[b], e1c[n_b + b], e1c[2 * n_b + b]};
+    const V3 e2{e2c[b], e2c[n_b + b], e2c[2 * n_b + b]};
+    const V3 chord = load3(pos, j) - load3(pos, i);
+    const double length = std::sqrt(dot(chord, chord));
+    const V3 n = chord * (1.0 / length);
+    const V3 wa = load3(omg, i), wb = load3(omg, j);
+    const V3 va = load3(vel, i), vb = load3(vel, j);
+
+    // Swing e1 → n (the half swing to the bisector) and the twist ψ about the axis.
+    const V3 bis = e1 + n;
+    const V3 e1m = bis * (1.0 / std::sqrt(dot(bis, bis)));
+    const double psi = 0.5 * dot(wa + wb, n) * dt;
+    double sin_half, cos_half;
+    sincos_poly(0.5 * psi, sin_half, cos_half);
+    const double sin_full = 2.0 * sin_half * cos_half;
+    const double cos_full = 1.0 - 2.0 * sin_half * sin_half;
+
+    V3 e2m = rotate(swing(e2, e1, e1m), e1m, cos_half, sin_half);
+    e2m = renormalize(e2m - e1m * dot(e2m, e1m));
+    const V3 e3m = cross(e1m, e2m);
+    V3 e2n = rotate(swing(e2, e1, n), n, cos_full, sin_full);
+    e2n = renormalize(e2n - n * dot(e2n, n));
+    const V3 e3n = cross(n, e2n);
+
+    // Increments in the mid-step frame.
+    const V3 dva = va * dt, dwa = wa * dt, dvb = vb * dt, dwb = wb * dt;
+    const double du[12] = {dot(e1m, dva), dot(e2m, dva), dot(e3m, dva), dot(e1m, dwa),
+                           dot(e2m, dwa), dot(e3m, dwa), dot(e1m, dvb), dot(e2m, dvb),
+                           dot(e3m, dvb), dot(e1m, dwb), dot(e2m, dwb), dot(e3m, dwb)};
+
+    // K·Δu in block form (spec §3.2).
+    const double ka = kac[b], ks = ksc[b], kc = kcc[b], kt = ktc[b], kn = knc[b], kf = kfc[b];
+    const double ddx = du[0] - du[6], ddy = du[1] - du[7], ddz = du[2] - du[8];
+    const double tsy = du[4] + du[10], tsz = du[5] + du[11];
+    double kdu[12];
+    kdu[0] = ka * ddx;
+    kdu[1] = ks * ddy + kc * tsz;
+    kdu[2] = ks * ddz - kc * tsy;
+    kdu[6] = -kdu[0];
+    kdu[7] = -kdu[1];
+    kdu[8] = -kdu[2];
+    const double k2y = -kc * ddz, k2z = kc * ddy;
+    kdu[3] = kt * du[3] - kt * du[9];
+    kdu[4] = k2y + kn * du[4] + kf * du[10];
+    kdu[5] = k2z + kn * du[5] + kf * du[11];
+    kdu[9] = -kt * du[3] + kt * du[9];
+    kdu[10] = k2y + kf * du[4] + kn * du[10];
+    kdu[11] = k2z + kf * du[5] + kn * du[11];
+
+    double f[12], u[12];
+#pragma GCC unroll 12
+    for (int c = 0; c < 12; ++c) {
+      f[c] = fc[c * n_b + b] - kdu[c];
+      u[c] = uc[c * n_b + b] + du[c];
+    }
+    const double stretch = length - l0c[b];
+    f[0] = select(total_form, ka * stretch, f[0]);
+    f[6] = select(total_form, -f[0], f[6]);
+    u[6] = select(total_form, u[0] + stretch, u[6]);
+
+    // Stresses and break flags (spec §3.5).
+    const double r_b = rbc[b];
+    const double area = kPi * r_b * r_b;
+    const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
+    const double shear = std::sqrt(f[1] * f[1] + f[2] * f[2]);
+    const double twist = std::fabs(f[3]);
+    const double bend_a = f[4] * f[4] + f[5] * f[5], bend_b = f[10] * f[10] + f[11] * f[11];
+    const double bend = std::sqrt(select(bend_a > bend_b, bend_a, bend_b));
+    const double bending_stress = bend * r_b / inertia;
+    const double sigma_t = f[0] / area + bending_stress;
+    const double sigma_c = -f[0] / area + bending_stress;
+    const double tau = shear / area + twist * r_b / (2.0 * inertia);
+    const double lim_t = ltc[b], lim_c = lcc[b], lim_s = lsc[b];
+    const std::uint64_t modes = (std::uint64_t{sigma_t >= lim_t} * kTension) |
+                                (std::uint64_t{sigma_c >= lim_c} * kCompression) |
+                                (std::uint64_t{tau >= lim_s} * kShear);
+    broke[b] = modes & live & (breakage ? std::uint64_t{7} : std::uint64_t{0});
+
+    // Broken bonds keep their state (selects, so the loop has no branch).
+#pragma GCC unroll 12
+    for (int c = 0; c < 12; ++c) {
+      fc[c * n_b + b] = blend(live, f[c], fc[c * n_b + b]);
+      uc[c * n_b + b] = blend(live, u[c], uc[c * n_b + b]);
+    }
+    e1c[b] = blend(live, n.x, e1c[b]);
+    e1c[n_b + b] = blend(live, n.y, e1c[n_b + b]);
+    e1c[2 * n_b + b] = blend(live, n.z, e1c[2 * n_b + b]);
+    e2c[b] = blend(live, e2n.x, e2c[b]);
+    e2c[n_b + b] = blend(live, e2n.y, e2c[n_b + b]);
+    e2c[2 * n_b + b] = blend(live, e2n.z, e2c[2 * n_b + b]);
+    rt[b] = blend(live, sigma_t / lim_t, rt[b]);
+    rc[b] = blend(live, sigma_c / lim_c, rc[b]);
+    rs[b] = blend(live, tau / lim_s, rs[b]);
+
+    // Loads at the particle centres, in the new frame (read only for intact bonds).
+    double l[12];
+#pragma GCC unroll 12
+    for (int c = 0; c < 12; ++c) l[c] = f[c] - damp * kdu[c];
+    store3(ffa, b, n * l[0] + e2n * l[1] + e3n * l[2]);
+    store3(tfa, b, n * l[3] + e2n * l[4] + e3n * l[5]);
+    store3(ffb, b, n * l[6] + e2n * l[7] + e3n * l[8]);
+    store3(tfb, b, n * l[9] + e2n * l[10] + e3n * l[11]);
+  }
+}
+
+}  // namespace pelletdem::timoshenko_beam

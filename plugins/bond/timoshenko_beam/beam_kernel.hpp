@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The per-step Timoshenko beam update over a contiguous range of bonds, on a
+/// structure-of-arrays state (one column per state component), written so the
+/// compiler vectorises the bond loop. Equations at the top of timoshenko_beam.cpp.
+#include <cstddef>
+#include <cstdint>
+#include <pelletdem/types.hpp>
+
+namespace pelletdem::timoshenko_beam {
+
+/// State columns; component c of bond b lives at state[c * bond_count + b].
+enum Column : std::size_t {
+  kE1 = 0,  // bond axis of the previous step (3)
+  kE2 = 3,  // second frame vector (3); e3 = e1 × e2
+  kF = 6,   // accumulated loads on the particles, local [F_α M_α F_β M_β] (12)
+  kU = 18,  // accumulated local deformation (12), for the stored energy
+  kL0 = 30,
+  kRb = 31,
+  kLimitT = 32,
+  kLimitC = 33,
+  kLimitS = 34,
+  kKAxial = 35,
+  kKShear = 36,
+  kKCoupling = 37,
+  kKTorsion = 38,
+  kKNear = 39,
+  kKFar = 40,
+  kColumns = 41
+};
+
+/// Everything one kernel call reads and writes. Particle arrays are xyz-interleaved
+/// (the ParticleStore's Vec3 vectors), bond outputs likewise.
+struct KernelArgs {
+  const Index* first;
+  const Index* second;
+  const std::uint64_t* live_mask;  ///< all ones for an intact bond, 0 for a broken one
+  const double* position;
+  const double* velocity;
+  const double* angular_velocity;
+  double* state;            ///< kColumns columns of bond_count entries
+  std::size_t bond_count;   ///< column length
+  double* force_on_first;   ///< 3 per bond
+  double* torque_on_first;  ///< 3 per bond
+  double* force_on_second;  ///< 3 per bond
+  double* torque_on_second;
+  double* ratio_tension;
+  double* ratio_compression;
+  double* ratio_shear;
+  std::uint64_t* broke_now;  ///< BreakMode flags of the bonds that break in this step
+  double dt;                 ///< s (0: initial evaluation, no increment)
+  double damping_per_dt;     ///< β_R/Δt (0 without stiffness-proportional damping)
+  bool axial_total_form;
+  bool breakage;
+};
+
+/// Updates the intact bonds in [begin, end): frame, accumulated loads, stresses, break
+/// flags and the loads at the particle centres. Broken bonds are left untouched.
+/// Bit-identical on every instruction set it is dispatched to (no contraction, no
+/// approximate reciprocals), so results do not depend on the CPU or on the split.
+void update_bonds(const KernelArgs& a, std::size_t begin, std::size_t end);
+
+}  // namespace pelletdem::timoshenko_beam
