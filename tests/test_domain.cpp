@@ -35,3 +35,35 @@ TEST_CASE("A particle leaving the domain: error by default, removal on request",
     CHECK(sim->particles.position[1].x() > 0.01);
   }
 }
+
+TEST_CASE("Removed debris meets nothing again, not even an infinite plane sweeping past it",
+          "[domain]") {
+  // One sphere leaves the domain at +x; a plane following 0.5 mm behind it at the same speed
+  // reaches the frozen sphere after its removal and must sweep through without touching it.
+  auto doc = test::minimal_scenario();
+  doc["particles"]["inline"] = {
+      sphere(Vec3(3e-3, 0, 0), 1e-3, Vec3(20.0, 0, 0), Vec3::Zero(), false)};
+  doc["geometry"] = {
+      {{"name", "sweeper"},
+       {"model", "plane"},
+       {"material", "plate"},
+       {"params", {{"point", {1.5e-3, 0, 0}}, {"normal", {1, 0, 0}}, {"velocity", {20, 0, 0}}}}}};
+  doc["domain"] = {
+      {"min", {-0.01, -0.01, -0.01}}, {"max", {0.01, 0.01, 0.01}}, {"on_exit", "remove"}};
+  auto sim = test::build(doc);
+  bool removed = false, swept_past = false;
+  for (int n = 0; n < 200000 && !swept_past; ++n) {
+    sim->step();
+    removed = removed || sim->particles_removed() == 1;
+    if (removed) {
+      REQUIRE(sim->wall_contacts().size() == 0);
+      REQUIRE(sim->geometry[0].max_overlap == 0.0);
+      REQUIRE(sim->geometry[0].reaction_force.norm() == 0.0);
+    } else {
+      REQUIRE(sim->wall_contacts().size() == 0);  // the plane trails the moving sphere
+    }
+    swept_past = sim->geometry[0].object->anchor().x() > sim->particles.position[0].x() + 1e-3;
+  }
+  CHECK(removed);
+  CHECK(swept_past);
+}

@@ -118,6 +118,18 @@ void Simulation::create_bonds() {
                                                 std::max(bonds.first[b], bonds.second[b])));
   }
   std::sort(excluded_pairs_.begin(), excluded_pairs_.end());
+  bond_offsets_.assign(particles.size() + 1, 0);
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    ++bond_offsets_[bonds.first[b] + 1];
+    ++bond_offsets_[bonds.second[b] + 1];
+  }
+  for (std::size_t i = 0; i < particles.size(); ++i) bond_offsets_[i + 1] += bond_offsets_[i];
+  bond_entries_.assign(bond_offsets_.back(), 0);
+  std::vector<std::size_t> fill(bond_offsets_.begin(), bond_offsets_.end() - 1);
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    bond_entries_[fill[bonds.first[b]]++] = 2 * b;
+    bond_entries_[fill[bonds.second[b]]++] = 2 * b + 1;
+  }
   bonds_initial_ = bonds.size();
   bonds_created_ = true;
   neighbors.invalidate();
@@ -136,13 +148,22 @@ void Simulation::compute_bonds(double history_dt) {
   bond_model->evaluate(BondContext{particles, history_dt}, bonds, new_breaks_);
   auto& f = particles.force;
   auto& t = particles.torque;
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
-    if (!bonds.intact[b]) continue;
-    const Index i = bonds.first[b], j = bonds.second[b];
-    f[i] += bonds.force_on_first[b];
-    t[i] += bonds.torque_on_first[b];
-    f[j] += bonds.force_on_second[b];
-    t[j] += bonds.torque_on_second[b];
+  const auto n = static_cast<std::ptrdiff_t>(particles.size());
+  // Each particle sums its own bonds in bond order: no shared writes, thread-count independent.
+#pragma omp parallel for schedule(static) if (n > 512)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    for (std::size_t k = bond_offsets_[i]; k < bond_offsets_[i + 1]; ++k) {
+      const std::size_t b = bond_entries_[k] >> 1;
+      if (!bonds.intact[b]) continue;
+      if (bond_entries_[k] & 1) {
+        f[i] += bonds.force_on_second[b];
+        t[i] += bonds.torque_on_second[b];
+      } else {
+        f[i] += bonds.force_on_first[b];
+        t[i] += bonds.torque_on_first[b];
+      }
+    }
   }
   for (const BreakEvent& e : new_breaks_) {
     const Index i = bonds.first[e.bond], j = bonds.second[e.bond];
@@ -202,7 +223,7 @@ void Simulation::gather_pairs() {
     const Vec3 dx = x[j] - x[i];
     const double reach = r[i] + r[j];
     const double d2 = dx.squaredNorm();
-    if (d2 >= reach * reach) {
+    if (d2 >= reach * reach || (removed_ > 0 && (is_removed(i) || is_removed(j)))) {
       // Contact ended (or never began): history starts afresh at the next touch.
       neighbors.tangential_spring[k].setZero();
       neighbors.rolling_spring[k].setZero();
@@ -219,6 +240,16 @@ void Simulation::gather_walls() {
   walls_.clear();
   for (std::size_t w = 0; w < geometry.size(); ++w) {
     geometry[w].object->detect(particles, static_cast<Index>(w), walls_);
+  }
+  if (removed_ > 0) {
+    // Removed debris meets nothing again, not even an infinite plane sweeping past it.
+    WallContactBatch kept;
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      if (is_removed(walls_.particle[k])) continue;
+      kept.push(walls_.particle[k], walls_.wall[k], walls_.normal[k], walls_.overlap[k],
+                walls_.wall_velocity[k]);
+    }
+    walls_ = std::move(kept);
   }
   walls_.tangential_spring.resize(walls_.size());
   walls_.rolling_spring.resize(walls_.size());

@@ -124,6 +124,7 @@ class Simulation {
   Vec3 angular_momentum() const;
 
  private:
+  bool is_removed(Index i) const { return i < removed_flag_.size() && removed_flag_[i] != 0; }
   void compute_loads(double history_dt);
   void gather_pairs();
   void gather_walls();
@@ -137,6 +138,10 @@ class Simulation {
   std::vector<std::uint32_t> pair_source_;  // neighbour-list slot of each batch entry
   std::vector<Index> wall_material_;
   std::vector<std::uint64_t> excluded_pairs_;
+  // Bonds of each particle in bond order (CSR; entry = 2·bond + 1 if it is the β end), so the
+  // bond loads are summed per particle in parallel in the order of the serial loop.
+  std::vector<std::size_t> bond_offsets_;
+  std::vector<std::size_t> bond_entries_;
   std::uint64_t evaluation_ = 0;
   bool bonds_created_ = false;
   std::size_t removed_ = 0;
