@@ -31,7 +31,25 @@ ap.add_argument("--variants", nargs="*", default=["crm1.2", "cn3.49", "cn4.19", 
 ap.add_argument("--tests", nargs="*", default=["uniaxial", "diametrical"])
 ap.add_argument("--reuse", action="store_true")
 ap.add_argument("--report-only", action="store_true", help="write the report from the runs already done")
+ap.add_argument("--sensitivity", action="store_true",
+                help="also run the 961 uniaxial sensitivity variants (bond damping, spec A3)")
 args = ap.parse_args()
+
+# Sensitivity variants of the 961 uniaxial CRM 1.2 run: name suffix -> (description, edit of the scenario).
+def set_damping(ratio):
+    def edit(doc):
+        doc["bond"]["params"]["damping"]["ratio"] = ratio
+    return edit
+
+def set_contact_while_bonded(doc):
+    doc["bond"]["contact_while_bonded"] = True
+
+sensitivity = {
+    "xi0.05": ("bond damping ξ_b = 0.05 (spec A10, production check)", set_damping(0.05)),
+    "xi0.2": ("bond damping ξ_b = 0.2 (spec A10, production check)", set_damping(0.2)),
+    "hm_bonded": ("Hertz–Mindlin also between overlapping bonded spheres (spec A3 alternative, EDEM-like)",
+                  set_contact_while_bonded),
+}
 
 out_root = root / "out" / "study"
 results = {}
@@ -49,6 +67,27 @@ for n in args.packings:
                 print(f"  finished with exit code {rc} after {time.time() - t0:.0f} s", flush=True)
             if summary.exists():
                 results[name] = json.loads(summary.read_text())
+
+sensitivity_results = {}
+base_name = "tmw_961_uniaxial_crm1.2"
+for suffix, (_, edit) in sensitivity.items():
+    name = f"{base_name}_{suffix}"
+    out = out_root / name
+    summary = out / "summary.json"
+    if args.sensitivity and not args.report_only and not (args.reuse and summary.exists()):
+        doc = json.loads((root / "scenarios" / "paper" / f"{base_name}.json").read_text())
+        doc["name"] = name
+        edit(doc)
+        out.mkdir(parents=True, exist_ok=True)
+        scenario = out_root / f"{name}.json"
+        scenario.write_text(json.dumps(doc, indent=2))
+        t0 = time.time()
+        print(f"running {name} ...", flush=True)
+        rc = subprocess.call([args.pelletdem, "run", str(scenario), "--out", str(out),
+                              "--threads", str(args.threads), "--quiet"])
+        print(f"  finished with exit code {rc} after {time.time() - t0:.0f} s", flush=True)
+    if summary.exists():
+        sensitivity_results[suffix] = json.loads(summary.read_text())
 
 def kpi(s, key, scale=1.0):
     v = s.get(key)
@@ -77,20 +116,37 @@ for n in args.packings:
                      f"{fmt(kpi(s, 'strain_at_peak'), 3)} | {p['strain']} | {fmt(e_mod, 0)} | "
                      f"{p['E_MPa']} | {fmt(e_mod / p['E_MPa'])} | {fmt(s.get('coordination_number'), 2)} | {s['status']} | "
                      f"{fmt(s['wall_time_s'], 0)} |")
-lines += ["", "Rows marked \"not run\" have not been computed yet (`make study` runs them; a 7965-sphere test takes",
-          "about an hour on 2 cores, see docs/performance.md).", "",
-          "## Where we differ, and why we may",
-          "",
-          "- The packings are ours, not the paper's GiD packings (spec A22/A23): same N, radius range and porosity,",
-          "  but a different arrangement, so a different bond network at CRM 1.2 (our CN is in the table).",
-          "- Bonded pairs get no Hertz–Mindlin force while bonded (spec A3). A bond that breaks while its spheres",
-          "  overlap then releases the whole Hertz energy at once; this ejects grains (removed as debris) and may",
-          "  weaken the network compared with a model where contact and bond act in parallel.",
-          "- Bond damping is not reported in the paper; we use stiffness-proportional ξ_b = 0.1 (spec A10).",
-          "- Strength limits are a truncated normal by rejection (spec A12); the paper's generator is unknown.",
-          "- Our failure-mode fractions show tension as the largest mode, but compression and shear are not minor,",
-          "  where the paper reports tension dominating; the A3 choice above is the first suspect.",
-          "", "## Broken-bond modes (Fig. 13): fractions of the initial bonds at the end of each run", "",
+lines += ["", "Rows marked \"not run\" have not been computed (`make study` runs them).", "",
+          "## Constant coordination number (Figs. 10–11)", "",
+          "| N | test | target CN | CN | σ_f (MPa) | ε_f | E (MPa) | status | wall time (s) |",
+          "|---|---|---|---|---|---|---|---|---|"]
+for n in args.packings:
+    for test in args.tests:
+        for variant in args.variants:
+            s_ = results.get(f"tmw_{n}_{test}_{variant}")
+            if s_ is None or not variant.startswith("cn"):
+                continue
+            lines.append(f"| {n} | {test} | {variant[2:]} | {fmt(s_.get('coordination_number'), 2)} | "
+                         f"{fmt(kpi(s_, 'peak_stress_Pa', 1e-6))} | {fmt(kpi(s_, 'strain_at_peak'), 3)} | "
+                         f"{fmt(kpi(s_, 'youngs_modulus_Pa', 1e-6), 0)} | {s_['status']} | {fmt(s_['wall_time_s'], 0)} |")
+lines += ["", "## Sensitivity of the 961 uniaxial run (CRM 1.2)", "",
+          "| variant | σ_f (MPa) | change vs base | ε_f | E (MPa) | broken T/C/S | status | wall time (s) |",
+          "|---|---|---|---|---|---|---|---|"]
+base = results.get(base_name)
+for suffix, (label, _) in sensitivity.items():
+    s_ = sensitivity_results.get(suffix)
+    if s_ is None or base is None:
+        lines.append(f"| {label} | not run | – | – | – | – | – | – |")
+        continue
+    m = s_["bonds_broken_by_mode"]
+    change = s_["peak_stress_Pa"] / base["peak_stress_Pa"] - 1.0
+    lines.append(f"| {label} | {fmt(kpi(s_, 'peak_stress_Pa', 1e-6))} | {change * 100:+.1f} % | "
+                 f"{fmt(kpi(s_, 'strain_at_peak'), 3)} | {fmt(kpi(s_, 'youngs_modulus_Pa', 1e-6), 0)} | "
+                 f"{m['tension']}/{m['compression']}/{m['shear']} | {s_['status']} | {fmt(s_['wall_time_s'], 0)} |")
+notes = root / "docs" / "reproduction_discussion.md"
+lines += ["", "## Where we differ, and why we may", ""]
+lines += notes.read_text().splitlines() if notes.exists() else ["(docs/reproduction_discussion.md is missing)"]
+lines += ["", "## Broken-bond modes (Fig. 13): fractions of the initial bonds at the end of each run", "",
           "| run | bonds | broken | tension | compression | shear |", "|---|---|---|---|---|---|"]
 for name, s in sorted(results.items()):
     b = s["bonds_broken_by_mode"]
@@ -98,9 +154,20 @@ for name, s in sorted(results.items()):
     lines.append(f"| {name} | {s['bonds_initial']} | {s['bonds_broken'] / n0:.3f} | {b['tension'] / n0:.3f} | "
                  f"{b['compression'] / n0:.3f} | {b['shear'] / n0:.3f} |")
 lines += ["", "## TMW experiments (Table 4) beside our CRM 1.2 runs", "",
-          f"Experiments: uniaxial σ_f = {tmw['uniaxial']['stress_MPa'][0]} ± {tmw['uniaxial']['stress_MPa'][1]} MPa, "
-          f"ε_f = {tmw['uniaxial']['strain'][0]}, E = {tmw['uniaxial']['E_MPa'][0]} MPa; diametrical "
-          f"σ_f = {tmw['diametrical']['stress_MPa'][0]} ± {tmw['diametrical']['stress_MPa'][1]} MPa.", ""]
+          "Experiment: mean ± standard deviation. Ours: each packing at CRM 1.2.", "",
+          "| test | σ_f exp. (MPa) | σ_f ours (MPa) | ε_f exp. | ε_f ours | E exp. (MPa) | E ours (MPa) |",
+          "|---|---|---|---|---|---|---|"]
+for test in args.tests:
+    e = tmw[test]
+    ours = [results.get(f"tmw_{n}_{test}_crm1.2") for n in args.packings]
+    ours = [(n, s_) for n, s_ in zip(args.packings, ours) if s_ is not None]
+    lines.append(f"| {test} | {e['stress_MPa'][0]} ± {e['stress_MPa'][1]} | "
+                 + ", ".join(f"{fmt(kpi(s_, 'peak_stress_Pa', 1e-6), 1)} ({n})" for n, s_ in ours)
+                 + f" | {e['strain'][0]} ± {e['strain'][1]} | "
+                 + ", ".join(f"{fmt(kpi(s_, 'strain_at_peak'), 3)}" for n, s_ in ours)
+                 + f" | {e['E_MPa'][0]} ± {e['E_MPa'][1]} | "
+                 + ", ".join(f"{fmt(kpi(s_, 'youngs_modulus_Pa', 1e-6), 0)}" for n, s_ in ours) + " |")
+lines.append("")
 
 # Plots: peak stress against CN and against porosity (gnuplot).
 data = out_root / "peak_vs_cn.dat"
@@ -109,13 +176,15 @@ with data.open("w") as f:
     for name, s in sorted(results.items()):
         n = int(name.split("_")[1])
         test = name.split("_")[2]
-        f.write(f"{test} {n} {s.get('coordination_number', 0):.4f} {table3[n]['porosity_pct']} "
+        variant = name.split("_")[3]
+        f.write(f"{test} {n} {s.get('coordination_number', 0):.4f} "
+                f"{table3[n]['porosity_pct'] if variant == 'crm1.2' else 'NaN'} "
                 f"{s.get('peak_stress_Pa', 0) * 1e-6:.4f}\n")
 docs = root / "docs"
 docs.mkdir(exist_ok=True)
 plots = []
 for column, label, png in ((3, "coordination number CN (bonds/particle)", "reproduction_peak_vs_cn.png"),
-                           (4, "porosity (%)", "reproduction_peak_vs_porosity.png")):
+                           (4, "porosity (%), CRM 1.2 runs", "reproduction_peak_vs_porosity.png")):
     script = f"""set terminal pngcairo size 800,500 noenhanced
 set output '{docs / png}'
 set xlabel '{label}'; set ylabel 'peak stress (MPa)'; set grid; set key top left

@@ -149,21 +149,21 @@ void Simulation::compute_bonds(double history_dt) {
   auto& f = particles.force;
   auto& t = particles.torque;
   const auto n = static_cast<std::ptrdiff_t>(particles.size());
+  const Vec3* const force_of[2] = {bonds.force_on_first.data(), bonds.force_on_second.data()};
+  const Vec3* const torque_of[2] = {bonds.torque_on_first.data(), bonds.torque_on_second.data()};
   // Each particle sums its own bonds in bond order: no shared writes, thread-count independent.
 #pragma omp parallel for schedule(static) if (n > 512)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
+    Vec3 fi = f[i], ti = t[i];  // in registers: the sums do not round-trip through memory
     for (std::size_t k = bond_offsets_[i]; k < bond_offsets_[i + 1]; ++k) {
-      const std::size_t b = bond_entries_[k] >> 1;
+      const std::size_t b = bond_entries_[k] >> 1, end = bond_entries_[k] & 1;
       if (!bonds.intact[b]) continue;
-      if (bond_entries_[k] & 1) {
-        f[i] += bonds.force_on_second[b];
-        t[i] += bonds.torque_on_second[b];
-      } else {
-        f[i] += bonds.force_on_first[b];
-        t[i] += bonds.torque_on_first[b];
-      }
+      fi += force_of[end][b];  // indexed by the end, not branched on it (unpredictable)
+      ti += torque_of[end][b];
     }
+    f[i] = fi;
+    t[i] = ti;
   }
   for (const BreakEvent& e : new_breaks_) {
     const Index i = bonds.first[e.bond], j = bonds.second[e.bond];
