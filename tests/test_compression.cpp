@@ -167,6 +167,8 @@ TEST_CASE("A short uniaxial compression fails, stops on the force drop and write
   CHECK(summary["strain_at_peak"].get<double>() > 0.0);
   CHECK(summary["youngs_modulus_Pa"].get<double>() > 0.0);
   CHECK(summary["bonds_broken"].get<std::size_t>() > 0);
+  // Quasi-static loading: kinetic energy stays below 5 % of the stored bond energy (0.4 % here).
+  CHECK(summary["max_kinetic_to_bond_energy_10pct_to_peak"].get<double>() < 0.05);
   CHECK(summary["bonds_broken_at_peak"]["total"].get<std::size_t>() <=
         summary["bonds_broken"].get<std::size_t>());
   for (const char* f : {"summary.json", "curve.csv", "breaks.csv", "forces.csv", "particles.pvd",

@@ -147,9 +147,14 @@ Json CompressionProtocol::finish(const std::filesystem::path& out_dir, const Sim
   for (const auto& c : samples_) points.push_back({c.strain, c.stress});
   const CurveAnalysis analysis = analyze_curve(points);
   Json kpis = analysis.to_json();
+  // Quasi-static check: kinetic over stored bond energy on the loading branch, from the first
+  // sample at 10 % of the peak force (before it both energies are near zero) to the peak.
   double ke_ratio = 0.0;
+  const double from_force = samples_.empty() ? 0.0 : 0.1 * samples_[analysis.peak_index].force;
+  bool loading = false;
   for (std::size_t k = 0; k < samples_.size() && k <= analysis.peak_index; ++k) {
-    if (samples_[k].bond_energy > 0.0)
+    loading = loading || samples_[k].force >= from_force;
+    if (loading && samples_[k].bond_energy > 0.0)
       ke_ratio = std::max(ke_ratio, samples_[k].kinetic_energy / samples_[k].bond_energy);
   }
   const auto broken_json = [](const CompressionSample& c) {
@@ -163,7 +168,7 @@ Json CompressionProtocol::finish(const std::filesystem::path& out_dir, const Sim
               {"initial_length_m", l0_},
               {"samples", samples_.size()},
               {"peak_force_N", samples_.empty() ? 0.0 : samples_[analysis.peak_index].force},
-              {"max_kinetic_to_bond_energy_before_peak", ke_ratio}};
+              {"max_kinetic_to_bond_energy_10pct_to_peak", ke_ratio}};
   out.update(kpis);
   if (s_.diametrical && !samples_.empty())
     out["peak_brazilian_stress_Pa"] = samples_[analysis.peak_index].brazilian_stress;
