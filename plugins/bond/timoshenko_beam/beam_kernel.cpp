@@ -18,6 +18,7 @@
 // AVX2 and baseline code give bit-identical results.
 #include "beam_kernel.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 
@@ -160,112 +161,139 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void update_bonds(c
   const bool total_form = a.axial_total_form;
   const bool breakage = a.breakage;
 
+  // Two passes over blocks that stay in L1: fewer live values per loop, so fewer register spills.
+  constexpr std::size_t kBlock = 256;
+  alignas(64) double scratch[13][kBlock];  // Δu (12) and the bond length of each bond in the block
+  for (std::size_t b0 = begin; b0 < end; b0 += kBlock) {
+    const std::size_t b1 = std::min(b0 + kBlock, end);
+    // Pass 1: the mid-step and new frames, and the increments in the mid-step frame.
 #pragma GCC ivdep
-  for (std::size_t b = begin; b < end; ++b) {
-    const std::uint64_t live = live_mask[b];
-    const std::size_t i = first[b], j = second[b];
-    const V3 e1{e1c[b], e1c[n_b + b], e1c[2 * n_b + b]};
-    const V3 e2{e2c[b], e2c[n_b + b], e2c[2 * n_b + b]};
-    const V3 chord = load3(pos, j) - load3(pos, i);
-    const double length = std::sqrt(dot(chord, chord));
-    const V3 n = chord * (1.0 / length);
-    const V3 wa = load3(omg, i), wb = load3(omg, j);
-    const V3 va = load3(vel, i), vb = load3(vel, j);
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::uint64_t live = live_mask[b];
+      const std::size_t i = first[b], j = second[b];
+      const V3 e1{e1c[b], e1c[n_b + b], e1c[2 * n_b + b]};
+      const V3 e2{e2c[b], e2c[n_b + b], e2c[2 * n_b + b]};
+      const V3 chord = load3(pos, j) - load3(pos, i);
+      const double length = std::sqrt(dot(chord, chord));
+      const V3 n = chord * (1.0 / length);
+      const V3 wa = load3(omg, i), wb = load3(omg, j);
+      const V3 va = load3(vel, i), vb = load3(vel, j);
 
-    // Swing e1 → n (the half swing to the bisector) and the twist ψ about the axis.
-    const V3 bis = e1 + n;
-    const V3 e1m = bis * (1.0 / std::sqrt(dot(bis, bis)));
-    const double psi = 0.5 * dot(wa + wb, n) * dt;
-    double sin_half, cos_half;
-    sincos_poly(0.5 * psi, sin_half, cos_half);
-    const double sin_full = 2.0 * sin_half * cos_half;
-    const double cos_full = 1.0 - 2.0 * sin_half * sin_half;
+      // Swing e1 → n (the half swing to the bisector) and the twist ψ about the axis.
+      const V3 bis = e1 + n;
+      const V3 e1m = bis * (1.0 / std::sqrt(dot(bis, bis)));
+      const double psi = 0.5 * dot(wa + wb, n) * dt;
+      double sin_half, cos_half;
+      sincos_poly(0.5 * psi, sin_half, cos_half);
+      const double sin_full = 2.0 * sin_half * cos_half;
+      const double cos_full = 1.0 - 2.0 * sin_half * sin_half;
 
-    V3 e2m = rotate(swing(e2, e1, e1m), e1m, cos_half, sin_half);
-    e2m = renormalize(e2m - e1m * dot(e2m, e1m));
-    const V3 e3m = cross(e1m, e2m);
-    V3 e2n = rotate(swing(e2, e1, n), n, cos_full, sin_full);
-    e2n = renormalize(e2n - n * dot(e2n, n));
-    const V3 e3n = cross(n, e2n);
+      V3 e2m = rotate(swing(e2, e1, e1m), e1m, cos_half, sin_half);
+      e2m = renormalize(e2m - e1m * dot(e2m, e1m));
+      const V3 e3m = cross(e1m, e2m);
+      V3 e2n = rotate(swing(e2, e1, n), n, cos_full, sin_full);
+      e2n = renormalize(e2n - n * dot(e2n, n));
 
-    // Increments in the mid-step frame.
-    const V3 dva = va * dt, dwa = wa * dt, dvb = vb * dt, dwb = wb * dt;
-    const double du[12] = {dot(e1m, dva), dot(e2m, dva), dot(e3m, dva), dot(e1m, dwa),
-                           dot(e2m, dwa), dot(e3m, dwa), dot(e1m, dvb), dot(e2m, dvb),
-                           dot(e3m, dvb), dot(e1m, dwb), dot(e2m, dwb), dot(e3m, dwb)};
-
-    // K·Δu in block form (spec §3.2).
-    const double ka = kac[b], ks = ksc[b], kc = kcc[b], kt = ktc[b], kn = knc[b], kf = kfc[b];
-    const double ddx = du[0] - du[6], ddy = du[1] - du[7], ddz = du[2] - du[8];
-    const double tsy = du[4] + du[10], tsz = du[5] + du[11];
-    double kdu[12];
-    kdu[0] = ka * ddx;
-    kdu[1] = ks * ddy + kc * tsz;
-    kdu[2] = ks * ddz - kc * tsy;
-    kdu[6] = -kdu[0];
-    kdu[7] = -kdu[1];
-    kdu[8] = -kdu[2];
-    const double k2y = -kc * ddz, k2z = kc * ddy;
-    kdu[3] = kt * du[3] - kt * du[9];
-    kdu[4] = k2y + kn * du[4] + kf * du[10];
-    kdu[5] = k2z + kn * du[5] + kf * du[11];
-    kdu[9] = -kt * du[3] + kt * du[9];
-    kdu[10] = k2y + kf * du[4] + kn * du[10];
-    kdu[11] = k2z + kf * du[5] + kn * du[11];
-
-    double f[12], u[12];
+      // Increments in the mid-step frame.
+      const V3 dva = va * dt, dwa = wa * dt, dvb = vb * dt, dwb = wb * dt;
+      const double du[12] = {dot(e1m, dva), dot(e2m, dva), dot(e3m, dva), dot(e1m, dwa),
+                             dot(e2m, dwa), dot(e3m, dwa), dot(e1m, dvb), dot(e2m, dvb),
+                             dot(e3m, dvb), dot(e1m, dwb), dot(e2m, dwb), dot(e3m, dwb)};
+      const std::size_t k = b - b0;
 #pragma GCC unroll 12
-    for (int c = 0; c < 12; ++c) {
-      f[c] = fc[c * n_b + b] - kdu[c];
-      u[c] = uc[c * n_b + b] + du[c];
+      for (int c = 0; c < 12; ++c) scratch[c][k] = du[c];
+      scratch[12][k] = length;
+
+      // Broken bonds keep their frame (selects, so the loop has no branch).
+      e1c[b] = blend(live, n.x, e1c[b]);
+      e1c[n_b + b] = blend(live, n.y, e1c[n_b + b]);
+      e1c[2 * n_b + b] = blend(live, n.z, e1c[2 * n_b + b]);
+      e2c[b] = blend(live, e2n.x, e2c[b]);
+      e2c[n_b + b] = blend(live, e2n.y, e2c[n_b + b]);
+      e2c[2 * n_b + b] = blend(live, e2n.z, e2c[2 * n_b + b]);
     }
-    const double stretch = length - l0c[b];
-    f[0] = select(total_form, ka * stretch, f[0]);
-    f[6] = select(total_form, -f[0], f[6]);
-    u[6] = select(total_form, u[0] + stretch, u[6]);
 
-    // Stresses and break flags (spec §3.5).
-    const double r_b = rbc[b];
-    const double area = kPi * r_b * r_b;
-    const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
-    const double shear = std::sqrt(f[1] * f[1] + f[2] * f[2]);
-    const double twist = std::fabs(f[3]);
-    const double bend_a = f[4] * f[4] + f[5] * f[5], bend_b = f[10] * f[10] + f[11] * f[11];
-    const double bend = std::sqrt(select(bend_a > bend_b, bend_a, bend_b));
-    const double bending_stress = bend * r_b / inertia;
-    const double sigma_t = f[0] / area + bending_stress;
-    const double sigma_c = -f[0] / area + bending_stress;
-    const double tau = shear / area + twist * r_b / (2.0 * inertia);
-    const double lim_t = ltc[b], lim_c = lcc[b], lim_s = lsc[b];
-    const std::uint64_t modes = (std::uint64_t{sigma_t >= lim_t} * kTension) |
-                                (std::uint64_t{sigma_c >= lim_c} * kCompression) |
-                                (std::uint64_t{tau >= lim_s} * kShear);
-    broke[b] = modes & live & (breakage ? std::uint64_t{7} : std::uint64_t{0});
-
-    // Broken bonds keep their state (selects, so the loop has no branch).
+    // Pass 2: accumulated loads, stresses, break flags and the loads at the particle centres.
+#pragma GCC ivdep
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::uint64_t live = live_mask[b];
+      const std::size_t k = b - b0;
+      double du[12];
 #pragma GCC unroll 12
-    for (int c = 0; c < 12; ++c) {
-      fc[c * n_b + b] = blend(live, f[c], fc[c * n_b + b]);
-      uc[c * n_b + b] = blend(live, u[c], uc[c * n_b + b]);
+      for (int c = 0; c < 12; ++c) du[c] = scratch[c][k];
+      const double length = scratch[12][k];
+      // The new frame, as pass 1 stored it (garbage for broken bonds, whose loads are not read).
+      const V3 n{e1c[b], e1c[n_b + b], e1c[2 * n_b + b]};
+      const V3 e2n{e2c[b], e2c[n_b + b], e2c[2 * n_b + b]};
+      const V3 e3n = cross(n, e2n);
+
+      // K·Δu in block form (spec §3.2).
+      const double ka = kac[b], ks = ksc[b], kc = kcc[b], kt = ktc[b], kn = knc[b], kf = kfc[b];
+      const double ddx = du[0] - du[6], ddy = du[1] - du[7], ddz = du[2] - du[8];
+      const double tsy = du[4] + du[10], tsz = du[5] + du[11];
+      double kdu[12];
+      kdu[0] = ka * ddx;
+      kdu[1] = ks * ddy + kc * tsz;
+      kdu[2] = ks * ddz - kc * tsy;
+      kdu[6] = -kdu[0];
+      kdu[7] = -kdu[1];
+      kdu[8] = -kdu[2];
+      const double k2y = -kc * ddz, k2z = kc * ddy;
+      kdu[3] = kt * du[3] - kt * du[9];
+      kdu[4] = k2y + kn * du[4] + kf * du[10];
+      kdu[5] = k2z + kn * du[5] + kf * du[11];
+      kdu[9] = -kt * du[3] + kt * du[9];
+      kdu[10] = k2y + kf * du[4] + kn * du[10];
+      kdu[11] = k2z + kf * du[5] + kn * du[11];
+
+      double f[12], u[12];
+#pragma GCC unroll 12
+      for (int c = 0; c < 12; ++c) {
+        f[c] = fc[c * n_b + b] - kdu[c];
+        u[c] = uc[c * n_b + b] + du[c];
+      }
+      const double stretch = length - l0c[b];
+      f[0] = select(total_form, ka * stretch, f[0]);
+      f[6] = select(total_form, -f[0], f[6]);
+      u[6] = select(total_form, u[0] + stretch, u[6]);
+
+      // Stresses and break flags (spec §3.5).
+      const double r_b = rbc[b];
+      const double area = kPi * r_b * r_b;
+      const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
+      const double shear = std::sqrt(f[1] * f[1] + f[2] * f[2]);
+      const double twist = std::fabs(f[3]);
+      const double bend_a = f[4] * f[4] + f[5] * f[5], bend_b = f[10] * f[10] + f[11] * f[11];
+      const double bend = std::sqrt(select(bend_a > bend_b, bend_a, bend_b));
+      const double bending_stress = bend * r_b / inertia;
+      const double sigma_t = f[0] / area + bending_stress;
+      const double sigma_c = -f[0] / area + bending_stress;
+      const double tau = shear / area + twist * r_b / (2.0 * inertia);
+      const double lim_t = ltc[b], lim_c = lcc[b], lim_s = lsc[b];
+      const std::uint64_t modes = (std::uint64_t{sigma_t >= lim_t} * kTension) |
+                                  (std::uint64_t{sigma_c >= lim_c} * kCompression) |
+                                  (std::uint64_t{tau >= lim_s} * kShear);
+      broke[b] = modes & live & (breakage ? std::uint64_t{7} : std::uint64_t{0});
+
+      // Broken bonds keep their state.
+#pragma GCC unroll 12
+      for (int c = 0; c < 12; ++c) {
+        fc[c * n_b + b] = blend(live, f[c], fc[c * n_b + b]);
+        uc[c * n_b + b] = blend(live, u[c], uc[c * n_b + b]);
+      }
+      rt[b] = blend(live, sigma_t / lim_t, rt[b]);
+      rc[b] = blend(live, sigma_c / lim_c, rc[b]);
+      rs[b] = blend(live, tau / lim_s, rs[b]);
+
+      // Loads at the particle centres, in the new frame (read only for intact bonds).
+      double l[12];
+#pragma GCC unroll 12
+      for (int c = 0; c < 12; ++c) l[c] = f[c] - damp * kdu[c];
+      store3(ffa, b, n * l[0] + e2n * l[1] + e3n * l[2]);
+      store3(tfa, b, n * l[3] + e2n * l[4] + e3n * l[5]);
+      store3(ffb, b, n * l[6] + e2n * l[7] + e3n * l[8]);
+      store3(tfb, b, n * l[9] + e2n * l[10] + e3n * l[11]);
     }
-    e1c[b] = blend(live, n.x, e1c[b]);
-    e1c[n_b + b] = blend(live, n.y, e1c[n_b + b]);
-    e1c[2 * n_b + b] = blend(live, n.z, e1c[2 * n_b + b]);
-    e2c[b] = blend(live, e2n.x, e2c[b]);
-    e2c[n_b + b] = blend(live, e2n.y, e2c[n_b + b]);
-    e2c[2 * n_b + b] = blend(live, e2n.z, e2c[2 * n_b + b]);
-    rt[b] = blend(live, sigma_t / lim_t, rt[b]);
-    rc[b] = blend(live, sigma_c / lim_c, rc[b]);
-    rs[b] = blend(live, tau / lim_s, rs[b]);
-
-    // Loads at the particle centres, in the new frame (read only for intact bonds).
-    double l[12];
-#pragma GCC unroll 12
-    for (int c = 0; c < 12; ++c) l[c] = f[c] - damp * kdu[c];
-    store3(ffa, b, n * l[0] + e2n * l[1] + e3n * l[2]);
-    store3(tfa, b, n * l[3] + e2n * l[4] + e3n * l[5]);
-    store3(ffb, b, n * l[6] + e2n * l[7] + e3n * l[8]);
-    store3(tfb, b, n * l[9] + e2n * l[10] + e3n * l[11]);
   }
 }
 
