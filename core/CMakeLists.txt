@@ -24,6 +24,7 @@ add_library(pelletdem_core SHARED
   src/scenario.cpp
   src/schema_validation.cpp
   src/simulation.cpp
+  src/spatial_order.cpp
   src/timestep.cpp
   src/vtk_writer.cpp
   ${scenario_schema_src}

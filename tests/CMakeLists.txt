@@ -24,7 +24,8 @@ add_executable(pelletdem_tests
   test_compression.cpp
   test_parallel_bond.cpp
   test_bond_properties.cpp
-  test_domain.cpp)
+  test_domain.cpp
+  test_spatial_order.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
 target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_TEST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"

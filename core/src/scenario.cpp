@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/scenario.hpp"
 
+#include <algorithm>
 #include <fstream>
+#include <numeric>
 #include <set>
 
 #include "pelletdem/error.hpp"
@@ -10,6 +12,7 @@
 #include "pelletdem/packing_csv.hpp"
 #include "pelletdem/packing_generator.hpp"
 #include "pelletdem/schema_validation.hpp"
+#include "pelletdem/spatial_order.hpp"
 #include "pelletdem/timestep.hpp"
 
 extern const char pelletdem_schema_scenario[];
@@ -225,6 +228,7 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
   const Json& pj = doc["particles"];
   const Index default_material = material_index(pj["material"]);
   std::vector<ParticleInit> inits;
+  std::vector<std::size_t> order;  // storage order of the inputs (spatial for files, generators)
   if (pj.contains("inline")) {
     const auto& list = pj["inline"];
     for (std::size_t k = 0; k < list.size(); ++k) {
@@ -266,6 +270,19 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
     for (const auto& s : spheres)
       inits.push_back(
           ParticleInit{s.position, s.radius, Vec3::Zero(), Vec3::Zero(), default_material, false});
+    if (pj["spatial_order"].get<bool>()) {
+      std::vector<Vec3> positions;
+      double r_max = 0.0;
+      for (const auto& s : spheres) {
+        positions.push_back(s.position);
+        r_max = std::max(r_max, s.radius);
+      }
+      order = spatial_order(positions, 2.0 * r_max);
+    }
+  }
+  if (order.empty()) {
+    order.resize(inits.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
   }
   if (pj.contains("target_mass")) {
     // Density from the packing's actual solid volume, so the pellet has the target mass (spec
@@ -281,7 +298,10 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
     sim->materials.set_density(default_material, pj["target_mass"].get<double>() / volume);
   }
   sim->particles.reserve(inits.size());
-  for (const auto& init : inits) sim->particles.add(init, sim->materials[init.material].density);
+  for (const std::size_t k : order) {
+    sim->particles.add(inits[k], sim->materials[inits[k].material].density);
+    sim->particles.id.back() = k;  // the stable id is the input order
+  }
 
   // Models and geometry.
   sim->contact_info =
