@@ -72,12 +72,7 @@ nlohmann::json cubic_block(int n, int m, bool breakage) {
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x) spheres.push_back(sphere(2.0 * r * Vec3(x, y, z), r));
   auto doc = test::bonded_scenario(spheres, 1.0001, {{"breakage", breakage}});
-  doc["materials"]["steel"] = {
-      {"youngs_modulus", 7.6e9}, {"poisson_ratio", 0.3}, {"density", 7850}};
-  doc["interactions"].push_back({{"materials", {"grain", "steel"}},
-                                 {"friction", 1.0},
-                                 {"rolling_friction", 0.0},
-                                 {"restitution", 1e-4}});
+  test::add_steel_plates(doc);
   // Stress over the block's cross-section (n·a)²: a "pellet diameter" with π d²/4 = (n a)².
   const double side = n * 2.0 * r;
   doc["protocol"] = {

@@ -21,12 +21,7 @@ nlohmann::json generated_block(bool spatial) {
       {"params",
        {{"counts", {4, 4, 8}}, {"radius", 0.2e-3}, {"spacing", 0.42e-3}, {"jitter", 5e-6}}}};
   doc["particles"]["spatial_order"] = spatial;
-  doc["materials"]["steel"] = {
-      {"youngs_modulus", 7.6e9}, {"poisson_ratio", 0.3}, {"density", 7850}};
-  doc["interactions"].push_back({{"materials", {"grain", "steel"}},
-                                 {"friction", 1.0},
-                                 {"rolling_friction", 0.0},
-                                 {"restitution", 1e-4}});
+  test::add_steel_plates(doc);
   doc["protocol"] = {{"type", "uniaxial"},
                      {"plate_material", "steel"},
                      {"closing_speed", 0.05},

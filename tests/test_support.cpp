@@ -49,6 +49,15 @@ nlohmann::json bonded_scenario(const nlohmann::json& spheres, double crm,
   return doc;
 }
 
+void add_steel_plates(nlohmann::json& doc) {
+  doc["materials"]["steel"] = {
+      {"youngs_modulus", 7.6e9}, {"poisson_ratio", 0.3}, {"density", 7850}};
+  doc["interactions"].push_back({{"materials", {"grain", "steel"}},
+                                 {"friction", 1.0},
+                                 {"rolling_friction", 0.0},
+                                 {"restitution", 1e-4}});
+}
+
 std::unique_ptr<Simulation> build(const nlohmann::json& doc) {
   auto scenario = load_scenario(doc, ".", builtin_registry());
   return build_simulation(scenario, builtin_registry());

@@ -38,6 +38,9 @@ struct TouchingChain {
   static double axial_stiffness() { return youngs * area() / length; }
 };
 
+/// Adds the paper's plate material "steel" and its interaction with "grain" (Table 2).
+void add_steel_plates(nlohmann::json& doc);
+
 /// Validates and builds a simulation from a document.
 std::unique_ptr<Simulation> build(const nlohmann::json& doc);
 
