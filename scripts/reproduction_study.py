@@ -146,13 +146,19 @@ for suffix, (label, _) in sensitivity.items():
 notes = root / "docs" / "reproduction_discussion.md"
 lines += ["", "## Where we differ, and why we may", ""]
 lines += notes.read_text().splitlines() if notes.exists() else ["(docs/reproduction_discussion.md is missing)"]
-lines += ["", "## Broken-bond modes (Fig. 13): fractions of the initial bonds at the end of each run", "",
-          "| run | bonds | broken | tension | compression | shear |", "|---|---|---|---|---|---|"]
-for name, s in sorted(results.items()):
-    b = s["bonds_broken_by_mode"]
-    n0 = max(1, s["bonds_initial"])
-    lines.append(f"| {name} | {s['bonds_initial']} | {s['bonds_broken'] / n0:.3f} | {b['tension'] / n0:.3f} | "
-                 f"{b['compression'] / n0:.3f} | {b['shear'] / n0:.3f} |")
+lines += ["", "## Broken-bond modes (Fig. 13): fractions of the initial bonds, at the peak and at the end", "",
+          "A bond can break in several modes in the same step, so the modes need not sum to the total.", "",
+          "| run | bonds | broken at peak | T / C / S at peak | broken at end | T / C / S at end | tension share at end |",
+          "|---|---|---|---|---|---|---|"]
+for name, s_ in sorted(results.items()):
+    b = s_["bonds_broken_by_mode"]
+    p_ = s_.get("bonds_broken_at_peak", {})
+    n0 = max(1, s_["bonds_initial"])
+    modes_end = b["tension"] + b["compression"] + b["shear"]
+    lines.append(f"| {name} | {s_['bonds_initial']} | {p_.get('total', 0) / n0:.3f} | "
+                 f"{p_.get('tension', 0) / n0:.3f} / {p_.get('compression', 0) / n0:.3f} / {p_.get('shear', 0) / n0:.3f} | "
+                 f"{s_['bonds_broken'] / n0:.3f} | {b['tension'] / n0:.3f} / {b['compression'] / n0:.3f} / "
+                 f"{b['shear'] / n0:.3f} | {b['tension'] / max(1, modes_end):.2f} |")
 lines += ["", "## TMW experiments (Table 4) beside our CRM 1.2 runs", "",
           "Experiment: mean ± standard deviation. Ours: each packing at CRM 1.2.", "",
           "| test | σ_f exp. (MPa) | σ_f ours (MPa) | ε_f exp. | ε_f ours | E exp. (MPa) | E ours (MPa) |",
