@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Benchmark workloads (issue 7): (a) the 7965-sphere Table 3 pellet bonded at CRM 1.2,
-// compressed uniaxially at 10 mm/s; (b) the 961-sphere pellet likewise; (c) the 7965
-// packing without bonds under the same plates, as a Hertz–Mindlin contact workload.
+// compressed uniaxially at 10 mm/s; (b) the 961-sphere pellet likewise; (c) a compacted bed of
+// 8000 unbonded spheres (20×20×20, each pressed 1 % of its radius into its six neighbours, TMW
+// materials of the same scenario, six confining walls of the same material), a Hertz–Mindlin workload with 22 800
+// sphere contacts and 2 400 wall contacts.
 // Set-up is not timed; each repeat times `steps` steps; medians are reported.
 #include "bench.hpp"
 
@@ -13,6 +15,7 @@
 #include <cstdio>
 #include <fstream>
 #include <pelletdem/error.hpp>
+#include <pelletdem/random.hpp>
 #include <pelletdem/scenario.hpp>
 
 namespace pelletdem::cli {
@@ -31,6 +34,46 @@ Json load(const std::string& file) {
   return Json::parse(in);
 }
 
+constexpr int kSide = 20;
+constexpr double kRadius = 0.2e-3, kSpacing = 2.0 * kRadius * (1.0 - 0.005);
+
+/// 20×20×20 simple-cubic bed of r = 0.2 mm spheres at spacing 2r(1 − 0.005): every pair of
+/// lattice neighbours overlaps by 1 % of r; a seeded jitter of ±0.05 % of r breaks the symmetry.
+Json compacted_bed() {
+  constexpr double r = kRadius, spacing = kSpacing;
+  Rng rng(42);
+  Json spheres = Json::array();
+  for (int z = 0; z < kSide; ++z)
+    for (int y = 0; y < kSide; ++y)
+      for (int x = 0; x < kSide; ++x) {
+        const auto jitter = [&] { return 5e-4 * r * rng.uniform(-1.0, 1.0); };
+        spheres.push_back(
+            {{"position", {x * spacing + jitter(), y * spacing + jitter(), z * spacing + jitter()}},
+             {"radius", r}});
+      }
+  return spheres;
+}
+
+/// Six walls that press the bed's outer spheres by 1 % of r, so the bed stays compacted (without
+/// them it springs apart within about 100 steps). They are of the grains' material: the paper's
+/// plate restitution of 1e-4 on 2 400 contacts is a dashpot the time step does not resolve.
+Json bed_walls() {
+  const double low = -kRadius + 0.01 * kRadius, high = (kSide - 1) * kSpacing - low;
+  Json walls = Json::array();
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double side : {-1.0, 1.0}) {
+      Json point = {0.0, 0.0, 0.0}, normal = {0.0, 0.0, 0.0};
+      point[axis] = side < 0 ? low : high;
+      normal[axis] = -side;  // towards the spheres
+      walls.push_back({{"name", "wall" + std::to_string(walls.size())},
+                       {"model", "plane"},
+                       {"material", "tmw"},
+                       {"params", {{"point", point}, {"normal", normal}}}});
+    }
+  }
+  return walls;
+}
+
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
@@ -41,11 +84,17 @@ int run_bench(const BenchOptions& o) {
   for (const auto& w : o.workloads) {
     Json doc;
     std::string label;
-    if (w == "a" || w == "c") {
+    if (w == "a") {
       doc = load(o.scenarios + "/tmw_7965_uniaxial_crm1.2.json");
-      label = w == "a" ? "7965 spheres, Timoshenko bonds, uniaxial"
-                       : "7965 spheres, Hertz-Mindlin only, uniaxial";
-      if (w == "c") doc["bond"] = nullptr;
+      label = "7965 spheres, Timoshenko bonds, uniaxial";
+    } else if (w == "c") {
+      doc = load(o.scenarios + "/tmw_7965_uniaxial_crm1.2.json");
+      label = "8000 spheres, compacted bed, Hertz-Mindlin only";
+      doc["bond"] = nullptr;
+      doc["particles"] = {{"material", "tmw"}, {"inline", compacted_bed()}};
+      doc["protocol"] = {{"type", "free"}};
+      doc["geometry"] = bed_walls();
+      doc.erase("domain");
     } else if (w == "b") {
       doc = load(o.scenarios + "/tmw_961_uniaxial_crm1.2.json");
       label = "961 spheres, Timoshenko bonds, uniaxial";
