@@ -30,6 +30,9 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 if(PELLETDEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 reports false maybe-uninitialized warnings inside <regex> (valijson) when optimising
+  # with the sanitizers; keep them visible but not fatal in this build only.
+  add_compile_options(-Wno-error=maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
