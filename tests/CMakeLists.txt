@@ -25,8 +25,15 @@ add_executable(pelletdem_tests
   test_parallel_bond.cpp
   test_bond_properties.cpp
   test_domain.cpp
-  test_spatial_order.cpp)
+  test_spatial_order.cpp
+  test_beam_kernel.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
+# The bond kernel is also compiled into the tests (to call each instruction-set variant), with
+# the plugin's own flags for that file.
+target_include_directories(pelletdem_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_TEST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
   PELLETDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

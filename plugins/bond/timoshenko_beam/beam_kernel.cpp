@@ -14,8 +14,8 @@
 //
 // How it vectorises: state is one column per component (structure of arrays), the body
 // has no branches (selects only), sqrt needs -fno-math-errno, and each instruction-set
-// clone runs the same IEEE operations in the same order (-ffp-contract=off), so the AVX-512,
-// AVX2 and baseline code give bit-identical results.
+// variant (AVX-512, AVX2, baseline SSE2; chosen at run time) runs the same IEEE operations in
+// the same order (-ffp-contract=off), so all three give bit-identical results.
 #include "beam_kernel.hpp"
 
 #include <algorithm>
@@ -119,11 +119,9 @@ struct V3 {
   cos_x = select(m == 0.0, c, select(m == 1.0, -s, select(m == -1.0, s, -c)));
 }
 
-}  // namespace
-
-__attribute__((target_clones("avx512f", "avx2", "default"))) void update_bonds(const KernelArgs& a,
-                                                                               std::size_t begin,
-                                                                               std::size_t end) {
+/// The whole update; inlined into one function per instruction set below.
+[[gnu::always_inline]] inline void update_bonds_body(const KernelArgs& a, std::size_t begin,
+                                                     std::size_t end) {
   const std::size_t n_b = a.bond_count;
   double* const __restrict st = a.state;
   const auto col = [&](std::size_t c) { return st + c * n_b; };
@@ -294,6 +292,54 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void update_bonds(c
       store3(ffb, b, n * l[6] + e2n * l[7] + e3n * l[8]);
       store3(tfb, b, n * l[9] + e2n * l[10] + e3n * l[11]);
     }
+  }
+}
+
+__attribute__((target("avx512f"))) void update_avx512(const KernelArgs& a, std::size_t begin,
+                                                      std::size_t end) {
+  update_bonds_body(a, begin, end);
+}
+
+__attribute__((target("avx2"))) void update_avx2(const KernelArgs& a, std::size_t begin,
+                                                 std::size_t end) {
+  update_bonds_body(a, begin, end);
+}
+
+void update_baseline(const KernelArgs& a, std::size_t begin, std::size_t end) {
+  update_bonds_body(a, begin, end);
+}
+
+}  // namespace
+
+bool kernel_isa_supported(KernelIsa isa) {
+  switch (isa) {
+    case KernelIsa::avx512:
+      return __builtin_cpu_supports("avx512f");
+    case KernelIsa::avx2:
+      return __builtin_cpu_supports("avx2");
+    case KernelIsa::baseline:
+      return true;
+  }
+  return false;
+}
+
+KernelIsa best_kernel_isa() {
+  if (kernel_isa_supported(KernelIsa::avx512)) return KernelIsa::avx512;
+  if (kernel_isa_supported(KernelIsa::avx2)) return KernelIsa::avx2;
+  return KernelIsa::baseline;
+}
+
+void update_bonds(KernelIsa isa, const KernelArgs& a, std::size_t begin, std::size_t end) {
+  switch (isa) {
+    case KernelIsa::avx512:
+      update_avx512(a, begin, end);
+      return;
+    case KernelIsa::avx2:
+      update_avx2(a, begin, end);
+      return;
+    case KernelIsa::baseline:
+      update_baseline(a, begin, end);
+      return;
   }
 }
 

@@ -54,10 +54,18 @@ struct KernelArgs {
   bool breakage;
 };
 
+/// Instruction sets the kernel is compiled for (one function each, chosen at run time).
+enum class KernelIsa { baseline, avx2, avx512 };
+
+bool kernel_isa_supported(KernelIsa isa);
+/// The widest instruction set this CPU runs.
+KernelIsa best_kernel_isa();
+
 /// Updates the intact bonds in [begin, end): frame, accumulated loads, stresses, break
 /// flags and the loads at the particle centres. Broken bonds are left untouched.
-/// Bit-identical on every instruction set it is dispatched to (no contraction, no
-/// approximate reciprocals), so results do not depend on the CPU or on the split.
-void update_bonds(const KernelArgs& a, std::size_t begin, std::size_t end);
+/// Bit-identical on every instruction set (no contraction, no approximate reciprocals,
+/// the same operations in the same order), so results depend neither on the CPU nor on
+/// the split into ranges; tests/test_beam_kernel.cpp checks this.
+void update_bonds(KernelIsa isa, const KernelArgs& a, std::size_t begin, std::size_t end);
 
 }  // namespace pelletdem::timoshenko_beam

@@ -255,7 +255,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
 #pragma omp parallel for schedule(static) if (chunks > 1)
   for (std::ptrdiff_t c = 0; c < chunks; ++c) {
     const auto begin = static_cast<std::size_t>(c) * kChunk;
-    update_bonds(args, begin, std::min(begin + kChunk, bonds.size()));
+    update_bonds(isa_, args, begin, std::min(begin + kChunk, bonds.size()));
   }
   // Break records in bond order, from the loads of the breaking step; no load is applied
   // in the breaking step (LAMMPS behaviour).

@@ -6,6 +6,8 @@
 #include <pelletdem/bond_model.hpp>
 #include <pelletdem/bond_strength.hpp>
 
+#include "beam_kernel.hpp"
+
 namespace pelletdem::timoshenko_beam {
 
 struct Parameters {
@@ -51,6 +53,7 @@ class TimoshenkoBeam final : public BondModel {
   Parameters params_;
   std::vector<std::uint64_t> broke_now_;  ///< modes of bonds breaking in this step
   std::vector<std::uint64_t> live_mask_;  ///< all ones for an intact bond (kernel input)
+  KernelIsa isa_ = best_kernel_isa();     ///< instruction set of the bond kernel
   double omega_max_ = 0.0;  ///< highest bond frequency bound, rad/s (set by initialize)
   double stiffness_damping_beta_ = 0.0;  ///< β_R = 2ξ/ω_max
 };

@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: MIT
+// The vectorised Timoshenko bond kernel gives bit-identical results on every instruction set
+// it is compiled for (AVX-512, AVX2, baseline) and for any split of the bonds into ranges:
+// the property that makes the results independent of the CPU and of the thread count.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <pelletdem/random.hpp>
+#include <vector>
+
+#include "beam_kernel.hpp"
+
+using namespace pelletdem;
+using namespace pelletdem::timoshenko_beam;
+
+namespace {
+
+/// Random bonds between random particles, with a tenth of the bonds broken, strengths low
+/// enough that some bonds break, and a few twist increments large enough to need the
+/// quadrant reduction of the polynomial sine and cosine.
+struct KernelCase {
+  static constexpr std::size_t kParticles = 200, kBonds = 701;
+  std::vector<Index> first, second;
+  std::vector<std::uint64_t> live;
+  std::vector<double> position, velocity, angular_velocity, state;
+  std::vector<double> force_a, torque_a, force_b, torque_b, ratio_t, ratio_c, ratio_s;
+  std::vector<std::uint64_t> broke;
+
+  KernelCase() {
+    Rng rng(2026);
+    const auto u = [&](double lo, double hi) { return rng.uniform(lo, hi); };
+    for (std::size_t p = 0; p < kParticles; ++p) {
+      for (int a = 0; a < 3; ++a) {
+        position.push_back(u(0.0, 5e-3));
+        velocity.push_back(u(-1.0, 1.0));
+        angular_velocity.push_back(u(-2e3, 2e3) * (p % 37 == 0 ? 1e4 : 1.0));
+      }
+    }
+    state.assign(kColumns * kBonds, 0.0);
+    const auto at = [&](std::size_t column, std::size_t b) -> double& {
+      return state[column * kBonds + b];
+    };
+    for (std::size_t b = 0; b < kBonds; ++b) {
+      const auto i = static_cast<Index>(b % kParticles);
+      const auto j = static_cast<Index>((b * 7 + 3) % kParticles == i ? (i + 1) % kParticles
+                                                                      : (b * 7 + 3) % kParticles);
+      first.push_back(i);
+      second.push_back(j);
+      live.push_back(b % 10 == 3 ? 0 : ~std::uint64_t{0});
+      double d[3], len2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        d[a] = position[3 * j + a] - position[3 * i + a];
+        len2 += d[a] * d[a];
+      }
+      const double len = std::sqrt(len2);
+      // e1 slightly off the current axis, e2 ⟂ e1 (from the least parallel global axis).
+      double e1[3];
+      for (int a = 0; a < 3; ++a) e1[a] = d[a] / len + u(-1e-3, 1e-3);
+      const double n1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+      for (double& c : e1) c /= n1;
+      const double g[3] = {std::abs(e1[0]) < 0.5 ? 1.0 : 0.0, std::abs(e1[0]) < 0.5 ? 0.0 : 1.0,
+                           0.0};
+      double e2[3] = {g[1] * e1[2] - g[2] * e1[1], g[2] * e1[0] - g[0] * e1[2],
+                      g[0] * e1[1] - g[1] * e1[0]};
+      const double n2 = std::sqrt(e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]);
+      for (int a = 0; a < 3; ++a) {
+        at(kE1 + a, b) = e1[a];
+        at(kE2 + a, b) = e2[a] / n2;
+      }
+      for (std::size_t c = 0; c < 12; ++c) {
+        at(kF + c, b) = u(-1.0, 1.0) * (c % 6 < 3 ? 1.0 : 1e-4);
+        at(kU + c, b) = u(-1e-6, 1e-6);
+      }
+      at(kL0, b) = len * (1.0 + u(-1e-3, 1e-3));
+      at(kRb, b) = u(0.1e-3, 0.3e-3);
+      at(kLimitT, b) = u(1e6, 60e6);
+      at(kLimitC, b) = u(1e6, 120e6);
+      at(kLimitS, b) = u(1e6, 30e6);
+      at(kKAxial, b) = u(1e5, 1e6);
+      at(kKShear, b) = u(1e4, 1e5);
+      at(kKCoupling, b) = u(1.0, 10.0);
+      at(kKTorsion, b) = u(1e-3, 1e-2);
+      at(kKNear, b) = u(1e-3, 1e-2);
+      at(kKFar, b) = u(-1e-3, 1e-3);
+    }
+    for (auto* v : {&force_a, &torque_a, &force_b, &torque_b}) v->assign(3 * kBonds, 0.0);
+    for (auto* v : {&ratio_t, &ratio_c, &ratio_s}) v->assign(kBonds, 0.0);
+    broke.assign(kBonds, 0);
+  }
+
+  KernelArgs args() {
+    return KernelArgs{first.data(),
+                      second.data(),
+                      live.data(),
+                      position.data(),
+                      velocity.data(),
+                      angular_velocity.data(),
+                      state.data(),
+                      kBonds,
+                      force_a.data(),
+                      torque_a.data(),
+                      force_b.data(),
+                      torque_b.data(),
+                      ratio_t.data(),
+                      ratio_c.data(),
+                      ratio_s.data(),
+                      broke.data(),
+                      1e-7,
+                      0.05,
+                      true,
+                      true};
+  }
+};
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+void require_identical(const KernelCase& x, const KernelCase& y) {
+  CHECK(same_bits(x.state, y.state));
+  CHECK(same_bits(x.force_a, y.force_a));
+  CHECK(same_bits(x.torque_a, y.torque_a));
+  CHECK(same_bits(x.force_b, y.force_b));
+  CHECK(same_bits(x.torque_b, y.torque_b));
+  CHECK(same_bits(x.ratio_t, y.ratio_t));
+  CHECK(same_bits(x.ratio_c, y.ratio_c));
+  CHECK(same_bits(x.ratio_s, y.ratio_s));
+  CHECK(same_bits(x.broke, y.broke));
+}
+
+}  // namespace
+
+TEST_CASE("The bond kernel is bit-identical on every instruction set and for any split",
+          "[bond][kernel]") {
+  KernelCase reference;
+  const KernelCase initial = reference;
+  update_bonds(KernelIsa::baseline, reference.args(), 0, KernelCase::kBonds);
+
+  // The case exercises what it should: some bonds break, broken bonds keep their state.
+  std::size_t breaking = 0;
+  for (std::size_t b = 0; b < KernelCase::kBonds; ++b) {
+    breaking += reference.broke[b] != 0;
+    if (reference.live[b] == 0) {
+      CHECK(reference.broke[b] == 0);
+      for (std::size_t c = 0; c < kColumns; ++c) {
+        CHECK(reference.state[c * KernelCase::kBonds + b] ==
+              initial.state[c * KernelCase::kBonds + b]);
+      }
+    }
+  }
+  CHECK(breaking > 10);
+  CHECK(breaking + 100 < KernelCase::kBonds);  // and many that hold
+
+  for (const KernelIsa isa : {KernelIsa::avx2, KernelIsa::avx512}) {
+    if (!kernel_isa_supported(isa)) {
+      WARN("instruction set " << static_cast<int>(isa) << " not available on this CPU");
+      continue;
+    }
+    KernelCase other = initial;
+    update_bonds(isa, other.args(), 0, KernelCase::kBonds);
+    require_identical(reference, other);
+  }
+  // Ranges that cut vectors and blocks anywhere.
+  KernelCase split = initial;
+  const KernelIsa best = best_kernel_isa();
+  for (const auto& [b0, b1] : {std::pair<std::size_t, std::size_t>{0, 3},
+                               {3, 260},
+                               {260, 261},
+                               {261, 640},
+                               {640, KernelCase::kBonds}}) {
+    update_bonds(best, split.args(), b0, b1);
+  }
+  require_identical(reference, split);
+}
