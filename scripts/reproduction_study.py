@@ -44,11 +44,19 @@ def set_damping(ratio):
 def set_contact_while_bonded(doc):
     doc["bond"]["contact_while_bonded"] = True
 
+def scale_strengths(factor):
+    def edit(doc):
+        for key in ("compressive_strength", "tensile_strength", "shear_strength"):
+            doc["bond"]["params"][key] *= factor
+    return edit
+
 sensitivity = {
     "xi0.05": ("bond damping ξ_b = 0.05 (spec A10, production check)", set_damping(0.05)),
     "xi0.2": ("bond damping ξ_b = 0.2 (spec A10, production check)", set_damping(0.2)),
     "hm_bonded": ("Hertz–Mindlin also between overlapping bonded spheres (spec A3 alternative, EDEM-like)",
                   set_contact_while_bonded),
+    "strength_x2": ("all three mean bond strengths doubled (does the peak scale with strength?)",
+                    scale_strengths(2.0)),
 }
 
 out_root = root / "out" / "study"
