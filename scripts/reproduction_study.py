@@ -151,6 +151,41 @@ for suffix, (label, _) in sensitivity.items():
     lines.append(f"| {label} | {fmt(kpi(s_, 'peak_stress_Pa', 1e-6))} | {change * 100:+.1f} % | "
                  f"{fmt(kpi(s_, 'strain_at_peak'), 3)} | {fmt(kpi(s_, 'youngs_modulus_Pa', 1e-6), 0)} | "
                  f"{m['tension']}/{m['compression']}/{m['shear']} | {s_['status']} | {fmt(s_['wall_time_s'], 0)} |")
+# Trends of spec §9, computed from the runs.
+lines += ["", "## Trends (spec §9), from these runs", ""]
+for test in args.tests:
+    done = [(n, results[f"tmw_{n}_{test}_crm1.2"]) for n in args.packings if f"tmw_{n}_{test}_crm1.2" in results]
+    if len(done) < 2:
+        continue
+    ours = [n for n, _ in sorted(done, key=lambda x: -x[1]["peak_stress_Pa"])]
+    paper = [n for n in sorted([n for n, _ in done], key=lambda n: -table5[n][test]["stress_MPa"])]
+    ratios = {key: [kpi(s_, k, scale) / table5[n][test][pk] for n, s_ in done]
+              for key, k, scale, pk in (("σ_f", "peak_stress_Pa", 1e-6, "stress_MPa"),
+                                        ("ε_f", "strain_at_peak", 1.0, "strain"),
+                                        ("E", "youngs_modulus_Pa", 1e-6, "E_MPa"))}
+    lines.append(f"- {test}, CRM 1.2: packings from strongest to weakest, ours {ours}, paper {paper}"
+                 f" ({'same order' if ours == paper else 'different order'}). Ours/paper: "
+                 + "; ".join(f"{k} {min(v):.2f}–{max(v):.2f}" for k, v in ratios.items()) + ".")
+for n in args.packings:
+    for test in args.tests:
+        pts = [(results[f"tmw_{n}_{test}_{v}"]["coordination_number"], results[f"tmw_{n}_{test}_{v}"]["peak_stress_Pa"] * 1e-6)
+               for v in args.variants if f"tmw_{n}_{test}_{v}" in results]
+        if len(pts) < 3:
+            continue
+        mx = sum(x for x, _ in pts) / len(pts)
+        my = sum(y for _, y in pts) / len(pts)
+        sxx = sum((x - mx) ** 2 for x, _ in pts)
+        syy = sum((y - my) ** 2 for _, y in pts)
+        sxy = sum((x - mx) * (y - my) for x, y in pts)
+        r = sxy / (sxx * syy) ** 0.5 if sxx > 0 and syy > 0 else float("nan")
+        lines.append(f"- {n} {test}: peak stress against CN over {len(pts)} runs: slope {sxy / sxx:.2f} MPa per bond/particle, "
+                     f"correlation r = {r:.3f} (trend 1: linear rise, high correlation).")
+shares = [s_["bonds_broken_by_mode"]["tension"] / max(1, sum(s_["bonds_broken_by_mode"].values()))
+          for s_ in results.values()]
+if shares:
+    lines.append(f"- Tension's share of the broken-bond modes: {min(shares):.2f}–{max(shares):.2f} over all runs "
+                 "(trend 4: tension dominant, compression and shear minor).")
+
 notes = root / "docs" / "reproduction_discussion.md"
 lines += ["", "## Where we differ, and why we may", ""]
 lines += notes.read_text().splitlines() if notes.exists() else ["(docs/reproduction_discussion.md is missing)"]
