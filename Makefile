@@ -35,6 +35,7 @@ format:
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR)
 
-# The paper reproduction study (hours on 2 cores): runs scenarios/paper/, writes docs/reproduction.md.
+# The paper reproduction study: 40 paper scenarios plus 4 sensitivity runs (about 4 h on 2 cores;
+# the ten CRM 1.2 runs take about 1 h), reusing finished runs; writes docs/reproduction.md.
 study: build
-	python3 scripts/reproduction_study.py --pelletdem $(BUILD_DIR)/bin/pelletdem --threads $(JOBS) --reuse
+	python3 scripts/reproduction_study.py --pelletdem $(BUILD_DIR)/bin/pelletdem --threads $(JOBS) --reuse --sensitivity
