@@ -67,3 +67,24 @@ TEST_CASE("Removed debris meets nothing again, not even an infinite plane sweepi
   CHECK(removed);
   CHECK(swept_past);
 }
+
+TEST_CASE("Bonds go with removed debris: counted as removed, not broken", "[domain][bond]") {
+  // Two bonded kinematic spheres leave the domain together; the bond goes when the first
+  // of them is removed and is not counted again for the second.
+  using Chain = test::TouchingChain;
+  const Vec3 v(20.0, 0, 0);
+  auto doc = test::bonded_scenario(
+      {sphere(Vec3(8e-3, 0, 0), Chain::r, v, Vec3::Zero(), true),
+       sphere(Vec3(8e-3 + Chain::length, 0, 0), Chain::r, v, Vec3::Zero(), true)},
+      1.0001);
+  doc["domain"] = {
+      {"min", {-0.01, -0.01, -0.01}}, {"max", {0.01, 0.01, 0.01}}, {"on_exit", "remove"}};
+  auto sim = test::build(doc);
+  REQUIRE(sim->bonds.size() == 1);
+  for (int n = 0; n < 200000 && sim->particles_removed() < 2; ++n) sim->step();
+  CHECK(sim->particles_removed() == 2);
+  CHECK(sim->bonds_removed() == 1);
+  CHECK(sim->bonds_intact() == 0);
+  CHECK(sim->bonds.intact[0] == 0);
+  CHECK(sim->breaks.empty());
+}

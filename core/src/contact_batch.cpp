@@ -48,6 +48,24 @@ void WallContactBatch::push(Index p, Index w, const Vec3& n, double delta, const
   wall_velocity.push_back(wall_v);
 }
 
+void WallContactBatch::drop_particles(const std::vector<std::uint8_t>& drop) {
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < size(); ++k) {
+    if (particle[k] < drop.size() && drop[particle[k]]) continue;
+    particle[kept] = particle[k];
+    wall[kept] = wall[k];
+    normal[kept] = normal[k];
+    overlap[kept] = overlap[k];
+    wall_velocity[kept] = wall_velocity[k];
+    ++kept;
+  }
+  particle.resize(kept);
+  wall.resize(kept);
+  normal.resize(kept);
+  overlap.resize(kept);
+  wall_velocity.resize(kept);
+}
+
 void WallContactBatch::resize_outputs() {
   tangential_spring.resize(size(), Vec3::Zero());
   rolling_spring.resize(size(), Vec3::Zero());

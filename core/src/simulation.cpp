@@ -241,16 +241,8 @@ void Simulation::gather_walls() {
   for (std::size_t w = 0; w < geometry.size(); ++w) {
     geometry[w].object->detect(particles, static_cast<Index>(w), walls_);
   }
-  if (removed_ > 0) {
-    // Removed debris meets nothing again, not even an infinite plane sweeping past it.
-    WallContactBatch kept;
-    for (std::size_t k = 0; k < walls_.size(); ++k) {
-      if (is_removed(walls_.particle[k])) continue;
-      kept.push(walls_.particle[k], walls_.wall[k], walls_.normal[k], walls_.overlap[k],
-                walls_.wall_velocity[k]);
-    }
-    walls_ = std::move(kept);
-  }
+  // Removed debris meets nothing again, not even an infinite plane sweeping past it.
+  if (removed_ > 0) walls_.drop_particles(removed_flag_);
   walls_.tangential_spring.resize(walls_.size());
   walls_.rolling_spring.resize(walls_.size());
   for (std::size_t k = 0; k < walls_.size(); ++k) {
@@ -314,8 +306,11 @@ void Simulation::check_health() {
         // remaining bonds go with it, counted apart from the bonds that broke.
         removed_flag_[i] = 1;
         ++removed_;
-        for (std::size_t b = 0; b < bonds.size(); ++b) {
-          if (bonds.intact[b] && (bonds.first[b] == i || bonds.second[b] == i)) {
+        const bool has_bonds = i + 1 < bond_offsets_.size();  // the list exists once bonds do
+        for (std::size_t k = has_bonds ? bond_offsets_[i] : 0;
+             has_bonds && k < bond_offsets_[i + 1]; ++k) {
+          const std::size_t b = bond_entries_[k] >> 1;
+          if (bonds.intact[b]) {
             bonds.intact[b] = 0;
             ++bonds_removed_;
           }

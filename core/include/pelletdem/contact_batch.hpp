@@ -2,6 +2,7 @@
 #pragma once
 /// Batches of active contacts handed to a contact model in one call. The core
 /// fills the geometry and the history; the model writes loads and history.
+#include <cstdint>
 #include <vector>
 
 #include "pelletdem/types.hpp"
@@ -45,6 +46,9 @@ struct WallContactBatch {
   std::size_t size() const { return particle.size(); }
   void clear();
   void push(Index p, Index w, const Vec3& n, double delta, const Vec3& wall_v);
+  /// Drops, in place and keeping the order, the detected contacts whose particle is flagged
+  /// in `drop` (indexed by particle); call before the history and outputs are filled.
+  void drop_particles(const std::vector<std::uint8_t>& drop);
   void resize_outputs();
 };
 
