@@ -22,6 +22,7 @@
 #include <bit>
 #include <cmath>
 
+#include "beam_law.hpp"
 #include "pelletdem/bond_model.hpp"
 
 namespace pelletdem::timoshenko_beam {
@@ -78,11 +79,6 @@ struct V3 {
                                (std::bit_cast<std::uint64_t>(b) & ~mask));
 }
 
-/// c ? a : b without a branch.
-[[gnu::always_inline]] inline double select(bool c, double a, double b) {
-  return blend(std::uint64_t{0} - std::uint64_t{c}, a, b);
-}
-
 /// x rounded to the nearest integer (ties to even) for |x| < 2^51, without a libm call.
 [[gnu::always_inline]] inline double round_near(double x) {
   constexpr double kShift = 6755399441055744.0;  // 1.5 · 2^52
@@ -115,8 +111,8 @@ struct V3 {
                                                            r2 * (-1.0 / 87178291200 +
                                                                  r2 * (1.0 / 20922789888000))))))));
   const double m = k - 4.0 * round_near(0.25 * k);  // quadrant in {−2, −1, 0, 1, 2}
-  sin_x = select(m == 0.0, s, select(m == 1.0, c, select(m == -1.0, -c, -s)));
-  cos_x = select(m == 0.0, c, select(m == 1.0, -s, select(m == -1.0, s, -c)));
+  sin_x = select_bits(m == 0.0, s, select_bits(m == 1.0, c, select_bits(m == -1.0, -c, -s)));
+  cos_x = select_bits(m == 0.0, c, select_bits(m == 1.0, -s, select_bits(m == -1.0, s, -c)));
 }
 
 /// The whole update; inlined into one function per instruction set below.
@@ -226,23 +222,10 @@ struct V3 {
       const V3 e3n = cross(n, e2n);
 
       // K·Δu in block form (spec §3.2).
-      const double ka = kac[b], ks = ksc[b], kc = kcc[b], kt = ktc[b], kn = knc[b], kf = kfc[b];
-      const double ddx = du[0] - du[6], ddy = du[1] - du[7], ddz = du[2] - du[8];
-      const double tsy = du[4] + du[10], tsz = du[5] + du[11];
+      const BeamStiffness stiffness{kac[b], ksc[b], kcc[b], ktc[b], knc[b], kfc[b]};
+      const double ka = stiffness.axial;
       double kdu[12];
-      kdu[0] = ka * ddx;
-      kdu[1] = ks * ddy + kc * tsz;
-      kdu[2] = ks * ddz - kc * tsy;
-      kdu[6] = -kdu[0];
-      kdu[7] = -kdu[1];
-      kdu[8] = -kdu[2];
-      const double k2y = -kc * ddz, k2z = kc * ddy;
-      kdu[3] = kt * du[3] - kt * du[9];
-      kdu[4] = k2y + kn * du[4] + kf * du[10];
-      kdu[5] = k2z + kn * du[5] + kf * du[11];
-      kdu[9] = -kt * du[3] + kt * du[9];
-      kdu[10] = k2y + kf * du[4] + kn * du[10];
-      kdu[11] = k2z + kf * du[5] + kn * du[11];
+      stiffness_times(stiffness, du, kdu);
 
       double f[12], u[12];
 #pragma GCC unroll 12
@@ -251,22 +234,12 @@ struct V3 {
         u[c] = uc[c * n_b + b] + du[c];
       }
       const double stretch = length - l0c[b];
-      f[0] = select(total_form, ka * stretch, f[0]);
-      f[6] = select(total_form, -f[0], f[6]);
-      u[6] = select(total_form, u[0] + stretch, u[6]);
+      f[0] = select_bits(total_form, ka * stretch, f[0]);
+      f[6] = select_bits(total_form, -f[0], f[6]);
+      u[6] = select_bits(total_form, u[0] + stretch, u[6]);
 
       // Stresses and break flags (spec §3.5).
-      const double r_b = rbc[b];
-      const double area = kPi * r_b * r_b;
-      const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
-      const double shear = std::sqrt(f[1] * f[1] + f[2] * f[2]);
-      const double twist = std::fabs(f[3]);
-      const double bend_a = f[4] * f[4] + f[5] * f[5], bend_b = f[10] * f[10] + f[11] * f[11];
-      const double bend = std::sqrt(select(bend_a > bend_b, bend_a, bend_b));
-      const double bending_stress = bend * r_b / inertia;
-      const double sigma_t = f[0] / area + bending_stress;
-      const double sigma_c = -f[0] / area + bending_stress;
-      const double tau = shear / area + twist * r_b / (2.0 * inertia);
+      const auto [sigma_t, sigma_c, tau] = beam_stresses(f, rbc[b]);
       const double lim_t = ltc[b], lim_c = lcc[b], lim_s = lsc[b];
       const std::uint64_t modes = (std::uint64_t{sigma_t >= lim_t} * kTension) |
                                   (std::uint64_t{sigma_c >= lim_c} * kCompression) |

@@ -64,39 +64,11 @@ Vec12 column_block(const Columns& s, std::size_t first_column, std::size_t b) {
   return v;
 }
 
-/// K·u for the block structure of K (no 12×12 product); the kernel inlines the same.
+/// K·u (beam_law.hpp, the kernel's own formula).
 Vec12 apply_stiffness(const BeamStiffness& k, const Vec12& u) {
-  const Vec3 da = u.segment<3>(0), ta = u.segment<3>(3), db = u.segment<3>(6), tb = u.segment<3>(9);
-  const Vec3 dd = da - db;
-  const Vec3 ts = ta + tb;
-  const auto k2 = [&](const Vec3& v) { return Vec3(0.0, -k.coupling * v.z(), k.coupling * v.y()); };
   Vec12 out;
-  const Vec3 force_a(k.axial * dd.x(), k.shear * dd.y(), k.shear * dd.z());
-  out.segment<3>(0) = force_a - k2(ts);
-  out.segment<3>(6) = -out.segment<3>(0);
-  const Vec3 k2dd = k2(dd);
-  out.segment<3>(3) = k2dd + Vec3(k.torsion * ta.x(), k.bend_near * ta.y(), k.bend_near * ta.z()) +
-                      Vec3(-k.torsion * tb.x(), k.bend_far * tb.y(), k.bend_far * tb.z());
-  out.segment<3>(9) = k2dd + Vec3(-k.torsion * ta.x(), k.bend_far * ta.y(), k.bend_far * ta.z()) +
-                      Vec3(k.torsion * tb.x(), k.bend_near * tb.y(), k.bend_near * tb.z());
+  stiffness_times(k, u.data(), out.data());
   return out;
-}
-
-struct Stresses {
-  double sigma_t, sigma_c, tau;
-};
-
-Stresses bond_stresses(const Vec12& f, double r_b) {
-  const double area = kPi * r_b * r_b;
-  const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
-  const double polar = 2.0 * inertia;
-  const double axial = f[0];
-  const double shear = std::sqrt(f[1] * f[1] + f[2] * f[2]);
-  const double twist = std::abs(f[3]);
-  const double bend = std::sqrt(std::max(f[4] * f[4] + f[5] * f[5], f[10] * f[10] + f[11] * f[11]));
-  const double bending_stress = bend * r_b / inertia;
-  return Stresses{axial / area + bending_stress, -axial / area + bending_stress,
-                  shear / area + twist * r_b / polar};
 }
 
 /// Unit vector perpendicular to e, built from the global axis least parallel to e.
@@ -263,7 +235,8 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (!broke_now_[b]) continue;
     bonds.intact[b] = 0;
-    const Stresses st = bond_stresses(column_block(s, kF, b), s(kRb, b));
+    const Vec12 f = column_block(s, kF, b);
+    const BeamStresses st = beam_stresses(f.data(), s(kRb, b));
     const Vec12 u = column_block(s, kU, b);
     breaks.push_back(BreakEvent{b, static_cast<std::uint8_t>(broke_now_[b]), st.sigma_t, st.sigma_c,
                                 st.tau, s(kLimitT, b), s(kLimitC, b), s(kLimitS, b),

@@ -7,6 +7,7 @@
 #include <pelletdem/bond_strength.hpp>
 
 #include "beam_kernel.hpp"
+#include "beam_law.hpp"
 
 namespace pelletdem::timoshenko_beam {
 
@@ -23,16 +24,6 @@ struct Parameters {
   bool axial_total_form = true;
   bool stiffness_damping = false;
   double damping_ratio = 0.1;  ///< ξ_b at ω_max
-};
-
-/// The six distinct entries of the local stiffness matrix (spec §3.2).
-struct BeamStiffness {
-  double axial;      ///< E_b A / L0
-  double shear;      ///< 12 k / (L0² (1+Φ))
-  double coupling;   ///< 6 k / (L0 (1+Φ))
-  double torsion;    ///< G_b J / L0 = k/(1+ν_b)
-  double bend_near;  ///< k (4+Φ)/(1+Φ)
-  double bend_far;   ///< k (2−Φ)/(1+Φ)
 };
 
 /// Geometry and stiffness of a bond between spheres of radii r_a, r_b at distance L0.

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The two formulas of the Timoshenko beam bond that both the vectorised kernel and the scalar
+/// paths (stiffness matrix, stored energy, break records) use, written once, branch-free.
+///   K·u in block form (spec §3.2, paper Eqs. 8–16), DOF order [d_α θ_α d_β θ_β] local;
+///   σ_t = N/A + M_b r_b/I,  σ_c = −N/A + M_b r_b/I,  τ = V/A + M_t r_b/J  (spec §3.5), with
+///   N = f[0], V = |f[1..2]|, M_t = |f[3]|, M_b = max of the two ends' bending (A11),
+///   A = π r_b², I = π r_b⁴/4, J = 2I.
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <pelletdem/types.hpp>
+
+namespace pelletdem::timoshenko_beam {
+
+/// c ? a : b through a bit mask, so the compiler keeps the loop free of branches.
+[[gnu::always_inline]] inline double select_bits(bool c, double a, double b) {
+  const std::uint64_t mask = std::uint64_t{0} - std::uint64_t{c};
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) |
+                               (std::bit_cast<std::uint64_t>(b) & ~mask));
+}
+
+/// The six distinct entries of the local stiffness matrix.
+struct BeamStiffness {
+  double axial;      ///< E_b A / L0
+  double shear;      ///< 12 k / (L0² (1+Φ))
+  double coupling;   ///< 6 k / (L0 (1+Φ))
+  double torsion;    ///< G_b J / L0 = k/(1+ν_b)
+  double bend_near;  ///< k (4+Φ)/(1+Φ)
+  double bend_far;   ///< k (2−Φ)/(1+Φ)
+};
+
+/// out = K·u without forming K.
+[[gnu::always_inline]] inline void stiffness_times(const BeamStiffness& k, const double* u,
+                                                   double* out) {
+  const double ddx = u[0] - u[6], ddy = u[1] - u[7], ddz = u[2] - u[8];
+  const double tsy = u[4] + u[10], tsz = u[5] + u[11];
+  out[0] = k.axial * ddx;
+  out[1] = k.shear * ddy + k.coupling * tsz;
+  out[2] = k.shear * ddz - k.coupling * tsy;
+  out[6] = -out[0];
+  out[7] = -out[1];
+  out[8] = -out[2];
+  const double k2y = -k.coupling * ddz, k2z = k.coupling * ddy;
+  out[3] = k.torsion * u[3] - k.torsion * u[9];
+  out[4] = k2y + k.bend_near * u[4] + k.bend_far * u[10];
+  out[5] = k2z + k.bend_near * u[5] + k.bend_far * u[11];
+  out[9] = -k.torsion * u[3] + k.torsion * u[9];
+  out[10] = k2y + k.bend_far * u[4] + k.bend_near * u[10];
+  out[11] = k2z + k.bend_far * u[5] + k.bend_near * u[11];
+}
+
+struct BeamStresses {
+  double sigma_t;  ///< largest tensile normal stress, Pa
+  double sigma_c;  ///< largest compressive normal stress (magnitude), Pa
+  double tau;      ///< largest shear stress, Pa
+};
+
+/// Stresses of the loads f (local, on the particles) in a bond of radius r_b.
+[[gnu::always_inline]] inline BeamStresses beam_stresses(const double* f, double r_b) {
+  const double area = kPi * r_b * r_b;
+  const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
+  const double shear = std::sqrt(f[1] * f[1] + f[2] * f[2]);
+  const double twist = std::fabs(f[3]);
+  const double bend_a = f[4] * f[4] + f[5] * f[5], bend_b = f[10] * f[10] + f[11] * f[11];
+  const double bend = std::sqrt(select_bits(bend_a > bend_b, bend_a, bend_b));
+  const double bending_stress = bend * r_b / inertia;
+  return BeamStresses{f[0] / area + bending_stress, -f[0] / area + bending_stress,
+                      shear / area + twist * r_b / (2.0 * inertia)};
+}
+
+}  // namespace pelletdem::timoshenko_beam
