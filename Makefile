@@ -19,7 +19,7 @@ build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 run: build
-	$(BUILD_DIR)/bin/pelletdem run $(SCENARIO) --out $(OUT) --threads $(JOBS)
+	$(BUILD_DIR)/bin/pelletdem run $(SCENARIO) --out $(OUT) --threads $(JOBS) --overwrite
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) -LE long

@@ -13,6 +13,7 @@ add_library(pelletdem_core SHARED
   src/measured_curve.cpp
   src/model_comparison.cpp
   src/neighbor_list.cpp
+  src/output_directory.cpp
   src/packing_csv.cpp
   src/packing_report.cpp
   src/packing_spec.cpp
@@ -21,6 +22,7 @@ add_library(pelletdem_core SHARED
   src/plugin_registry.cpp
   src/protocol.cpp
   src/run_driver.cpp
+  src/safe_text.cpp
   src/scenario.cpp
   src/schema_validation.cpp
   src/simulation.cpp

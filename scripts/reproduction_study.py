@@ -71,7 +71,7 @@ for n in args.packings:
                 t0 = time.time()
                 print(f"running {name} ...", flush=True)
                 rc = subprocess.call([args.pelletdem, "run", str(root / "scenarios" / "paper" / f"{name}.json"),
-                                      "--out", str(out), "--threads", str(args.threads), "--quiet"])
+                                      "--out", str(out), "--threads", str(args.threads), "--quiet", "--overwrite"])
                 print(f"  finished with exit code {rc} after {time.time() - t0:.0f} s", flush=True)
             if summary.exists():
                 results[name] = json.loads(summary.read_text())
@@ -92,7 +92,7 @@ for suffix, (_, edit) in sensitivity.items():
         t0 = time.time()
         print(f"running {name} ...", flush=True)
         rc = subprocess.call([args.pelletdem, "run", str(scenario), "--out", str(out),
-                              "--threads", str(args.threads), "--quiet"])
+                              "--threads", str(args.threads), "--quiet", "--overwrite"])
         print(f"  finished with exit code {rc} after {time.time() - t0:.0f} s", flush=True)
     if summary.exists():
         sensitivity_results[suffix] = json.loads(summary.read_text())

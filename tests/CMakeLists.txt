@@ -27,6 +27,7 @@ add_executable(pelletdem_tests
   test_domain.cpp
   test_spatial_order.cpp
   test_beam_kernel.cpp
+  test_output_safety.cpp
   ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
 # The bond kernel is also compiled into the tests (to call each instruction-set variant), with

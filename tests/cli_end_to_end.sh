@@ -146,4 +146,51 @@ set -e
 [[ $rc -eq 2 ]] || fail "analyze on a bad file: exit code $rc, expected 2"
 grep -q "line 2" "$work/broken.stderr" || fail "analyze error does not name the line: $(cat "$work/broken.stderr")"
 
+# (f) Outputs never harm the user's files.
+expect_refused() { # <label> <pattern in stderr> <command...>
+  local label=$1 pattern=$2
+  shift 2
+  set +e
+  "$@" >"$work/refused.stdout" 2>"$work/refused.stderr"
+  local rc=$?
+  set -e
+  [[ $rc -eq 2 ]] || fail "$label: exit code $rc, expected 2 (stderr: $(cat "$work/refused.stderr"))"
+  grep -q -- "$pattern" "$work/refused.stderr" ||
+    fail "$label: stderr does not say '$pattern': $(cat "$work/refused.stderr")"
+}
+before=$(sha256sum "$out/summary.json")
+expect_refused "rerun without --overwrite" "--overwrite" \
+  "$pelletdem" run "$src/scenarios/default.json" --out "$out" --quiet
+[[ $(sha256sum "$out/summary.json") == "$before" ]] || fail "a refused rerun changed summary.json"
+"$pelletdem" run "$src/scenarios/default.json" --out "$out" --quiet --overwrite >/dev/null 2>&1 ||
+  fail "rerun with --overwrite failed"
+mkdir -p "$work/user_dir"
+for f in curve.csv summary.json notes.txt; do echo "user data $f" >"$work/user_dir/$f"; done
+for flags in "" "--overwrite"; do
+  # shellcheck disable=SC2086
+  expect_refused "directory with the user's files ($flags)" "no pelletdem run wrote" \
+    "$pelletdem" run "$src/scenarios/default.json" --out "$work/user_dir" --quiet $flags
+  # shellcheck disable=SC2086
+  (cd "$work/user_dir" && expect_refused "--out . ($flags)" "no pelletdem run wrote" \
+    "$pelletdem" run "$src/scenarios/default.json" --out . --quiet $flags)
+done
+for f in curve.csv summary.json notes.txt; do
+  [[ $(cat "$work/user_dir/$f") == "user data $f" ]] || fail "the user's $f was changed"
+done
+[[ $(find "$work/user_dir" -mindepth 1 | wc -l) -eq 3 ]] ||
+  fail "files appeared in the user's directory: $(ls -A "$work/user_dir")"
+mkdir -p "$work/names/a/b"
+for name in '../../x' '..' '/tmp/pelletdem_abs' '.hidden' 'a/b'; do
+  python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); d["name"] = sys.argv[3]; json.dump(d, open(sys.argv[2], "w"))' \
+    "$src/scenarios/default.json" "$work/names/bad.json" "$name"
+  (cd "$work/names/a/b" && expect_refused "scenario name '$name'" "/name" \
+    "$pelletdem" run "$work/names/bad.json" --quiet)
+done
+[[ ! -e $work/names/x && ! -e $work/names/a/b/out && ! -e /tmp/pelletdem_abs ]] ||
+  fail "an unsafe scenario name created a directory"
+printf '{"name": "../escape", "generator": {"model": "lattice", "params": {"counts": [2, 2, 2], "radius": 1e-3, "spacing": 2.5e-3}}}' >"$work/names/spec.json"
+(cd "$work/names/a/b" && expect_refused "packing name '../escape'" "/name" \
+  "$pelletdem" pack "$work/names/spec.json")
+[[ ! -e $work/names/a/escape.csv ]] || fail "an unsafe packing name wrote outside the directory"
+
 echo "cli_end_to_end: all checks passed"

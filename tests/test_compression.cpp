@@ -93,6 +93,7 @@ TEST_CASE("T18 bonded cubic block: modulus through the whole pipeline", "[compre
   RunOptions options;
   options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_t18";
   options.quiet = true;
+  options.overwrite = true;  // the test's own earlier run
   const auto summary = run_simulation(scenario, *sim, options);
   // Each of the n² columns carries E_b·A·(bond strain). The end caps (half spheres at the
   // plates) are rigid, so the bond strain is ε·m/(m−1): E = (π E_b/4)·m/(m−1) exactly.
@@ -194,6 +195,7 @@ TEST_CASE("Halving the time step changes the peak stress by less than 1 %",
     options.out_dir = std::filesystem::temp_directory_path() /
                       ("pelletdem_dt_halving_" + std::to_string(halving));
     options.quiet = true;
+    options.overwrite = true;
     peaks.push_back(run_simulation(scenario, *sim, options)["peak_stress_Pa"].get<double>());
   }
   INFO("peak stress at dt " << peaks[0] << " Pa, at dt/2 " << peaks[1] << " Pa");

@@ -58,7 +58,8 @@ void print_results(const nlohmann::json& s) {
   }
 }
 
-int command_run(const std::string& file, const std::string& out, int threads, bool quiet) {
+int command_run(const std::string& file, const std::string& out, int threads, bool quiet,
+                bool overwrite) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
   for (const auto& f : registry.load_failures()) spdlog::warn("plugin: {}", f);
@@ -69,6 +70,7 @@ int command_run(const std::string& file, const std::string& out, int threads, bo
   options.out_dir = out.empty() ? fs::path("out") / scenario.name() : fs::path(out);
   options.threads = threads;
   options.quiet = quiet;
+  options.overwrite = overwrite;
   try {
     const auto summary = pelletdem::run_simulation(scenario, *sim, options);
     print_results(summary);
@@ -222,11 +224,15 @@ int main(int argc, char** argv) {
   std::string file, out, schema_name;
   int threads = 1;
   bool quiet = false;
+  bool overwrite = false;
   auto* run = app.add_subcommand("run", "Run a scenario and write its outputs");
   run->add_option("scenario", file, "Scenario JSON file")->required();
   run->add_option("--out", out, "Output directory (default out/<scenario name>)");
   run->add_option("--threads", threads, "Worker threads")->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "No progress output");
+  run->add_flag("--overwrite", overwrite,
+                "Replace the outputs of an earlier run in the output directory (only the files "
+                "that run wrote; a directory holding other files is always refused)");
   auto* validate = app.add_subcommand("validate", "Validate a scenario without running it");
   validate->add_option("scenario", file, "Scenario JSON file")->required();
   auto* pack =
@@ -264,7 +270,7 @@ int main(int argc, char** argv) {
 
   try {
     if (quiet) spdlog::set_level(spdlog::level::warn);
-    if (*run) return command_run(file, out, threads, quiet);
+    if (*run) return command_run(file, out, threads, quiet, overwrite);
     if (*validate) return command_validate(file);
     if (*pack) return command_pack(file, out);
     if (*compare) return command_compare(file, out);

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/safe_text.hpp"
 #include "pelletdem/simulation.hpp"
 
 namespace pelletdem {
@@ -127,8 +128,8 @@ double CompressionProtocol::progress(const Simulation&) const {
   return samples_.empty() ? 0.0 : samples_.back().strain / s_.max_strain;
 }
 
-Json CompressionProtocol::finish(const std::filesystem::path& out_dir, const Simulation& sim) {
-  const fs::path curve = out_dir / "curve.csv";
+Json CompressionProtocol::finish(OutputDirectory& out_dir, const Simulation& sim) {
+  const fs::path curve = out_dir.file("curve.csv");
   {
     std::ofstream out(curve);
     out.precision(12);
@@ -178,7 +179,7 @@ Json CompressionProtocol::finish(const std::filesystem::path& out_dir, const Sim
   }
   const bool plotted =
       !samples_.empty() &&
-      plot_stress_strain(curve, out_dir / "stress_strain.png", analysis,
+      plot_stress_strain(curve, out_dir.file("stress_strain.png"), analysis,
                          std::string(s_.diametrical ? "diametrical" : "uniaxial") +
                              " compression, " + std::to_string(sim.particles.size()) + " spheres");
   out["plot"] = plotted ? Json("stress_strain.png") : Json(nullptr);
@@ -187,27 +188,35 @@ Json CompressionProtocol::finish(const std::filesystem::path& out_dir, const Sim
 
 bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const CurveAnalysis& a,
                         const std::string& title) {
+  // Paths and title enter the script as gnuplot string literals, quotes doubled; text that no
+  // literal can carry (control characters) means no plot, never a broken script.
+  std::string png_literal, title_literal, curve_literal;
+  if (!gnuplot_single_quoted(png.string(), png_literal) ||
+      !gnuplot_single_quoted(title, title_literal) ||
+      !gnuplot_single_quoted(curve_csv.string(), curve_literal)) {
+    return false;
+  }
   FILE* gp = popen("gnuplot 2>/dev/null", "w");
   if (!gp) return false;
   const double e_mpa = a.youngs_modulus * 1e-6, c_mpa = a.modulus_intercept * 1e-6;
   std::fprintf(
       gp,
       "set terminal pngcairo size 900,600 noenhanced\n"
-      "set output '%s'\n"
+      "set output %s\n"
       "set datafile separator ','\n"
-      "set title '%s'\n"
+      "set title %s\n"
       "set xlabel 'strain (-)'\nset ylabel 'stress (MPa)'\nset grid\nset key top left\n"
       "E=%.10g; C=%.10g; x0=%.10g; x1=%.10g\n"
       "line(x) = (x >= x0 && x <= x1) ? C + E*x : 1/0\n"
       "set samples 400\n"
       "set label 1 sprintf('peak %%.2f MPa at strain %%.4f', %.10g, %.10g) at %.10g, %.10g "
       "point pt 7 ps 1.5 offset -12, 1.2\n"
-      "plot '%s' every ::1 using 7:($8/1e6) with lines lw 2 title 'simulated', "
+      "plot %s every ::1 using 7:($8/1e6) with lines lw 2 title 'simulated', "
       "line(x) with lines lw 2 dt 2 title sprintf('E = %%.0f MPa', E)\n",
-      png.string().c_str(), title.c_str(), e_mpa, c_mpa, a.window_strain_begin,
+      png_literal.c_str(), title_literal.c_str(), e_mpa, c_mpa, a.window_strain_begin,
       a.window_strain_begin + 1.5 * (a.window_strain_end - a.window_strain_begin),
       a.peak_stress * 1e-6, a.strain_at_peak, a.strain_at_peak, a.peak_stress * 1e-6,
-      curve_csv.string().c_str());
+      curve_literal.c_str());
   const int rc = pclose(gp);
   return rc == 0 && fs::exists(png);
 }

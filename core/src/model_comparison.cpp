@@ -8,6 +8,7 @@
 
 #include "pelletdem/compression_protocol.hpp"
 #include "pelletdem/error.hpp"
+#include "pelletdem/safe_text.hpp"
 #include "pelletdem/random.hpp"
 #include "pelletdem/scenario.hpp"
 
@@ -324,8 +325,8 @@ void write_comparison(const std::vector<ComparisonRow>& rows, const std::filesys
   md << "| case | model | quantity | measured | reference | error | verdict "
         "|\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
-    csv << r.case_name << ',' << r.model << ",\"" << r.quantity << "\"," << r.measured << ','
-        << r.reference << ',' << r.error << ',' << r.tolerance << ',' << r.verdict << '\n';
+    csv << csv_field(r.case_name) << ',' << csv_field(r.model) << ',' << csv_field(r.quantity)
+        << ',' << r.measured << ',' << r.reference << ',' << r.error << ',' << r.tolerance << ',' << r.verdict << '\n';
     md << "| " << r.case_name << " | " << r.model << " | " << r.quantity << " | " << r.measured
        << " | ";
     if (std::isnan(r.reference))

@@ -19,7 +19,7 @@ class FreeProtocol final : public Protocol {
   std::string stop_reason() const override { return {}; }
   double planned_steps(const Simulation&) const override { return 0.0; }
   double progress(const Simulation&) const override { return 0.0; }
-  nlohmann::json finish(const std::filesystem::path&, const Simulation&) override {
+  nlohmann::json finish(OutputDirectory&, const Simulation&) override {
     return nlohmann::json::object();
   }
 };

@@ -12,6 +12,8 @@
 #include <optional>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/output_directory.hpp"
+#include "pelletdem/safe_text.hpp"
 #include "pelletdem/timestep.hpp"
 #include "pelletdem/vtk_writer.hpp"
 
@@ -24,19 +26,6 @@ using Clock = std::chrono::steady_clock;
 
 Json vec_json(const Vec3& v) {
   return Json::array({v.x(), v.y(), v.z()});
-}
-
-/// Removes what a previous run left, so nothing stale can pass for this run's result.
-void clear_previous_outputs(const fs::path& dir) {
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    const bool ours = name == "summary.json" || name == "summary.json.tmp" ||
-                      name == "forces.csv" || name == "particles.pvd" || name == "bonds.pvd" ||
-                      name == "breaks.csv" || name == "curve.csv" || name == "stress_strain.png" ||
-                      ((name.rfind("particles_", 0) == 0 || name.rfind("bonds_", 0) == 0) &&
-                       entry.path().extension() == ".vtp");
-    if (ours) fs::remove(entry.path());
-  }
 }
 
 struct StopCriteria {
@@ -54,9 +43,10 @@ class ForceSeries {
     out_.precision(12);
     out_ << "time_s,step";
     for (const auto& g : sim.geometry) {
-      out_ << ',' << g.name << "_fx_N," << g.name << "_fy_N," << g.name << "_fz_N," << g.name
-           << "_max_overlap_m," << g.name << "_position_x_m," << g.name << "_position_y_m,"
-           << g.name << "_position_z_m," << g.name << "_contacts";
+      for (const char* column : {"_fx_N", "_fy_N", "_fz_N", "_max_overlap_m", "_position_x_m",
+                                 "_position_y_m", "_position_z_m", "_contacts"}) {
+        out_ << ',' << csv_field(g.name + column);
+      }
     }
     out_ << '\n';
   }
@@ -200,6 +190,24 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall,
   return summary;
 }
 
+/// scenario.json: the validated scenario with its defaults, its file paths made relative to the
+/// output directory, so `pelletdem run DIR/scenario.json` repeats the run.
+void write_resolved_scenario(const Scenario& scenario, OutputDirectory& out) {
+  Json doc = scenario.document;
+  const fs::path here = fs::absolute(out.path());
+  const auto relocate = [&](Json& path_value) {
+    const fs::path target = fs::absolute(scenario.base_dir / path_value.get<std::string>());
+    path_value = target.lexically_normal().lexically_relative(here.lexically_normal()).string();
+  };
+  if (doc["particles"].contains("file")) relocate(doc["particles"]["file"]["path"]);
+  if (doc.contains("plugins")) {
+    for (auto& p : doc["plugins"]) relocate(p);
+  }
+  std::ofstream file(out.file("scenario.json"));
+  file << doc.dump(2) << '\n';
+  if (!file) throw std::runtime_error("cannot write " + (out.path() / "scenario.json").string());
+}
+
 }  // namespace
 
 void write_json_atomically(const fs::path& file, const Json& value) {
@@ -228,12 +236,14 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   }
   omp_set_num_threads(options.threads);  // results do not depend on it (no parallel reductions)
 
-  fs::create_directories(options.out_dir);
-  clear_previous_outputs(options.out_dir);
-  ForceSeries forces(options.out_dir / "forces.csv", sim);
-  VtkSeries vtk(options.out_dir);
+  OutputDirectory out(options.out_dir, options.overwrite);
+  write_resolved_scenario(scenario, out);
+  const fs::path summary_file = out.file("summary.json");
+  out.file("summary.json.tmp");
+  ForceSeries forces(out.file("forces.csv"), sim);
+  VtkSeries vtk(out);
   std::optional<BreakLog> break_log;
-  if (sim.bond_model) break_log.emplace(options.out_dir / "breaks.csv");
+  if (sim.bond_model) break_log.emplace(out.file("breaks.csv"));
   const auto bond_frame = [&]() -> const BondStore* {
     return sim.bonds_created() ? &sim.bonds : nullptr;
   };
@@ -319,7 +329,7 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
     }
     Json summary = make_summary(scenario, sim, elapsed(), options, "unstable", "error");
     summary["error"] = {{"step", e.step()}, {"cause", e.cause()}};
-    write_json_atomically(options.out_dir / "summary.json", summary);
+    write_json_atomically(summary_file, summary);
     throw;
   }
   // A compression run that ended on a stop criterion before failing did not fail.
@@ -335,8 +345,8 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
     vtk.write_frame(sim.time(), sim.particles, bond_frame());
   Json summary = make_summary(scenario, sim, elapsed(), options, status, stop_reason);
   summary["vtk_frames"] = vtk.frames();
-  summary.update(sim.protocol->finish(options.out_dir, sim));
-  write_json_atomically(options.out_dir / "summary.json", summary);
+  summary.update(sim.protocol->finish(out, sim));
+  write_json_atomically(summary_file, summary);
   return summary;
 }
 

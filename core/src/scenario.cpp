@@ -7,6 +7,7 @@
 #include <set>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/safe_text.hpp"
 #include "pelletdem/format.hpp"
 #include "pelletdem/neighbor_list.hpp"
 #include "pelletdem/packing_csv.hpp"
@@ -59,6 +60,7 @@ void configure_with_pointer(const std::string& pointer, Fn&& fn) {
 }
 
 void check_semantics(Json& doc, const fs::path& base_dir, PluginRegistry& registry) {
+  require_safe_name(doc["name"].get<std::string>(), "/name");  // it names the output directory
   for (const auto& [name, m] : doc["materials"].items()) {
     if (name.empty()) throw InputError("/materials", "material names must not be empty");
   }

@@ -115,14 +115,14 @@ void write_pvd(const std::filesystem::path& file,
 void VtkSeries::write_frame(double time, const ParticleStore& particles, const BondStore* bonds) {
   char name[64];
   std::snprintf(name, sizeof name, "particles_%06zu.vtp", entries_.size());
-  write_particles_vtp(dir_ / name, particles);
+  write_particles_vtp(dir_.file(name), particles);
   entries_.emplace_back(time, name);
-  write_pvd(dir_ / "particles.pvd", entries_);
+  write_pvd(dir_.file("particles.pvd"), entries_);
   if (bonds != nullptr) {
     std::snprintf(name, sizeof name, "bonds_%06zu.vtp", bond_entries_.size());
-    write_bonds_vtp(dir_ / name, particles, *bonds);
+    write_bonds_vtp(dir_.file(name), particles, *bonds);
     bond_entries_.emplace_back(time, name);
-    write_pvd(dir_ / "bonds.pvd", bond_entries_);
+    write_pvd(dir_.file("bonds.pvd"), bond_entries_);
   }
 }
 

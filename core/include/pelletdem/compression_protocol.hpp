@@ -47,7 +47,7 @@ class CompressionProtocol final : public Protocol {
   std::string stop_reason() const override { return stop_reason_; }
   double planned_steps(const Simulation& sim) const override;
   double progress(const Simulation& sim) const override;
-  nlohmann::json finish(const std::filesystem::path& out_dir, const Simulation& sim) override;
+  nlohmann::json finish(OutputDirectory& out, const Simulation& sim) override;
 
   const std::vector<CompressionSample>& samples() const { return samples_; }
   double initial_length() const { return l0_; }

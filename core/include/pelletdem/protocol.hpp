@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "pelletdem/output_directory.hpp"
+
 namespace pelletdem {
 
 class Simulation;
@@ -28,7 +30,7 @@ class Protocol {
   /// Fraction done by the protocol's own measure (0 if it has none).
   virtual double progress(const Simulation& sim) const = 0;
   /// Writes the protocol's outputs (curve, plot) and returns what goes into summary.json.
-  virtual nlohmann::json finish(const std::filesystem::path& out_dir, const Simulation& sim) = 0;
+  virtual nlohmann::json finish(OutputDirectory& out, const Simulation& sim) = 0;
 };
 
 /// Makes the scenario's protocol; compression protocols add their plates to `sim` (before

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Runs a built simulation to its stop criterion and writes the outputs:
-/// forces.csv (geometry force time series), a VTK particle series, and
-/// summary.json — written last, through a temporary file and a rename, so an
+/// scenario.json (the resolved scenario), forces.csv (geometry force time
+/// series), a VTK particle series, and summary.json — written last, through a temporary file and a rename, so an
 /// interrupted run never leaves a summary that looks complete.
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -14,6 +14,7 @@ namespace pelletdem {
 struct RunOptions {
   std::filesystem::path out_dir;
   bool quiet = false;
+  bool overwrite = false;  ///< replace an earlier run's outputs in out_dir (see OutputDirectory)
   int threads = 1;
   double progress_interval_s = 2.0;  ///< wall seconds between progress lines
 };

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pelletdem/bond_model.hpp"
+#include "pelletdem/output_directory.hpp"
 #include "pelletdem/particle_store.hpp"
 
 namespace pelletdem {
@@ -21,14 +22,14 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& par
 
 class VtkSeries {
  public:
-  explicit VtkSeries(std::filesystem::path directory) : dir_(std::move(directory)) {}
+  explicit VtkSeries(OutputDirectory& directory) : dir_(directory) {}
   /// Writes particles_<frame>.vtp (and bonds_<frame>.vtp if bonds are given) and rewrites the
   /// .pvd series files listing every frame so far.
   void write_frame(double time, const ParticleStore& particles, const BondStore* bonds = nullptr);
   std::size_t frames() const { return entries_.size(); }
 
  private:
-  std::filesystem::path dir_;
+  OutputDirectory& dir_;
   std::vector<std::pair<double, std::string>> entries_;
   std::vector<std::pair<double, std::string>> bond_entries_;
 };
