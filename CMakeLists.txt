@@ -42,6 +42,19 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)  # the calibration optimisers
+
+# MPI spreads sweep and calibration runs over ranks (mpirun -n K pelletdem sweep ...).
+option(PELLETDEM_MPI "Build the CLI with MPI (Open MPI) for sweeps across machines" ON)
+if(PELLETDEM_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "PELLETDEM_MPI is ON but no MPI was found: run scripts/install-deps.sh "
+                        "(Open MPI from Debian) or configure with -DPELLETDEM_MPI=OFF")
+  endif()
+  find_program(PELLETDEM_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+endif()
 
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp
   HINTS ${CMAKE_CURRENT_SOURCE_DIR}/.deps/valijson/usr/include REQUIRED)

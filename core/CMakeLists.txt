@@ -1,12 +1,17 @@
 pelletdem_embed_text(scenario_schema_src ${PROJECT_SOURCE_DIR}/schemas/scenario.schema.json pelletdem_schema_scenario)
 pelletdem_embed_text(packing_schema_src ${PROJECT_SOURCE_DIR}/schemas/packing_spec.schema.json pelletdem_schema_packing_spec)
+pelletdem_embed_text(sweep_schema_src ${PROJECT_SOURCE_DIR}/schemas/sweep.schema.json pelletdem_schema_sweep)
+pelletdem_embed_text(calibration_schema_src ${PROJECT_SOURCE_DIR}/schemas/calibration.schema.json pelletdem_schema_calibration)
 
 add_library(pelletdem_core SHARED
   src/bond_creation.cpp
   src/bond_stability.cpp
   src/bond_store.cpp
+  src/calibration_run.cpp
+  src/calibration_spec.cpp
   src/compression_analysis.cpp
   src/compression_protocol.cpp
+  src/design.cpp
   src/contact_batch.cpp
   src/integrator.cpp
   src/materials.cpp
@@ -27,10 +32,15 @@ add_library(pelletdem_core SHARED
   src/schema_validation.cpp
   src/simulation.cpp
   src/spatial_order.cpp
+  src/sweep_execution.cpp
+  src/sweep_spec.cpp
+  src/sweep_tables.cpp
   src/timestep.cpp
   src/vtk_writer.cpp
   ${scenario_schema_src}
-  ${packing_schema_src})
+  ${packing_schema_src}
+  ${sweep_schema_src}
+  ${calibration_schema_src})
 add_library(pelletdem::core ALIAS pelletdem_core)
 set_target_properties(pelletdem_core PROPERTIES
   CXX_VISIBILITY_PRESET default VISIBILITY_INLINES_HIDDEN OFF
@@ -43,5 +53,5 @@ target_include_directories(pelletdem_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR}
 target_compile_definitions(pelletdem_core PUBLIC BOOST_DLL_USE_STD_FS)
 target_link_libraries(pelletdem_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS}
-  PRIVATE spdlog::spdlog Boost::filesystem)
+  PRIVATE spdlog::spdlog Boost::filesystem PkgConfig::NLOPT)
 pelletdem_target_warnings(pelletdem_core)

@@ -16,6 +16,8 @@ packages=(
   libeigen3-dev libboost-dev libboost-filesystem-dev
   nlohmann-json3-dev libspdlog-dev catch2 libcli11-dev
   gnuplot-nox
+  libnlopt-cxx-dev
+  libopenmpi-dev openmpi-bin
 )
 
 sudo_cmd=()

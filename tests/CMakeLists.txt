@@ -28,6 +28,7 @@ add_executable(pelletdem_tests
   test_spatial_order.cpp
   test_beam_kernel.cpp
   test_output_safety.cpp
+  test_sweep.cpp
   ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
 # The bond kernel is also compiled into the tests (to call each instruction-set variant), with
@@ -52,6 +53,17 @@ set_tests_properties(long_studies PROPERTIES LABELS long)
 add_test(NAME cli_end_to_end
   COMMAND ${CMAKE_COMMAND} -E env bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_end_to_end.sh
           $<TARGET_FILE:pelletdem> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+
+# Sweeps and calibration from the command line; the MPI sweep against the local one.
+add_test(NAME sweep_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:pelletdem> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)
+if(PELLETDEM_MPI)
+  add_test(NAME sweep_mpi
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:pelletdem> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/sweep_mpi_work ${PELLETDEM_MPIEXEC})
+  set_tests_properties(sweep_mpi PROPERTIES RUN_SERIAL TRUE)
+endif()
 
 # The plugin SDK: install, build the out-of-tree example plugin, load it by name.
 add_test(NAME sdk_out_of_tree_plugin

@@ -17,6 +17,8 @@
 #include <pelletdem/scenario.hpp>
 
 #include "bench.hpp"
+#include "mpi_session.hpp"
+#include "sweep_command.hpp"
 
 namespace {
 
@@ -219,6 +221,8 @@ int command_plugins(const std::string& schema_name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  pelletdem::cli::MpiSession mpi_session(&argc, &argv);
+  pelletdem::cli::set_mpi(&mpi_session);
   CLI::App app{"pelletdem: DEM of bonded-particle agglomerates (biomass pellets)"};
   app.require_subcommand(1);
   std::string file, out, schema_name;
@@ -264,12 +268,28 @@ int main(int argc, char** argv) {
   bench->add_option("--workloads", bench_options.workloads, "Workloads to run");
   bench->add_option("--scenarios", bench_options.scenarios, "Directory of the paper scenarios");
   bench->add_option("--json", bench_options.json, "Write the results as JSON");
+  pelletdem::cli::SweepOptions sweep_options;
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run a parameter sweep (a base scenario over a design and realisation seeds)");
+  auto* calibrate = app.add_subcommand(
+      "calibrate", "Calibrate scenario parameters to experimental KPIs (screening, then NLopt)");
+  for (auto* sub : {sweep, calibrate}) {
+    sub->add_option(sub == sweep ? "sweep" : "calibration", sweep_options.file,
+                    sub == sweep ? "Sweep JSON file" : "Calibration JSON file")
+        ->required();
+    sub->add_option("--out", sweep_options.out, "Output directory (default out/<name>)");
+    sub->add_option("--jobs", sweep_options.jobs, "Runs at once (ignored under mpirun: one a rank)")
+        ->check(CLI::Range(1, 1024));
+    sub->add_option("--threads", sweep_options.threads, "Threads per run")
+        ->check(CLI::Range(1, 1024));
+    sub->add_flag("--quiet", sweep_options.quiet, "No progress output");
+  }
   auto* plugins = app.add_subcommand("plugins", "List loaded plugins");
   plugins->add_option("--schema", schema_name, "Print the parameter schema of the named plugin");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (quiet) spdlog::set_level(spdlog::level::warn);
+    if (quiet || sweep_options.quiet) spdlog::set_level(spdlog::level::warn);
     if (*run) return command_run(file, out, threads, quiet, overwrite);
     if (*validate) return command_validate(file);
     if (*pack) return command_pack(file, out);
@@ -277,6 +297,8 @@ int main(int argc, char** argv) {
     if (*bench) return pelletdem::cli::run_bench(bench_options);
     if (*analyze) return command_analyze(file, protocol, diameter, length);
     if (*plugins) return command_plugins(schema_name);
+    if (*sweep) return pelletdem::cli::run_sweep(sweep_options);
+    if (*calibrate) return pelletdem::cli::run_calibrate(sweep_options);
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitInput;

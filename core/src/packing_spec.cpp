@@ -44,7 +44,7 @@ PackingSpec load_packing_spec(const std::filesystem::path& file, PluginRegistry&
     spec.name = scenario.name();
     spec.model = p["generator"]["model"].get<std::string>();
     spec.params = p["generator"]["params"];
-    spec.seed = scenario.document["seed"].get<std::uint64_t>();
+    spec.seed = p.value("packing_seed", scenario.document["seed"].get<std::uint64_t>());
     if (p.contains("target_mass")) spec.target_mass = p["target_mass"].get<double>();
   } else {
     static const Json schema = parse_schema_text(pelletdem_schema_packing_spec, "packing_spec");

@@ -265,7 +265,7 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
                                                    pj["generator"]["model"].get<std::string>());
       configure_with_pointer("/particles/generator/params",
                              [&] { gen->configure(pj["generator"]["params"]); });
-      spheres = gen->generate(doc["seed"].get<std::uint64_t>());
+      spheres = gen->generate(pj.value("packing_seed", doc["seed"].get<std::uint64_t>()));
       if (spheres.empty())
         throw InputError("/particles/generator", "the generator produced no spheres");
     }

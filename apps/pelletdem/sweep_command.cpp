@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: MIT
+#include "sweep_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <iostream>
+#include <pelletdem/calibration.hpp>
+#include <pelletdem/error.hpp>
+#include <pelletdem/sweep.hpp>
+
+#include "mpi_session.hpp"
+
+namespace pelletdem::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+}  // namespace
+
+/// Claims `dir` on rank 0 and tells every rank whether that worked (an InputError on all ranks
+/// otherwise, so none waits for the others).
+void claim_on_rank0(const fs::path& dir, const std::string& kind) {
+  std::string error;
+  if (mpi().rank() == 0) {
+    try {
+      claim_sweep_directory(dir, kind);
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+  }
+  if (mpi().sum(error.empty() ? 0 : 1) != 0) {
+    if (mpi().rank() == 0) throw InputError("--out", error.substr(error.find(": ") + 2));
+    throw InputError("--out", "refused on rank 0");
+  }
+}
+
+SweepExecution make_execution(const fs::path& out_dir, const SweepOptions& o) {
+  SweepExecution ex;
+  ex.executable = fs::read_symlink("/proc/self/exe");
+  ex.out_dir = out_dir;
+  ex.jobs = mpi().active() ? 1 : o.jobs;
+  ex.threads = o.threads;
+  ex.quiet = o.quiet || mpi().rank() != 0;
+  if (mpi().active()) ex.next = [] { return std::optional<std::size_t>(mpi().take_next()); };
+  return ex;
+}
+
+std::vector<RunOutcome> execute_everywhere(const std::vector<SweepRun>& runs,
+                                           const SweepExecution& ex) {
+  mpi().open_counter();
+  auto outcomes = execute_sweep(runs, ex);
+  mpi().close_counter();  // a barrier: every rank's runs are on disk
+  if (mpi().active()) {
+    outcomes.clear();
+    for (const auto& r : runs) outcomes.push_back(read_outcome(ex.out_dir, r));
+  }
+  return outcomes;
+}
+
+int run_sweep(const SweepOptions& o) {
+  PluginRegistry registry;
+  registry.load_default_locations();
+  const SweepSpec spec = load_sweep_file(o.file, registry);
+  const auto runs = expand_sweep(spec, registry);  // every variant validated before any runs
+  const fs::path dir = o.out.empty() ? fs::path("out") / spec.name : fs::path(o.out);
+  claim_on_rank0(dir, "sweep");
+  if (mpi().rank() == 0) {
+    std::ofstream(dir / "sweep.json") << spec.document.dump(2) << '\n';
+    if (!o.quiet)
+      spdlog::info("sweep {}: {} points × {} realisations = {} runs into {}{}", spec.name,
+                   spec.points.size(), runs.size() / std::max<std::size_t>(1, spec.points.size()),
+                   runs.size(), dir.string(),
+                   mpi().active() ? " on " + std::to_string(mpi().size()) + " MPI ranks" : "");
+  }
+  const auto outcomes = execute_everywhere(runs, make_execution(dir, o));
+  if (mpi().rank() != 0) return 0;
+  write_sweep_tables(dir, "Sweep " + spec.name, spec.parameters, runs, outcomes);
+  std::size_t unfinished = 0;
+  for (const auto& out : outcomes) unfinished += !out.finished();
+  std::cout << "sweep             " << spec.name << "\n"
+            << "runs              " << runs.size() << " (" << runs.size() - unfinished
+            << " finished, " << unfinished << " not)\n"
+            << "tables            " << (dir / "sweep.csv").string() << ", "
+            << (dir / "sweep.md").string() << "\n";
+  if (unfinished > 0) {
+    spdlog::error("{} of {} runs did not finish (status and error per run in sweep.csv)",
+                  unfinished, runs.size());
+    return 3;
+  }
+  return 0;
+}
+
+int run_calibrate(const SweepOptions& o) {
+  PluginRegistry registry;
+  registry.load_default_locations();
+  const CalibrationSpec spec = load_calibration_file(o.file, registry);
+  const fs::path dir = o.out.empty() ? fs::path("out") / spec.name : fs::path(o.out);
+  claim_on_rank0(dir, "calibration");
+  if (mpi().rank() == 0)
+    std::ofstream(dir / "calibration_input.json") << spec.document.dump(2) << '\n';
+  const SweepExecution ex = make_execution(dir, o);
+  SweepExecution batch = ex;
+  batch.quiet = true;  // one progress line per evaluation instead
+  CalibrationContext context;
+  context.out_dir = dir;
+  context.write_outputs = mpi().rank() == 0;
+  context.quiet = o.quiet;
+  context.execute = [&](const std::vector<SweepRun>& runs) {
+    return execute_everywhere(runs, batch);
+  };
+  const CalibrationResult result = run_calibration(spec, registry, context);
+  if (mpi().rank() != 0) return 0;
+  const auto& c = result.calibration;
+  std::cout << "calibration       " << spec.name << "\n"
+            << "evaluations       " << c["evaluations"] << " (" << c["runs"] << " runs, "
+            << c["wall_time_s"].get<double>() << " s)\n"
+            << "best              #" << c["best_evaluation"] << ": J = " << c["objective"]
+            << ", max |z| = " << c["max_abs_z"] << "\n"
+            << "parameters        " << c["parameter_values"].dump() << "\n"
+            << "within 1 sigma    " << (c["every_kpi_within_1_sigma"].get<bool>() ? "yes" : "no")
+            << "\n"
+            << "outputs in        " << dir.string() << "\n";
+  return 0;
+}
+
+}  // namespace pelletdem::cli

@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: MIT
+#include <fstream>
+
+#include "pelletdem/calibration.hpp"
+#include "pelletdem/error.hpp"
+#include "pelletdem/safe_text.hpp"
+#include "pelletdem/schema_validation.hpp"
+
+extern const char pelletdem_schema_calibration[];
+
+namespace pelletdem {
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+Json read_json(const fs::path& file, const std::string& pointer) {
+  std::ifstream in(file);
+  if (!in) throw InputError(pointer, "cannot open " + file.string());
+  try {
+    return Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw InputError(pointer, file.filename().string() + " is not valid JSON: " + e.what());
+  }
+}
+
+/// The pellet's entry in a targets file: data/paper_tables.json itself, its
+/// table4_experiments array, or one entry.
+Json find_pellet(const Json& file, const std::string& code, const std::string& pointer) {
+  const Json* list = &file;
+  if (file.is_object() && file.contains("table4_experiments")) list = &file["table4_experiments"];
+  if (list->is_object()) {
+    if (list->value("code", "") == code) return *list;
+  } else if (list->is_array()) {
+    for (const auto& e : *list)
+      if (e.is_object() && e.value("code", "") == code) return e;
+  }
+  throw InputError(pointer, "no pellet with code '" + code + "' in the targets file");
+}
+
+std::map<std::string, Target> test_targets(const Json& entry, const std::string& pointer) {
+  std::map<std::string, Target> out;
+  for (const auto& k : compression_kpis()) {
+    if (!entry.contains(k.target_key)) continue;
+    const Json& pair = entry[k.target_key];
+    if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number())
+      throw InputError(pointer + "/" + k.target_key, "must be [mean, standard deviation]");
+    Target t{pair[0].get<double>() * k.target_to_si, pair[1].get<double>() * k.target_to_si};
+    if (!(t.sd > 0.0))
+      throw InputError(pointer + "/" + k.target_key, "needs a standard deviation > 0");
+    out[k.name] = t;
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<KpiDefinition>& compression_kpis() {
+  static const std::vector<KpiDefinition> kpis = {
+      {"peak_stress", "peak_stress_Pa", "stress_MPa", 1e6},
+      {"strain_at_peak", "strain_at_peak", "strain", 1.0},
+      {"youngs_modulus", "youngs_modulus_Pa", "E_MPa", 1e6}};
+  return kpis;
+}
+
+CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& registry) {
+  Json doc = read_json(file, "/");
+  static const Json schema = parse_schema_text(pelletdem_schema_calibration, "calibration");
+  validate_against_schema(schema, doc);
+  apply_schema_defaults(schema, doc);
+  CalibrationSpec spec;
+  spec.document = doc;
+  spec.file = file;
+  spec.name = doc["name"].get<std::string>();
+  require_safe_name(spec.name, "/name");
+  const fs::path dir = fs::absolute(file).parent_path();
+  for (const auto& [test, path] : doc["tests"].items()) {
+    spec.tests[test] =
+        load_base_scenario(dir / path.get<std::string>(), registry, "/tests/" + test);
+    const Json& protocol = spec.tests[test].document["protocol"];
+    if (protocol.value("type", "free") != test)
+      throw InputError("/tests/" + test, "the scenario's protocol is '" +
+                                             protocol.value("type", "free") + "', not " + test);
+  }
+  const Json& t = doc["targets"];
+  if (t.contains("file") == t.contains("inline"))
+    throw InputError("/targets", "needs exactly one of 'file' (with 'pellet') and 'inline'");
+  Json entries;
+  if (t.contains("file")) {
+    if (!t.contains("pellet")) throw InputError("/targets/pellet", "is required with a file");
+    entries = find_pellet(read_json(dir / t["file"].get<std::string>(), "/targets/file"),
+                          t["pellet"].get<std::string>(), "/targets/pellet");
+  } else {
+    entries = t["inline"];
+  }
+  spec.kpis = doc.contains("kpis")
+                  ? doc["kpis"].get<std::vector<std::string>>()
+                  : std::vector<std::string>{"peak_stress", "strain_at_peak", "youngs_modulus"};
+  for (const auto& [test, base] : spec.tests) {
+    if (!entries.contains(test))
+      throw InputError("/targets", "has no " + test + " targets for this pellet");
+    spec.targets[test] = test_targets(entries[test], "/targets/" + test);
+    for (const auto& k : spec.kpis) {
+      if (!spec.targets[test].count(k))
+        throw InputError("/targets/" + test, "has no target for " + k);
+    }
+  }
+  spec.parameters = parse_sweep_parameters(doc["parameters"], "/parameters");
+  for (std::size_t k = 0; k < spec.parameters.size(); ++k) {
+    const SweepParameter& p = spec.parameters[k];
+    const std::string ptr = "/parameters/" + std::to_string(k);
+    if (!p.min) throw InputError(ptr, "a calibration parameter needs min and max");
+    double u = 0.5;
+    if (doc["parameters"][k].contains("start")) {
+      const Json& s = doc["parameters"][k]["start"];
+      if (!s.is_number()) throw InputError(ptr + "/start", "must be a number");
+      const double v = s.get<double>();
+      if (v < *p.min || v > *p.max) throw InputError(ptr + "/start", "must lie within min and max");
+      u = p.to_unit(v);
+    }
+    spec.start.push_back(u);
+  }
+  spec.seeds = doc["realisations"]["seeds"].get<std::vector<std::uint64_t>>();
+  spec.screening_design = doc["screening"]["design"].get<std::string>();
+  spec.screening_points = doc["screening"]["points"].get<std::size_t>();
+  spec.screening_seed = doc["screening"]["seed"].get<std::uint64_t>();
+  const Json& o = doc["optimizer"];
+  spec.algorithm = o["algorithm"].get<std::string>();
+  spec.max_evaluations = o["max_evaluations"].get<std::size_t>();
+  spec.initial_step = o["initial_step"].get<double>();
+  spec.xtol = o["xtol"].get<double>();
+  spec.stop_objective = o["stop_objective"].get<double>();
+  // Every test's scenario is valid at the bounds and the start of every parameter.
+  for (const auto& [test, base] : spec.tests) {
+    for (double corner : {0.0, 1.0, -1.0}) {
+      std::vector<double> values;
+      for (std::size_t k = 0; k < spec.parameters.size(); ++k)
+        values.push_back(spec.parameters[k].from_unit(corner < 0 ? spec.start[k] : corner));
+      make_sweep_run(base, spec.parameters, values, spec.seeds.front(), std::nullopt, registry,
+                     "/parameters (" + test + (corner < 0 ? " at the start)" : " at a bound)"));
+    }
+  }
+  return spec;
+}
+
+}  // namespace pelletdem

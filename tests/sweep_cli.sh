@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# pelletdem sweep and calibrate as a user runs them.
+#   sweep_cli.sh <pelletdem binary> <source dir> <work dir> [mpirun]
+# With mpirun: the MPI sweep (2 ranks) must give the --jobs 2 table.
+set -euo pipefail
+if [[ $# -lt 3 ]]; then
+  echo "usage: $0 <pelletdem binary> <source dir> <work dir> [mpirun]" >&2
+  exit 64
+fi
+pelletdem=$1
+src=$2
+work=$3
+mpirun=${4:-}
+fixtures=$src/tests/fixtures/sweep
+fail() {
+  echo "sweep_cli: FAILED: $*" >&2
+  exit 1
+}
+rm -rf "$work"
+mkdir -p "$work"
+
+# Compare two sweep.csv files on every column but the wall time.
+same_table() {
+  python3 - "$1" "$2" <<'EOF'
+import csv, sys
+def rows(p):
+    r = list(csv.DictReader(open(p)))
+    for row in r:
+        row.pop("wall_time_s")
+    return r
+a, b = rows(sys.argv[1]), rows(sys.argv[2])
+if a != b:
+    print(f"tables differ:\n{a}\n{b}", file=sys.stderr)
+    sys.exit(1)
+EOF
+}
+
+if [[ -n $mpirun ]]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  "$pelletdem" sweep "$fixtures/small_pellet_sweep.json" --out "$work/jobs" --jobs 2 --quiet ||
+    fail "sweep --jobs 2 exited with $?"
+  timeout 300 "$mpirun" --oversubscribe -n 2 "$pelletdem" sweep "$fixtures/small_pellet_sweep.json" \
+    --out "$work/mpi" --quiet >"$work/mpi.log" 2>&1 || fail "mpirun sweep exited with $?: $(tail -5 "$work/mpi.log")"
+  same_table "$work/jobs/sweep.csv" "$work/mpi/sweep.csv" || fail "the MPI sweep differs from --jobs 2"
+  echo "sweep_cli: MPI sweep (2 ranks) equals the --jobs 2 sweep"
+  exit 0
+fi
+
+# (a) A 4-run sweep: every run finishes, with its KPIs, and the strength factor raises σ_f.
+"$pelletdem" sweep "$fixtures/small_pellet_sweep.json" --out "$work/sweep" --jobs 2 >"$work/sweep.log" 2>&1 ||
+  fail "sweep exited with $?: $(tail -5 "$work/sweep.log")"
+python3 - "$work/sweep/sweep.csv" <<'EOF' || fail "sweep.csv check"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 4, len(rows)
+assert all(r["status"] == "failure" for r in rows), [r["status"] for r in rows]
+assert [r["seed"] for r in rows] == ["1", "2", "1", "2"]
+mean = lambda f: sum(float(r["peak_stress_Pa"]) for r in rows if r["strength_factor"] == f) / 2
+assert mean("2") > 1.3 * mean("1"), (mean("1"), mean("2"))
+for r in rows:
+    assert 0 < float(r["strain_at_peak"]) < 0.3 and float(r["youngs_modulus_Pa"]) > 0, r
+EOF
+grep -q "| 1 | 2 | – | 2 |" "$work/sweep/sweep.md" || fail "sweep.md has no row for point 1: $(cat "$work/sweep/sweep.md")"
+
+# (b) Resumable: a second call reuses all four; with one run removed it runs that one only.
+"$pelletdem" sweep "$fixtures/small_pellet_sweep.json" --out "$work/sweep" --jobs 2 >"$work/again.log" 2>&1 ||
+  fail "second sweep exited with $?"
+grep -q "4 finished earlier and reused, 0 to run" "$work/again.log" || fail "no reuse: $(cat "$work/again.log")"
+cp "$work/sweep/sweep.csv" "$work/first.csv"
+first_run=$(python3 -c 'import csv,sys; print(next(csv.DictReader(open(sys.argv[1])))["run"])' "$work/first.csv")
+rm -rf "${work:?}/sweep/runs/$first_run"
+"$pelletdem" sweep "$fixtures/small_pellet_sweep.json" --out "$work/sweep" --jobs 2 >"$work/resume.log" 2>&1 ||
+  fail "resumed sweep exited with $?"
+grep -q "3 finished earlier and reused, 1 to run" "$work/resume.log" || fail "resume: $(cat "$work/resume.log")"
+same_table "$work/first.csv" "$work/sweep/sweep.csv" || fail "the resumed sweep differs"
+
+# (c) Any run repeats alone from its scenario.json.
+"$pelletdem" run "$work/sweep/runs/$first_run/scenario.json" --out "$work/alone" --quiet >/dev/null 2>&1 ||
+  fail "the run's scenario.json does not run alone"
+python3 - "$work/sweep/runs/$first_run/summary.json" "$work/alone/summary.json" <<'EOF' || fail "the repeated run differs"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert a["peak_stress_Pa"] == b["peak_stress_Pa"] and a["steps"] == b["steps"], (a["peak_stress_Pa"], b["peak_stress_Pa"])
+EOF
+
+# (d) A bad sweep is refused before any run, naming the variant and pointer.
+python3 - "$fixtures/small_pellet_sweep.json" "$work/bad_sweep.json" "$fixtures" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["base"] = sys.argv[3] + "/small_pellet_uniaxial.json"
+d["parameters"][0]["values"] = [1.0, -1.0]
+json.dump(d, open(sys.argv[2], "w"))
+EOF
+set +e
+"$pelletdem" sweep "$work/bad_sweep.json" --out "$work/bad" >"$work/bad.log" 2>&1
+rc=$?
+set -e
+[[ $rc -eq 2 ]] || fail "bad sweep: exit $rc, expected 2: $(cat "$work/bad.log")"
+grep -q "/design (point 1): the scenario it makes is invalid" "$work/bad.log" || fail "bad sweep message: $(cat "$work/bad.log")"
+[[ ! -e $work/bad ]] || fail "bad sweep created its directory"
+
+# (e) A tiny calibration with a known optimum: the cubic block's modulus is (π E_b/4)·m/(m−1),
+# so E = 300 MPa needs E_b = 4·300 MPa·5/(6π) = 318.31 MPa.
+"$pelletdem" calibrate "$fixtures/block_calibration.json" --out "$work/cal" --jobs 2 >"$work/cal.log" 2>&1 ||
+  fail "calibrate exited with $?: $(tail -5 "$work/cal.log")"
+python3 - "$work/cal" <<'EOF' || fail "calibration result: $(cat "$work/cal/calibration.json")"
+import csv, json, math, sys, os
+d = sys.argv[1]
+c = json.load(open(os.path.join(d, "calibration.json")))
+eb = c["parameters"]["/bond/params/youngs_modulus"]
+exact = 4 * 300e6 * 5 / (6 * math.pi)
+print(f"calibrated E_b = {eb:.6g} Pa, analytic {exact:.6g} Pa, error {100 * abs(eb / exact - 1):.3f} %")
+assert abs(eb / exact - 1) < 0.01, eb
+assert c["every_kpi_within_1_sigma"] is True
+assert abs(c["kpis"]["uniaxial"]["youngs_modulus"]["mean"] / 300e6 - 1) < 0.01
+history = list(csv.DictReader(open(os.path.join(d, "history.csv"))))
+assert len(history) == c["evaluations"] and history[0]["phase"] == "screening"
+assert c["sensitivity"][0]["src"]["bond_E_Pa"] > 0.9  # E rises with E_b
+assert os.path.getsize(os.path.join(d, "sensitivity.md")) > 100
+EOF
+echo "sweep_cli: all checks passed"

@@ -1,0 +1,269 @@
+// SPDX-License-Identifier: MIT
+// Sweeps and calibration: the designs, the expansion of a sweep into validated runs, and the
+// errors of bad sweep and calibration files (each naming its JSON pointer).
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <pelletdem/calibration.hpp>
+#include <pelletdem/design.hpp>
+#include <pelletdem/error.hpp>
+#include <pelletdem/sweep.hpp>
+#include <set>
+
+#include "test_support.hpp"
+
+using namespace pelletdem;
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kFixtures = fs::path(PELLETDEM_SOURCE_DIR) / "tests" / "fixtures" / "sweep";
+
+/// Writes `doc` as a sweep or calibration file beside the fixtures' scenarios (a scratch copy
+/// of them, so relative paths resolve) and returns its path.
+fs::path write_beside_fixtures(const Json& doc, const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("pelletdem_sweep_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const char* f : {"small_pellet_uniaxial.json", "cubic_block_uniaxial.json"})
+    fs::copy_file(kFixtures / f, dir / f, fs::copy_options::overwrite_existing);
+  std::ofstream(dir / name) << doc.dump(2);
+  return dir / name;
+}
+
+Json block_sweep() {
+  return Json{{"name", "block"},
+              {"base", "cubic_block_uniaxial.json"},
+              {"parameters",
+               {{{"name", "E_b"},
+                 {"pointer", "/bond/params/youngs_modulus"},
+                 {"min", 1e8},
+                 {"max", 1e9},
+                 {"scale", "log"}}}},
+              {"design", {{"type", "list"}, {"values", {{2e8}, {4e8}}}}}};
+}
+
+std::string error_of_sweep(const Json& doc) {
+  try {
+    const auto spec =
+        load_sweep_file(write_beside_fixtures(doc, "sweep.json"), test::builtin_registry());
+    expand_sweep(spec, test::builtin_registry());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+}  // namespace
+
+TEST_CASE("Sobol' design: every 2^k prefix stratifies every coordinate", "[sweep][design]") {
+  for (std::uint64_t seed : {1u, 7u}) {
+    const auto p = sobol_design(64, kMaxSobolDimensions, seed);
+    for (std::size_t n : {2u, 8u, 32u, 64u}) {
+      for (int d = 0; d < kMaxSobolDimensions; ++d) {
+        std::set<std::size_t> cells;
+        for (std::size_t i = 0; i < n; ++i) {
+          REQUIRE(p[i][d] >= 0.0);
+          REQUIRE(p[i][d] < 1.0);
+          cells.insert(static_cast<std::size_t>(p[i][d] * static_cast<double>(n)));
+        }
+        INFO("seed " << seed << ", n " << n << ", dimension " << d);
+        CHECK(cells.size() == n);
+      }
+    }
+  }
+  // Dimensions 1 and 2 form a (0, m, 2)-net: 16 points, one in each of the 4 × 4 cells.
+  const auto p = sobol_design(16, 2, 3);
+  std::set<std::size_t> cells;
+  for (const auto& x : p)
+    cells.insert(static_cast<std::size_t>(x[0] * 4) * 4 + static_cast<std::size_t>(x[1] * 4));
+  CHECK(cells.size() == 16);
+  CHECK(sobol_design(8, 3, 5) == sobol_design(8, 3, 5));
+  CHECK(sobol_design(8, 3, 5) != sobol_design(8, 3, 6));
+  CHECK_THROWS(sobol_design(4, 17, 1));
+}
+
+TEST_CASE("Latin hypercube and grid designs", "[sweep][design]") {
+  const auto p = latin_hypercube_design(10, 4, 11);
+  for (int d = 0; d < 4; ++d) {
+    std::set<std::size_t> strata;
+    for (const auto& x : p) strata.insert(static_cast<std::size_t>(x[d] * 10));
+    CHECK(strata.size() == 10);
+  }
+  CHECK(latin_hypercube_design(10, 4, 11) == p);
+  const auto g = full_grid_design({3, 2});
+  REQUIRE(g.size() == 6);
+  CHECK(g[0] == std::vector<double>{0.0, 0.0});
+  CHECK(g[1] == std::vector<double>{0.0, 1.0});
+  CHECK(g[5] == std::vector<double>{1.0, 1.0});
+  CHECK(g[2] == std::vector<double>{0.5, 0.0});
+}
+
+TEST_CASE("A sweep expands into validated runs named by the hash of their scenario", "[sweep]") {
+  Json doc = block_sweep();
+  doc["parameters"].push_back({{"name", "strength_x"},
+                               {"multiply", {"/bond/params/tensile_strength"}},
+                               {"values", {1.0, 3.0}}});
+  doc["design"] = {{"type", "grid"}, {"levels", 2}};
+  doc["realisations"] = {{"seeds", {4, 5}}};
+  const auto spec =
+      load_sweep_file(write_beside_fixtures(doc, "sweep.json"), test::builtin_registry());
+  const auto runs = expand_sweep(spec, test::builtin_registry());
+  REQUIRE(runs.size() == 8);  // 2 × 2 points × 2 seeds
+  std::set<std::string> hashes;
+  const double base_tensile =
+      spec.base.document["bond"]["params"]["tensile_strength"].get<double>();
+  for (const auto& r : runs) {
+    hashes.insert(r.hash);
+    CHECK(r.hash.size() == 16);
+    CHECK(r.document["seed"] == r.seed);
+    CHECK(r.document["bond"]["params"]["youngs_modulus"].get<double>() == r.values[0]);
+    CHECK(r.document["bond"]["params"]["tensile_strength"].get<double>() ==
+          Approx(base_tensile * r.values[1]).epsilon(1e-15));
+  }
+  CHECK(hashes.size() == 8);
+  CHECK(runs[0].values[0] == Approx(1e8));
+  CHECK(runs.back().values[0] == Approx(1e9));
+  // The same sweep gives the same runs (the hash is what makes a sweep resumable).
+  const auto again = expand_sweep(spec, test::builtin_registry());
+  for (std::size_t i = 0; i < runs.size(); ++i) CHECK(again[i].hash == runs[i].hash);
+}
+
+TEST_CASE("Strength seeds vary on one packing; packing seeds vary the packing", "[sweep]") {
+  Json doc = {{"name", "pellet"},
+              {"base", "small_pellet_uniaxial.json"},
+              {"parameters", {{{"pointer", "/bond/params/tensile_cov"}, {"values", {0.5}}}}},
+              {"design", {{"type", "grid"}}},
+              {"realisations", {{"seeds", {1, 2}}}}};
+  auto spec = load_sweep_file(write_beside_fixtures(doc, "sweep.json"), test::builtin_registry());
+  auto runs = expand_sweep(spec, test::builtin_registry());
+  REQUIRE(runs.size() == 2);
+  CHECK(runs[0].document["particles"]["packing_seed"] ==
+        runs[1].document["particles"]["packing_seed"]);
+  CHECK(runs[0].document["seed"] != runs[1].document["seed"]);
+  doc["realisations"]["packing_seeds"] = {3, 4};
+  spec = load_sweep_file(write_beside_fixtures(doc, "sweep.json"), test::builtin_registry());
+  runs = expand_sweep(spec, test::builtin_registry());
+  REQUIRE(runs.size() == 4);
+  CHECK(runs[0].document["particles"]["packing_seed"] == 3);
+  CHECK(runs[3].document["particles"]["packing_seed"] == 4);
+}
+
+TEST_CASE("Bad sweep files are refused naming the pointer", "[sweep][errors]") {
+  struct Case {
+    const char* what;
+    std::function<void(Json&)> edit;
+    const char* expected;  // start of the error line
+  };
+  const std::vector<Case> cases = {
+      {"no base", [](Json& d) { d.erase("base"); }, "/base"},
+      {"missing base file", [](Json& d) { d["base"] = "nope.json"; }, "/base: file not found"},
+      {"unknown design", [](Json& d) { d["design"]["type"] = "random"; }, "/design/type"},
+      {"list point of the wrong size",
+       [](Json& d) {
+         d["design"]["values"][1] = {1e8, 2e8};
+       },
+       "/design/values/1: has 2 values"},
+      {"misspelt pointer",
+       [](Json& d) { d["parameters"][0]["pointer"] = "/bond/parms/youngs_modulus"; },
+       "/design/values/0 (/bond/parms/youngs_modulus): the scenario has no /bond/parms"},
+      {"an invalid variant", [](Json& d) { d["design"]["values"][1] = {-5.0}; },
+       "/design/values/1: the scenario it makes is invalid: /bond/params/youngs_modulus"},
+      {"multiply a non-number",
+       [](Json& d) {
+         d["parameters"][0].erase("pointer");
+         d["parameters"][0]["multiply"] = {"/bond/model"};
+       },
+       "/design/values/0 (/bond/model): the base scenario has no number"},
+      {"log scale from 0", [](Json& d) { d["parameters"][0]["min"] = 0.0; }, "/parameters/0/min"},
+      {"max below min", [](Json& d) { d["parameters"][0]["max"] = 1.0; }, "/parameters/0/max"},
+      {"sobol without points",
+       [](Json& d) {
+         d["design"] = {{"type", "sobol"}};
+       },
+       "/design/points"},
+      {"grid without levels",
+       [](Json& d) {
+         d["design"] = {{"type", "grid"}};
+       },
+       "/parameters/0: a grid needs values"},
+      {"packing seeds of inline spheres",
+       [](Json& d) {
+         d["realisations"] = {{"packing_seeds", {1}}};
+       },
+       "/realisations/packing_seeds"},
+      {"unsafe name", [](Json& d) { d["name"] = "../x"; }, "/name"},
+      {"pointer and multiply together",
+       [](Json& d) { d["parameters"][0]["multiply"] = {"/bond/params/tensile_strength"}; },
+       "/parameters/0"},
+  };
+  for (const auto& c : cases) {
+    Json doc = block_sweep();
+    c.edit(doc);
+    const std::string error = error_of_sweep(doc);
+    INFO(c.what << ": " << error);
+    CHECK(error.rfind(c.expected, 0) == 0);
+  }
+}
+
+TEST_CASE("Bad calibration files are refused naming the pointer", "[calibration][errors]") {
+  const Json good = Json::parse(std::ifstream(kFixtures / "block_calibration.json"));
+  struct Case {
+    const char* what;
+    std::function<void(Json&)> edit;
+    const char* expected;
+  };
+  const std::vector<Case> cases = {
+      {"target without sd",
+       [](Json& d) {
+         d["targets"]["inline"]["uniaxial"]["E_MPa"] = {300, 0};
+       },
+       "/targets/uniaxial/E_MPa"},
+      {"KPI without target", [](Json& d) { d["kpis"] = {"peak_stress"}; },
+       "/targets/uniaxial: has no target for peak_stress"},
+      {"test of the wrong protocol",
+       [](Json& d) {
+         d["tests"] = {{"diametrical", "cubic_block_uniaxial.json"}};
+       },
+       "/tests/diametrical"},
+      {"parameter without bounds", [](Json& d) { d["parameters"][0].erase("min"); },
+       "/parameters/0"},
+      {"start outside the bounds", [](Json& d) { d["parameters"][0]["start"] = 5e9; },
+       "/parameters/0/start"},
+      {"unknown pellet",
+       [](Json& d) {
+         d["targets"] = {{"file", "../../../data/paper_tables.json"}, {"pellet", "XYZ"}};
+       },
+       "/targets"},
+      {"both target kinds", [](Json& d) { d["targets"]["file"] = "x.json"; },
+       "/targets: needs exactly one"},
+      {"unknown algorithm",
+       [](Json& d) {
+         d["optimizer"] = {{"algorithm", "magic"}};
+       },
+       "/optimizer/algorithm"},
+  };
+  for (const auto& c : cases) {
+    Json doc = good;
+    c.edit(doc);
+    std::string error = "<no error>";
+    try {
+      load_calibration_file(write_beside_fixtures(doc, "cal.json"), test::builtin_registry());
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+    INFO(c.what << ": " << error);
+    CHECK(error.rfind(c.expected, 0) == 0);
+  }
+  // Targets from the paper's tables, as a user's file would give them.
+  Json doc = good;
+  doc["targets"] = {
+      {"file", (fs::path(PELLETDEM_SOURCE_DIR) / "data" / "paper_tables.json").string()},
+      {"pellet", "TMW"}};
+  const auto spec =
+      load_calibration_file(write_beside_fixtures(doc, "cal.json"), test::builtin_registry());
+  CHECK(spec.targets.at("uniaxial").at("youngs_modulus").mean == Approx(324e6));
+  CHECK(spec.targets.at("uniaxial").at("youngs_modulus").sd == Approx(86e6));
+}
