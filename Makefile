@@ -7,7 +7,7 @@ JOBS       ?= $(shell nproc)
 SCENARIO   ?= scenarios/paper/tmw_961_uniaxial_crm1.2.json
 OUT        ?= out/tmw_961_uniaxial
 
-.PHONY: deps configure build run test test-asan format clean study
+.PHONY: deps configure build run test test-asan format clean study calibrate-all
 
 deps:
 	./scripts/install-deps.sh
@@ -39,3 +39,11 @@ clean:
 # the ten CRM 1.2 runs take about 1 h), reusing finished runs; writes docs/reproduction.md.
 study: build
 	python3 scripts/reproduction_study.py --pelletdem $(BUILD_DIR)/bin/pelletdem --threads $(JOBS) --reuse --sensitivity
+
+# Calibrates every pellet of scenarios/calibration/ (Table 4 on the 961 packing; about 1.5 h
+# each on 2 cores), reusing finished runs, and collects the results into docs/calibration/.
+calibrate-all: build
+	for f in scenarios/calibration/*.json; do \
+	  $(BUILD_DIR)/bin/pelletdem calibrate $$f --out out/calibration/$$(basename $$f .json) --jobs $(JOBS) || exit 1; \
+	done
+	python3 scripts/collect_calibration.py

@@ -244,6 +244,11 @@ TEST_CASE("Bad calibration files are refused naming the pointer", "[calibration]
          d["optimizer"] = {{"algorithm", "magic"}};
        },
        "/optimizer/algorithm"},
+      {"override at a missing place", [](Json& d) { d["overrides"] = {{"/bond/parms/x", 1}}; },
+       "/overrides: the scenario has no /bond/parms"},
+      {"override that breaks the scenario",
+       [](Json& d) { d["overrides"] = {{"/bond/params/poisson_ratio", 7}}; },
+       "/overrides: make an invalid scenario: /bond/params/poisson_ratio"},
   };
   for (const auto& c : cases) {
     Json doc = good;
@@ -266,4 +271,9 @@ TEST_CASE("Bad calibration files are refused naming the pointer", "[calibration]
       load_calibration_file(write_beside_fixtures(doc, "cal.json"), test::builtin_registry());
   CHECK(spec.targets.at("uniaxial").at("youngs_modulus").mean == Approx(324e6));
   CHECK(spec.targets.at("uniaxial").at("youngs_modulus").sd == Approx(86e6));
+  // Overrides reach every test's base scenario.
+  doc["overrides"] = {{"/bond/params/poisson_ratio", 0.25}};
+  const auto with =
+      load_calibration_file(write_beside_fixtures(doc, "cal.json"), test::builtin_registry());
+  CHECK(with.tests.at("uniaxial").document["bond"]["params"]["poisson_ratio"] == 0.25);
 }

@@ -4,6 +4,7 @@
 #include "pelletdem/calibration.hpp"
 #include "pelletdem/error.hpp"
 #include "pelletdem/safe_text.hpp"
+#include "pelletdem/scenario.hpp"
 #include "pelletdem/schema_validation.hpp"
 
 extern const char pelletdem_schema_calibration[];
@@ -53,6 +54,29 @@ std::map<std::string, Target> test_targets(const Json& entry, const std::string&
   return out;
 }
 
+/// Sets each override in the base scenario and validates it again.
+void apply_overrides(BaseScenario& base, const Json& overrides, PluginRegistry& registry) {
+  if (overrides.empty()) return;
+  Json doc = base.document;
+  for (const auto& [pointer, value] : overrides.items()) {
+    Json::json_pointer p;
+    try {
+      p = Json::json_pointer(pointer);
+    } catch (const Json::exception&) {
+      throw InputError("/overrides", "'" + pointer + "' is not a JSON pointer");
+    }
+    if (!doc.contains(p) && !(doc.contains(p.parent_pointer()) && doc[p.parent_pointer()].is_object()))
+      throw InputError("/overrides", "the scenario has no " + p.parent_pointer().to_string() +
+                                         " to hold " + pointer);
+    doc[p] = value;
+  }
+  try {
+    base.document = load_scenario(doc, base.base_dir, registry).document;
+  } catch (const InputError& e) {
+    throw InputError("/overrides", "make an invalid scenario: " + std::string(e.what()));
+  }
+}
+
 }  // namespace
 
 const std::vector<KpiDefinition>& compression_kpis() {
@@ -77,6 +101,7 @@ CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& regi
   for (const auto& [test, path] : doc["tests"].items()) {
     spec.tests[test] =
         load_base_scenario(dir / path.get<std::string>(), registry, "/tests/" + test);
+    apply_overrides(spec.tests[test], doc["overrides"], registry);
     const Json& protocol = spec.tests[test].document["protocol"];
     if (protocol.value("type", "free") != test)
       throw InputError("/tests/" + test, "the scenario's protocol is '" +
