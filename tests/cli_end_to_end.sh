@@ -193,4 +193,63 @@ printf '{"name": "../escape", "generator": {"model": "lattice", "params": {"coun
   "$pelletdem" pack "$work/names/spec.json")
 [[ ! -e $work/names/a/escape.csv ]] || fail "an unsafe packing name wrote outside the directory"
 
+# (g) Ctrl-C and SIGTERM: the run stops after the current step, every CSV row is whole, the
+# summary says "interrupted", and the exit code is 128 + the signal.
+python3 - "$src/tests/fixtures/sweep/small_pellet_uniaxial.json" "$work/slow.json" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["name"] = "slow_pellet"
+d["protocol"]["closing_speed"] = 0.0005
+d["output"] = {"vtk_frames": 0, "force_samples": 100000}
+json.dump(d, open(sys.argv[2], "w"))
+EOF
+for sig in INT TERM; do
+  "$pelletdem" run "$work/slow.json" --out "$work/sig_$sig" --quiet >"$work/sig_$sig.log" 2>&1 &
+  pid=$!
+  sleep 2
+  kill -s "$sig" "$pid"
+  set +e
+  wait "$pid"
+  rc=$?
+  set -e
+  expected=$([[ $sig == INT ]] && echo 130 || echo 143)
+  [[ $rc -eq $expected ]] || fail "SIG$sig: exit code $rc, expected $expected ($(tail -3 "$work/sig_$sig.log"))"
+  python3 - "$work/sig_$sig" "SIG$sig" <<'EOF' || fail "SIG$sig: outputs"
+import csv, json, os, sys
+d, sig = sys.argv[1], sys.argv[2]
+s = json.load(open(os.path.join(d, "summary.json")))
+assert s["status"] == "interrupted" and s["stop_reason"] == sig, (s["status"], s["stop_reason"])
+assert s["interrupted"]["step"] == s["steps"] > 0
+for name in ("forces.csv", "breaks.csv", "curve.csv"):
+    rows = list(csv.reader(open(os.path.join(d, name))))
+    assert len(rows) >= 2, (name, len(rows))
+    assert all(len(r) == len(rows[0]) for r in rows), name
+assert not os.path.exists(os.path.join(d, "summary.json.tmp"))
+EOF
+done
+
+# (h) A write that fails (here: a file-size limit) stops the run with exit code 5, the file named,
+# status io_error in the summary, and no temporary summary left behind.
+set +e
+(ulimit -f 8; trap '' XFSZ; exec "$pelletdem" run "$work/slow.json" --out "$work/io" --quiet) >"$work/io.log" 2>&1
+rc=$?
+set -e
+[[ $rc -eq 5 ]] || fail "io error: exit code $rc, expected 5 ($(tail -3 "$work/io.log"))"
+grep -q "cannot write .*forces.csv" "$work/io.log" || fail "io error does not name the file: $(cat "$work/io.log")"
+python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["status"] == "io_error", s["status"]' \
+  "$work/io/summary.json" || fail "io error: summary status"
+[[ ! -e $work/io/summary.json.tmp ]] || fail "io error left summary.json.tmp"
+
+# (i) No bond model under a compression protocol: the results print without bond lines.
+python3 - "$src/tests/fixtures/sweep/cubic_block_uniaxial.json" "$work/nobond.json" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["bond"] = None
+d["name"] = "no_bond"
+json.dump(d, open(sys.argv[2], "w"))
+EOF
+"$pelletdem" run "$work/nobond.json" --out "$work/nobond" >"$work/nobond.log" 2>&1 ||
+  fail "bond: null with a compression protocol exited with $?: $(tail -3 "$work/nobond.log")"
+grep -q "Young's modulus" "$work/nobond.log" || fail "bond: null printed no KPIs"
+
 echo "cli_end_to_end: all checks passed"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Timoshenko beam bond failure, spec §8: T7 (tension), T7b (compression), T7c (shear by
+// Timoshenko beam bond failure, docs/theory.md §8: T7 (tension), T7b (compression), T7c (shear by
 // torsion), T7d (bending → tension), T8 (strength statistics); bonded pairs get no
 // Hertz–Mindlin force until the bond breaks.
 #include <catch2/catch.hpp>

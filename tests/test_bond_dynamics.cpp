@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Timoshenko beam bond dynamics, spec §8: T9 (energy, undamped), T10 (axial chain
+// Timoshenko beam bond dynamics, docs/theory.md §8: T9 (energy, undamped), T10 (axial chain
 // frequency), T11 (axial wave speed), T15 (time-step stability limit bracketed).
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
@@ -130,7 +130,7 @@ TEST_CASE("T11 long-wave axial speed in a 200-sphere chain", "[bond][T11]") {
 namespace {
 
 /// Exact highest angular frequency of an isolated two-sphere bond: the 12×12 generalised
-/// eigenproblem K v = ω² M v, with K assembled here from spec §3.2 (independently of the plugin).
+/// eigenproblem K v = ω² M v, with K assembled here from docs/theory.md §3.2 (independently of the plugin).
 double exact_omega_max() {
   const double e = Chain::youngs, nu = Chain::poisson, len = Chain::length;
   const double k = e * Chain::inertia() / len, phi = Chain::phi(), c = 1.0 + phi;
@@ -218,7 +218,7 @@ TEST_CASE("Stiffness-proportional bond damping removes the energy of a vibrating
   auto damped = test::build(
       test::bonded_scenario(straight_chain(2), 1.0001,
                             {{"damping", {{"type", "stiffness_proportional"}, {"ratio", 0.1}}}}));
-  // The damped critical step shrinks by sqrt(1 + ξ²) − ξ (spec §3.4).
+  // The damped critical step shrinks by sqrt(1 + ξ²) − ξ (docs/theory.md §3.4).
   CHECK(damped->dt_bond_limit() ==
         Approx(undamped->dt_bond_limit() * (std::sqrt(1.01) - 0.1)).epsilon(1e-9));
   for (auto* sim : {undamped.get(), damped.get()}) {  // pure axial vibration, no rigid motion

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Timoshenko beam bond, static elastic cases of spec §8: T4 (axial), T5 (cantilever),
+// Timoshenko beam bond, static elastic cases of docs/theory.md §8: T4 (axial), T5 (cantilever),
 // T6 (torsion), T12 (objectivity under rigid rotation about an oblique axis).
 #include <catch2/catch.hpp>
 #include <cmath>

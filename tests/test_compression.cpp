@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Compression protocols and analysis (spec §7): the modulus/peak analysis on synthetic
+// Compression protocols and analysis (docs/theory.md §7): the modulus/peak analysis on synthetic
 // curves, T18 (bonded cubic block: modulus from the stress–strain pipeline with the
 // overlap correction), and a short uniaxial run that must fail and write every output.
 #include <catch2/catch.hpp>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Cylinder packing generator (plugin "cylinder_packing", spec §5): test T17 on the
+// Cylinder packing generator (plugin "cylinder_packing", docs/theory.md §5): test T17 on the
 // Table 3 packings (N exact, radii in range, no overlap, containment, porosity within
 // ±1 pp, spheres touching both end plates), determinism, Algorithm A, and rejection
 // of infeasible parameters. All five rows run in the hidden "[.long]" case.
@@ -21,7 +21,7 @@ using namespace pelletdem;
 
 namespace {
 
-/// Rows of Table 3 (shared/data/paper_tables.json, table3_packings), SI units.
+/// Rows of Table 3 (data/paper_tables.json, table3_packings), SI units.
 struct Table3Row {
   std::size_t count;
   double r_min;     ///< m
@@ -38,7 +38,7 @@ const Table3Row kTable3[] = {
 
 constexpr double kCylinderRadius = 3e-3;  // m, schema default diameter / 2
 constexpr double kLength = 20e-3;         // m, schema default
-constexpr double kPelletMass = 0.737e-3;  // kg (spec §5.6)
+constexpr double kPelletMass = 0.737e-3;  // kg (docs/theory.md §5.6)
 
 const nlohmann::json& packing_schema() {
   static const nlohmann::json schema = [] {
@@ -120,10 +120,10 @@ struct T17Summary {
   double porosity = 1.0;
   std::size_t bottom_contacts = 0;  ///< spheres with z - r < 0.05·r_min
   std::size_t top_contacts = 0;     ///< spheres with H - z - r < 0.05·r_min
-  double density = 0.0;             ///< kg/m³ giving the pellet mass 0.737 g (spec §5.6)
+  double density = 0.0;             ///< kg/m³ giving the pellet mass 0.737 g (docs/theory.md §5.6)
 };
 
-/// Test T17 (spec §8): N exact, r in [r_min, r_max], no overlap, inside the cylinder
+/// Test T17 (docs/theory.md §8): N exact, r in [r_min, r_max], no overlap, inside the cylinder
 /// (1e-12 relative), porosity within ±1 pp, and both end plates touched.
 T17Summary check_t17(const std::vector<Sphere>& spheres, std::size_t count, double r_min,
                      double r_max, double target_porosity) {
@@ -162,7 +162,7 @@ T17Summary check_t17(const std::vector<Sphere>& spheres, std::size_t count, doub
 
 T17Summary check_row(const Table3Row& row, const std::vector<Sphere>& spheres) {
   const T17Summary t = check_t17(spheres, row.count, row.r_min, row.r_max, row.porosity);
-  // Density from the packing (spec §5.6) matches Table 3 except the inconsistent 5683 row (A13).
+  // Density from the packing (docs/theory.md §5.6) matches Table 3 except the inconsistent 5683 row (A13).
   if (row.count != 5683) {
     INFO("density " << t.density << " kg/m3, Table 3 " << row.density);
     CHECK(std::abs(t.density / row.density - 1.0) < 0.02);

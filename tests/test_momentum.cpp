@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// T19 (spec §8): total linear momentum is conserved by particle–particle contacts
+// T19 (docs/theory.md §8): total linear momentum is conserved by particle–particle contacts
 // (normal, damping, friction; rolling torques do not touch it).
 #include <catch2/catch.hpp>
 #include <pelletdem/random.hpp>

@@ -234,3 +234,61 @@ TEST_CASE("The stress-strain plot is drawn into a path with an apostrophe", "[sa
   CHECK(plot_stress_strain(curve, dir / "plot.png", analysis, "title with ' and \" quotes"));
   CHECK(fs::file_size(dir / "plot.png") > 1000);
 }
+
+TEST_CASE("A manifest that is a link, a busy directory and unwritten names are handled safely",
+          "[safety][cleanup]") {
+  const fs::path root = scratch("links");
+  // A symbolic link as manifest, to an existing file and to a missing one: refused, targets
+  // untouched and not created.
+  const fs::path victim = root / "victim.txt";
+  write_text(victim, "precious\n");
+  for (const fs::path& target : {victim, root / "not_there.txt"}) {
+    const fs::path dir = root / ("out_" + target.stem().string());
+    fs::create_directories(dir);
+    fs::create_symlink(target, dir / kRunManifestName);
+    for (bool overwrite : {false, true}) {
+      CHECK(input_error_pointer([&] { OutputDirectory out(dir, overwrite); }) == "--out");
+    }
+  }
+  CHECK(read_text(victim) == "precious\n");
+  CHECK_FALSE(fs::exists(root / "not_there.txt"));
+  // A hard-linked manifest (a snapshot copy) is not truncated in place.
+  const fs::path hard = root / "hard";
+  fs::create_directories(hard);
+  write_text(victim, "# pelletdem run outputs v1\n");
+  fs::create_hard_link(victim, hard / kRunManifestName);
+  CHECK(input_error_pointer([&] { OutputDirectory out(hard, true); }) == "--out");
+  CHECK(read_text(victim) == "# pelletdem run outputs v1\n");
+
+  // Two runs into one directory at once: the second is refused.
+  const fs::path busy = root / "busy";
+  {
+    OutputDirectory first(busy, false);
+    CHECK(input_error_pointer([&] { OutputDirectory second(busy, true); }) == "--out");
+  }
+  // A name registered but never written leaves the manifest at the end of the run.
+  {
+    OutputDirectory out(busy, true);
+    write_text(out.file("written.csv"), "x\n");
+    out.file("stress_strain.png");  // e.g. gnuplot missing
+    out.finalize();
+  }
+  const std::string manifest = read_text(busy / kRunManifestName);
+  CHECK(manifest.find("written.csv\n") != std::string::npos);
+  CHECK(manifest.find("stress_strain.png") == std::string::npos);
+  // A listed file replaced by a link is removed as a link; its target survives.
+  fs::remove(busy / "written.csv");
+  fs::create_symlink(victim, busy / "written.csv");
+  { OutputDirectory out(busy, true); }
+  CHECK_FALSE(fs::exists(fs::symlink_status(busy / "written.csv")));
+  CHECK(fs::exists(victim));
+}
+
+TEST_CASE("File names reach gnuplot as absolute paths, never as a pipe", "[safety][escaping]") {
+  std::string lit;
+  REQUIRE(gnuplot_file_literal("|tee /tmp/x", lit));
+  CHECK(lit.rfind("'/", 0) == 0);
+  CHECK(lit.find("/|tee /tmp/x'") != std::string::npos);
+  REQUIRE(gnuplot_file_literal("<cat x", lit));
+  CHECK(lit.rfind("'/", 0) == 0);
+}

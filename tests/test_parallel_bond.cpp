@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Parallel bond (Potyondy & Cundall 2004, spec §4.1) analytic cases on a touching pair:
+// Parallel bond (Potyondy & Cundall 2004, docs/theory.md §4.1) analytic cases on a touching pair:
 // axial stiffness k̄_n A, bending k̄_n I, torsion k̄_s J, tensile and shear break at the
 // analytic load. Beam-equivalent stiffness: k̄_n = E_b/L0, k̄_s = G_b/L0.
 #include <catch2/catch.hpp>

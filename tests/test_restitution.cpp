@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// T2, T2b (spec §8): measured coefficient of restitution of the damped Hertz law,
+// T2, T2b (docs/theory.md §8): measured coefficient of restitution of the damped Hertz law,
 // head-on between two spheres and against a fixed plate, with and without clipping
 // of the attractive normal force.
 #include <catch2/catch.hpp>
@@ -16,7 +16,7 @@ namespace {
 struct Expectation {
   double input, unclipped, clipped;
 };
-// Clipped values from the spec (verified by integrating the contact ODE).
+// Clipped values of docs/theory.md §8 (verified by integrating the contact ODE).
 const Expectation kCases[] = {
     {0.9, 0.9, 0.902}, {0.5, 0.5, 0.550}, {0.1, 0.1, 0.253}, {1e-4, 1e-4, 0.146}};
 
@@ -30,7 +30,7 @@ void set_restitution(nlohmann::json& doc, double e, bool clip) {
 }
 
 /// Runs until the bodies have separated and returns v'_rel / v_rel.
-/// Damping acts on the half-step velocity (spec §1.2), a first-order error in dt that
+/// Damping acts on the half-step velocity (docs/theory.md §1.2), a first-order error in dt that
 /// matters only where the rebound is a tiny residual (e = 1e-4 against a 2e-6 tolerance),
 /// so that case runs with a twenty times finer step.
 double measured_restitution(nlohmann::json doc, double v_rel, bool wall, double steps_per_contact) {
@@ -56,7 +56,7 @@ double measured_restitution(nlohmann::json doc, double v_rel, bool wall, double 
 }
 
 /// Runs every restitution case (both clip settings) on the set-up `make_doc` builds and checks
-/// the spec's tolerances: 1 %, or 2e-6 absolute for the unclipped e = 1e-4.
+/// the tolerances of docs/theory.md §8: 1 %, or 2e-6 absolute for the unclipped e = 1e-4.
 void check_all_restitutions(const std::function<nlohmann::json()>& make_doc, bool wall) {
   for (const auto& c : kCases) {
     for (bool clip : {false, true}) {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// T13 (CDT rolling friction) and T14 (EPSD rolling spring) of spec §8.
+// T13 (CDT rolling friction) and T14 (EPSD rolling spring) of docs/theory.md §8.
 #include <catch2/catch.hpp>
 #include <cmath>
 

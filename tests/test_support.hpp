@@ -15,13 +15,13 @@ PluginRegistry& builtin_registry();
 /// Hertz–Mindlin, a plate material "plate" (E = 7.6 GPa, ν = 0.3), no geometry, 10 steps.
 nlohmann::json minimal_scenario();
 
-/// Spheres bonded by the Timoshenko beam (spec §8 defaults: E_b = 0.55 GPa, ν_b = 0.3,
+/// Spheres bonded by the Timoshenko beam (docs/theory.md §8 defaults: E_b = 0.55 GPa, ν_b = 0.3,
 /// f_s = 10/9, no damping, breakage off unless `params` says otherwise), gravity off.
 nlohmann::json bonded_scenario(const nlohmann::json& spheres, double crm = 1.0001,
                                const nlohmann::json& params = nlohmann::json::object(),
                                const std::string& model = "timoshenko_beam");
 
-/// Touching-chain constants of spec §8: r = 0.2 mm, L = 0.4 mm, r_b = r.
+/// Touching-chain constants of docs/theory.md §8: r = 0.2 mm, L = 0.4 mm, r_b = r.
 struct TouchingChain {
   static constexpr double r = 0.2e-3;
   static constexpr double length = 0.4e-3;

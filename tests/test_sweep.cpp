@@ -244,10 +244,15 @@ TEST_CASE("Bad calibration files are refused naming the pointer", "[calibration]
          d["optimizer"] = {{"algorithm", "magic"}};
        },
        "/optimizer/algorithm"},
-      {"override at a missing place", [](Json& d) { d["overrides"] = {{"/bond/parms/x", 1}}; },
+      {"override at a missing place",
+       [](Json& d) {
+         d["overrides"] = {{"/bond/parms/x", 1}};
+       },
        "/overrides: the scenario has no /bond/parms"},
       {"override that breaks the scenario",
-       [](Json& d) { d["overrides"] = {{"/bond/params/poisson_ratio", 7}}; },
+       [](Json& d) {
+         d["overrides"] = {{"/bond/params/poisson_ratio", 7}};
+       },
        "/overrides: make an invalid scenario: /bond/params/poisson_ratio"},
   };
   for (const auto& c : cases) {

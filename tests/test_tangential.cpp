@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// T3 (spec §8): tangential spring stiffness S_t = 8 G* sqrt(R* δ_n) with history,
+// T3 (docs/theory.md §8): tangential spring stiffness S_t = 8 G* sqrt(R* δ_n) with history,
 // then the Coulomb plateau μ_s F_n. A kinematic sphere slides slowly along a plate
 // of the same material at a fixed overlap, so δ_n and the normal stay constant.
 #include <catch2/catch.hpp>

@@ -2,9 +2,9 @@
 // Benchmark workloads (issue 7): (a) the 7965-sphere Table 3 pellet bonded at CRM 1.2,
 // compressed uniaxially at 10 mm/s; (b) the 961-sphere pellet likewise; (c) a compacted bed of
 // 8000 unbonded spheres (20×20×20, each pressed 1 % of its radius into its six neighbours, TMW
-// materials of the same scenario, six confining walls of the same material), a Hertz–Mindlin workload with 22 800
-// sphere contacts and 2 400 wall contacts.
-// Set-up is not timed; each repeat times `steps` steps; medians are reported.
+// materials of the same scenario, six confining walls of the same material), a Hertz–Mindlin
+// workload with 22 800 sphere contacts and 2 400 wall contacts. Set-up is not timed; each repeat
+// times `steps` steps; medians are reported.
 #include "bench.hpp"
 
 #include <omp.h>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The pelletdem command line: run, validate, plugins.
-// Exit codes: 0 success, 2 invalid input, 3 unstable run, 4 plugin or other error.
+// Exit codes: 0 success, 2 invalid input, 3 unstable run, 4 plugin or other error, 5 an output
+// could not be written, 128 + signal (130 SIGINT, 143 SIGTERM) interrupted.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <pelletdem/error.hpp>
+#include <pelletdem/interruption.hpp>
 #include <pelletdem/measured_curve.hpp>
 #include <pelletdem/model_comparison.hpp>
 #include <pelletdem/packing_csv.hpp>
@@ -28,6 +30,7 @@ using pelletdem::InputError;
 constexpr int kExitInput = 2;
 constexpr int kExitUnstable = 3;
 constexpr int kExitOther = 4;
+constexpr int kExitIo = 5;
 
 void print_results(const nlohmann::json& s) {
   std::cout << "scenario          " << s["scenario"].get<std::string>() << "\n"
@@ -41,17 +44,19 @@ void print_results(const nlohmann::json& s) {
             << "wall time         " << s["wall_time_s"].get<double>() << " s\n"
             << "steps/s           " << s["steps_per_second"].get<double>() << "\n";
   if (s.contains("peak_stress_Pa")) {
-    const auto& m = s["bonds_broken_by_mode"];
     std::printf("--- %s compression KPIs ---\n", s["protocol"].get<std::string>().c_str());
     std::printf("peak stress       %.3f MPa (force %.1f N)\n",
                 1e-6 * s["peak_stress_Pa"].get<double>(), s["peak_force_N"].get<double>());
     std::printf("strain at peak    %.4f\n", s["strain_at_peak"].get<double>());
     std::printf("Young's modulus   %.1f MPa\n", 1e-6 * s["youngs_modulus_Pa"].get<double>());
-    std::printf("bonds             %zu initial, CN %.3f\n", s["bonds_initial"].get<std::size_t>(),
-                s["coordination_number"].get<double>());
-    std::printf("bonds broken      %zu (tension %zu, compression %zu, shear %zu)\n",
-                s["bonds_broken"].get<std::size_t>(), m["tension"].get<std::size_t>(),
-                m["compression"].get<std::size_t>(), m["shear"].get<std::size_t>());
+    if (s.contains("bonds_initial")) {  // runs without a bond model have no bond KPIs
+      const auto& m = s.at("bonds_broken_by_mode");
+      std::printf("bonds             %zu initial, CN %.3f\n", s["bonds_initial"].get<std::size_t>(),
+                  s["coordination_number"].get<double>());
+      std::printf("bonds broken      %zu (tension %zu, compression %zu, shear %zu)\n",
+                  s["bonds_broken"].get<std::size_t>(), m["tension"].get<std::size_t>(),
+                  m["compression"].get<std::size_t>(), m["shear"].get<std::size_t>());
+    }
   }
   for (const auto& g : s["geometry"]) {
     const auto& f = g["reaction_force_N"];
@@ -77,6 +82,11 @@ int command_run(const std::string& file, const std::string& out, int threads, bo
     const auto summary = pelletdem::run_simulation(scenario, *sim, options);
     print_results(summary);
     std::cout << "outputs in        " << options.out_dir.string() << "\n";
+    if (summary["status"] == "interrupted") {
+      spdlog::warn("run interrupted by {} at step {}; outputs and summary written",
+                   summary["stop_reason"].get<std::string>(), summary["steps"].dump());
+      return 128 + pelletdem::interrupt_signal();
+    }
   } catch (const pelletdem::RunError& e) {
     spdlog::error("run stopped: {} (summary in {})", e.what(),
                   (options.out_dir / "summary.json").string());
@@ -288,7 +298,8 @@ int main(int argc, char** argv) {
   plugins->add_option("--schema", schema_name, "Print the parameter schema of the named plugin");
   CLI11_PARSE(app, argc, argv);
 
-  try {
+  if (*run || *sweep || *calibrate) pelletdem::install_interrupt_handlers();
+  const auto dispatch = [&]() -> int {
     if (quiet || sweep_options.quiet) spdlog::set_level(spdlog::level::warn);
     if (*run) return command_run(file, out, threads, quiet, overwrite);
     if (*validate) return command_validate(file);
@@ -299,15 +310,22 @@ int main(int argc, char** argv) {
     if (*plugins) return command_plugins(schema_name);
     if (*sweep) return pelletdem::cli::run_sweep(sweep_options);
     if (*calibrate) return pelletdem::cli::run_calibrate(sweep_options);
+    return 0;
+  };
+  int code = 0;
+  try {
+    code = dispatch();
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return kExitInput;
-  } catch (const pelletdem::PluginError& e) {
+    code = kExitInput;
+  } catch (const pelletdem::IoError& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return kExitOther;
+    code = kExitIo;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return kExitOther;
+    code = kExitOther;
   }
-  return 0;
+  // An error on one MPI rank must not leave the others waiting in a collective.
+  if (code != 0 && mpi_session.active() && mpi_session.size() > 1) mpi_session.abort(code);
+  return code;
 }

@@ -111,6 +111,25 @@ long long MpiSession::sum(long long value) {
   return value;
 }
 
+void MpiSession::broadcast(std::string& text) {
+#ifdef PELLETDEM_WITH_MPI
+  if (!active_) return;
+  long long size = static_cast<long long>(text.size());
+  MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  text.resize(static_cast<std::size_t>(size));
+  MPI_Bcast(text.data(), static_cast<int>(size), MPI_CHAR, 0, MPI_COMM_WORLD);
+#else
+  (void)text;
+#endif
+}
+
+void MpiSession::abort(int code) {
+#ifdef PELLETDEM_WITH_MPI
+  if (active_) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+  std::exit(code);
+}
+
 MpiSession& mpi() {
   return *g_session;
 }

@@ -5,6 +5,7 @@
 /// increments atomically (MPI_Fetch_and_op), so a rank takes the next run as it finishes one.
 #include <cstddef>
 #include <memory>
+#include <string>
 
 namespace pelletdem::cli {
 
@@ -25,6 +26,10 @@ class MpiSession {
   void close_counter();
   /// Sum over ranks (collective).
   long long sum(long long value);
+  /// Rank 0's text on every rank (collective).
+  void broadcast(std::string& text);
+  /// Ends every rank of the job (an error on one rank must not leave the others waiting).
+  [[noreturn]] void abort(int code);
 
  private:
   bool active_ = false;

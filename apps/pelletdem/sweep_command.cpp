@@ -7,6 +7,7 @@
 #include <iostream>
 #include <pelletdem/calibration.hpp>
 #include <pelletdem/error.hpp>
+#include <pelletdem/interruption.hpp>
 #include <pelletdem/sweep.hpp>
 
 #include "mpi_session.hpp"
@@ -25,7 +26,7 @@ void claim_on_rank0(const fs::path& dir, const std::string& kind) {
   if (mpi().rank() == 0) {
     try {
       claim_sweep_directory(dir, kind);
-    } catch (const InputError& e) {
+    } catch (const std::exception& e) {
       error = e.what();
     }
   }
@@ -37,7 +38,9 @@ void claim_on_rank0(const fs::path& dir, const std::string& kind) {
 
 SweepExecution make_execution(const fs::path& out_dir, const SweepOptions& o) {
   SweepExecution ex;
-  ex.executable = fs::read_symlink("/proc/self/exe");
+  // The kernel resolves this in the child to the file this process runs, even if the installed
+  // binary is replaced or removed during a long sweep.
+  ex.executable = "/proc/self/exe";
   ex.out_dir = out_dir;
   ex.jobs = mpi().active() ? 1 : o.jobs;
   ex.threads = o.threads;
@@ -52,8 +55,31 @@ std::vector<RunOutcome> execute_everywhere(const std::vector<SweepRun>& runs,
   auto outcomes = execute_sweep(runs, ex);
   mpi().close_counter();  // a barrier: every rank's runs are on disk
   if (mpi().active()) {
+    // Every rank continues from rank 0's reading of the results (a calibration's optimiser runs
+    // on every rank and must take the same path on each).
+    std::string text;
+    if (mpi().rank() == 0) {
+      nlohmann::json all = nlohmann::json::array();
+      for (const auto& r : runs) {
+        const RunOutcome o = read_outcome(ex.out_dir, r);
+        all.push_back({{"status", o.status},
+                       {"stop_reason", o.stop_reason},
+                       {"error", o.error},
+                       {"summary", o.summary}});
+      }
+      text = all.dump();
+    }
+    mpi().broadcast(text);
+    const auto all = nlohmann::json::parse(text);
     outcomes.clear();
-    for (const auto& r : runs) outcomes.push_back(read_outcome(ex.out_dir, r));
+    for (const auto& j : all) {
+      RunOutcome o;
+      o.status = j["status"];
+      o.stop_reason = j["stop_reason"];
+      o.error = j["error"];
+      o.summary = j["summary"];
+      outcomes.push_back(std::move(o));
+    }
   }
   return outcomes;
 }
@@ -83,6 +109,11 @@ int run_sweep(const SweepOptions& o) {
             << " finished, " << unfinished << " not)\n"
             << "tables            " << (dir / "sweep.csv").string() << ", "
             << (dir / "sweep.md").string() << "\n";
+  if (const int signal = interrupt_signal()) {
+    spdlog::warn("sweep interrupted by {}: {} of {} runs finished; run it again to continue",
+                 signal_name(signal), runs.size() - unfinished, runs.size());
+    return 128 + signal;
+  }
   if (unfinished > 0) {
     spdlog::error("{} of {} runs did not finish (status and error per run in sweep.csv)",
                   unfinished, runs.size());

@@ -204,6 +204,7 @@ class Calibrator {
       x = std::vector<double>(d);
       for (std::size_t j = 0; j < d; ++j) x[j] = spec_.parameters[j].to_unit(history_[b].values[j]);
     }
+    for (double& u : x) u = std::clamp(u, 0.0, 1.0);  // a rounded integer value may sit outside
     nlopt::algorithm alg = nlopt::LN_BOBYQA;
     if (spec_.algorithm == "subplex") alg = nlopt::LN_SBPLX;
     if (spec_.algorithm == "neldermead") alg = nlopt::LN_NELDERMEAD;
@@ -215,26 +216,39 @@ class Calibrator {
     opt.set_maxeval(static_cast<int>(spec_.max_evaluations));
     opt.set_xtol_abs(spec_.xtol);
     if (spec_.stop_objective > 0) opt.set_stopval(spec_.stop_objective);
-    std::vector<double> step(d, spec_.initial_step);
-    opt.set_initial_step(step);
+    // BOBYQA's trust region must fit twice inside the bounds.
+    const double first_step =
+        alg == nlopt::LN_BOBYQA ? std::min(spec_.initial_step, 0.49) : spec_.initial_step;
+    opt.set_initial_step(std::vector<double>(d, first_step));
+    // NLopt turns any exception of the objective into a bare "nlopt failure": keep the real one
+    // and stop the optimiser, then rethrow it.
+    std::exception_ptr failure;
+    struct Context {
+      Calibrator* self;
+      std::exception_ptr* failure;
+    } context{this, &failure};
     opt.set_min_objective(
-        [](unsigned, const double* u, double*, void* self) {
-          auto* me = static_cast<Calibrator*>(self);
-          std::vector<double> unit(u, u + me->spec_.parameters.size());
-          return me->evaluate_point(unit, "optimizer").objective;
+        [](unsigned n, const double* u, double*, void* data) {
+          auto* c = static_cast<Context*>(data);
+          try {
+            return c->self->evaluate_point(std::vector<double>(u, u + n), "optimizer").objective;
+          } catch (...) {
+            *c->failure = std::current_exception();
+            throw nlopt::forced_stop();
+          }
         },
-        this);
+        &context);
     double f = 0.0;
     try {
       opt.optimize(x, f);
       stop_reason_ = "nlopt result " + std::to_string(static_cast<int>(opt.last_optimize_result()));
     } catch (const nlopt::roundoff_limited&) {
       stop_reason_ = "nlopt: roundoff limited";
-    } catch (const std::runtime_error& e) {
-      // NLopt reports a forced stop or failure as an exception; the history is complete.
-      if (dynamic_cast<const InputError*>(&e)) throw;
+    } catch (const std::exception& e) {
+      if (failure) std::rethrow_exception(failure);
       stop_reason_ = std::string("nlopt: ") + e.what();
     }
+    if (failure) std::rethrow_exception(failure);
   }
 
   std::size_t best() const {
@@ -287,13 +301,8 @@ class Calibrator {
       for (const auto& m : p.multiply) {
         // The absolute value the factor gives, the same in every test's base scenario.
         const Json::json_pointer ptr(m);
-        const double base = spec_.tests.begin()->second.document[ptr].get<double>();
-        for (const auto& [test, b] : spec_.tests) {
-          if (b.document[ptr].get<double>() != base)
-            throw InputError("/parameters/" + std::to_string(j),
-                             "multiplies " + m + ", which differs between the tests' scenarios");
-        }
-        params[m] = base * e.values[j];
+        // (load_calibration_file checked that every test's base has the same value there.)
+        params[m] = spec_.tests.begin()->second.document[ptr].get<double>() * e.values[j];
       }
       factors[p.name] = e.values[j];
     }
@@ -374,11 +383,11 @@ class Calibrator {
         if (t != test) continue;
         const fs::path c = context_.out_dir / "runs" / e.run_hashes[i] / "curve.csv";
         std::string lit;
-        if (fs::is_regular_file(c) && gnuplot_single_quoted(c.string(), lit)) curves.push_back(lit);
+        if (fs::is_regular_file(c) && gnuplot_file_literal(c, lit)) curves.push_back(lit);
       }
       std::string png;
       const fs::path png_path = context_.out_dir / ("calibrated_" + test + ".png");
-      if (curves.empty() || !gnuplot_single_quoted(png_path.string(), png)) continue;
+      if (curves.empty() || !gnuplot_file_literal(png_path, png)) continue;
       const auto& tg = spec_.targets.at(test);
       const Target s = tg.count("peak_stress") ? tg.at("peak_stress") : Target{};
       const Target eps = tg.count("strain_at_peak") ? tg.at("strain_at_peak") : Target{};

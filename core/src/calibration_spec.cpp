@@ -65,7 +65,8 @@ void apply_overrides(BaseScenario& base, const Json& overrides, PluginRegistry& 
     } catch (const Json::exception&) {
       throw InputError("/overrides", "'" + pointer + "' is not a JSON pointer");
     }
-    if (!doc.contains(p) && !(doc.contains(p.parent_pointer()) && doc[p.parent_pointer()].is_object()))
+    if (!doc.contains(p) &&
+        !(doc.contains(p.parent_pointer()) && doc[p.parent_pointer()].is_object()))
       throw InputError("/overrides", "the scenario has no " + p.parent_pointer().to_string() +
                                          " to hold " + pointer);
     doc[p] = value;
@@ -155,6 +156,22 @@ CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& regi
   spec.initial_step = o["initial_step"].get<double>();
   spec.xtol = o["xtol"].get<double>();
   spec.stop_objective = o["stop_objective"].get<double>();
+  // A factor becomes one absolute value per pointer in calibration.json: the tests' base values
+  // must agree.
+  for (std::size_t j = 0; j < spec.parameters.size(); ++j) {
+    for (const auto& m : spec.parameters[j].multiply) {
+      const Json::json_pointer ptr(m);
+      const Json& first = spec.tests.begin()->second.document;
+      for (const auto& [test, base] : spec.tests) {
+        if (!base.document.contains(ptr) || !base.document[ptr].is_number())
+          throw InputError("/parameters/" + std::to_string(j) + "/multiply",
+                           test + "'s scenario has no number at " + m);
+        if (first.contains(ptr) && base.document[ptr] != first[ptr])
+          throw InputError("/parameters/" + std::to_string(j) + "/multiply",
+                           m + " differs between the tests' scenarios");
+      }
+    }
+  }
   // Every test's scenario is valid at the bounds and the start of every parameter.
   for (const auto& [test, base] : spec.tests) {
     for (double corner : {0.0, 1.0, -1.0}) {

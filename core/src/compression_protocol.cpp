@@ -143,6 +143,8 @@ Json CompressionProtocol::finish(OutputDirectory& out_dir, const Simulation& sim
           << ',' << c.broken << ',' << c.broken_tension << ',' << c.broken_compression << ','
           << c.broken_shear << ',' << c.kinetic_energy << ',' << c.bond_energy << '\n';
     }
+    out.flush();
+    if (!out) throw IoError(curve.string());
   }
   std::vector<CurvePoint> points;
   for (const auto& c : samples_) points.push_back({c.strain, c.stress});
@@ -191,9 +193,9 @@ bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const Cu
   // Paths and title enter the script as gnuplot string literals, quotes doubled; text that no
   // literal can carry (control characters) means no plot, never a broken script.
   std::string png_literal, title_literal, curve_literal;
-  if (!gnuplot_single_quoted(png.string(), png_literal) ||
+  if (!gnuplot_file_literal(png, png_literal) ||
       !gnuplot_single_quoted(title, title_literal) ||
-      !gnuplot_single_quoted(curve_csv.string(), curve_literal)) {
+      !gnuplot_file_literal(curve_csv, curve_literal)) {
     return false;
   }
   FILE* gp = popen("gnuplot 2>/dev/null", "w");

@@ -18,7 +18,7 @@ namespace {
 using Json = nlohmann::json;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Touching chain of spec §8: r = 0.2 mm at spacing 0.4 mm, r_b = r.
+// Touching chain of docs/theory.md §8: r = 0.2 mm at spacing 0.4 mm, r_b = r.
 constexpr double kR = 0.2e-3, kL = 0.4e-3;
 
 struct Reference {

@@ -116,7 +116,7 @@ void write_packing_csv(const std::filesystem::path& file, const std::vector<Sphe
     out << s.position.x() << ',' << s.position.y() << ',' << s.position.z() << ',' << s.radius
         << ',' << i << '\n';
   }
-  if (!out) throw std::runtime_error("cannot write packing file " + file.string());
+  if (!out) throw IoError(file.string());
 }
 
 }  // namespace pelletdem

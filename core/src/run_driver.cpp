@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/interruption.hpp"
 #include "pelletdem/output_directory.hpp"
 #include "pelletdem/safe_text.hpp"
 #include "pelletdem/timestep.hpp"
@@ -39,7 +40,7 @@ struct StopCriteria {
 
 class ForceSeries {
  public:
-  ForceSeries(const fs::path& file, const Simulation& sim) : out_(file) {
+  ForceSeries(const fs::path& file, const Simulation& sim) : file_(file.string()), out_(file) {
     out_.precision(12);
     out_ << "time_s,step";
     for (const auto& g : sim.geometry) {
@@ -59,23 +60,29 @@ class ForceSeries {
            << a.z() << ',' << g.contacts;
     }
     out_ << '\n';
+    flush();  // every row whole on disk as it is written
   }
-  void flush() { out_.flush(); }
+  void flush() {
+    out_.flush();
+    if (!out_) throw IoError(file_);
+  }
 
  private:
+  std::string file_;
   std::ofstream out_;
 };
 
 /// breaks.csv: one row per broken bond, appended as bonds break.
 class BreakLog {
  public:
-  explicit BreakLog(const fs::path& file) : out_(file) {
+  explicit BreakLog(const fs::path& file) : file_(file.string()), out_(file) {
     out_.precision(12);
     out_ << "time_s,step,particle_a,particle_b,midpoint_x_m,midpoint_y_m,midpoint_z_m,modes,sigma_"
             "t_Pa,sigma_c_Pa,"
             "tau_Pa,limit_t_Pa,limit_c_Pa,limit_s_Pa,released_energy_J\n";
   }
   void write_new(const Simulation& sim) {
+    if (written_ == sim.breaks.size()) return;
     for (; written_ < sim.breaks.size(); ++written_) {
       const BreakRecord& r = sim.breaks[written_];
       const BreakEvent& e = r.event;
@@ -88,10 +95,15 @@ class BreakLog {
            << ',' << e.sigma_t << ',' << e.sigma_c << ',' << e.tau << ',' << e.limit_t << ','
            << e.limit_c << ',' << e.limit_s << ',' << e.released_energy << '\n';
     }
+    flush();
   }
-  void flush() { out_.flush(); }
+  void flush() {
+    out_.flush();
+    if (!out_) throw IoError(file_);
+  }
 
  private:
+  std::string file_;
   std::ofstream out_;
   std::size_t written_ = 0;
 };
@@ -205,7 +217,7 @@ void write_resolved_scenario(const Scenario& scenario, OutputDirectory& out) {
   }
   std::ofstream file(out.file("scenario.json"));
   file << doc.dump(2) << '\n';
-  if (!file) throw std::runtime_error("cannot write " + (out.path() / "scenario.json").string());
+  if (!file) throw IoError((out.path() / "scenario.json").string());
 }
 
 }  // namespace
@@ -216,7 +228,11 @@ void write_json_atomically(const fs::path& file, const Json& value) {
     std::ofstream out(tmp);
     out << value.dump(2) << '\n';
     out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    if (!out) {
+      out.close();
+      fs::remove(tmp);
+      throw IoError(file.string());
+    }
   }
   fs::rename(tmp, file);
 }
@@ -285,6 +301,11 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
       sim.step();
       sim.protocol->after_step(sim);
       const std::uint64_t n = sim.steps();
+      if (const int signal = interrupt_signal()) {
+        status = "interrupted";
+        stop_reason = signal_name(signal);
+        break;
+      }
       if (sim.protocol->finished()) {
         status = sim.protocol->status();
         stop_reason = sim.protocol->stop_reason();
@@ -321,33 +342,42 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
       }
     }
     sim.check_health();
+    // A compression run that ended on a stop criterion before failing did not fail.
+    if (status == "completed" && sim.protocol->status() != "completed")
+      status = sim.protocol->status();
+    forces.write(sim);
+    if (break_log) break_log->write_new(sim);
+    if (vtk_frames > 0 && sim.steps() % vtk_every != 0)
+      vtk.write_frame(sim.time(), sim.particles, bond_frame());
+    Json summary = make_summary(scenario, sim, elapsed(), options, status, stop_reason);
+    summary["vtk_frames"] = vtk.frames();
+    if (status == "interrupted") {
+      summary["interrupted"] = {
+          {"signal", stop_reason}, {"step", sim.steps()}, {"time_s", sim.time()}};
+    }
+    summary.update(sim.protocol->finish(out, sim));
+    write_json_atomically(summary_file, summary);
+    out.finalize();
+    return summary;
+  } catch (const IoError& e) {
+    // The summary says why the run stopped, if it can still be written.
+    try {
+      Json summary = make_summary(scenario, sim, elapsed(), options, "io_error", "io_error");
+      summary["error"] = {{"step", sim.steps()}, {"cause", e.what()}};
+      write_json_atomically(summary_file, summary);
+      out.finalize();
+    } catch (const IoError&) {
+    }
+    throw;
   } catch (const RunError& e) {
     forces.flush();
-    if (break_log) {
-      break_log->write_new(sim);
-      break_log->flush();
-    }
+    if (break_log) break_log->write_new(sim);
     Json summary = make_summary(scenario, sim, elapsed(), options, "unstable", "error");
     summary["error"] = {{"step", e.step()}, {"cause", e.cause()}};
     write_json_atomically(summary_file, summary);
+    out.finalize();
     throw;
   }
-  // A compression run that ended on a stop criterion before failing did not fail.
-  if (status == "completed" && sim.protocol->status() != "completed")
-    status = sim.protocol->status();
-  forces.write(sim);
-  forces.flush();
-  if (break_log) {
-    break_log->write_new(sim);
-    break_log->flush();
-  }
-  if (vtk_frames > 0 && sim.steps() % vtk_every != 0)
-    vtk.write_frame(sim.time(), sim.particles, bond_frame());
-  Json summary = make_summary(scenario, sim, elapsed(), options, status, stop_reason);
-  summary["vtk_frames"] = vtk.frames();
-  summary.update(sim.protocol->finish(out, sim));
-  write_json_atomically(summary_file, summary);
-  return summary;
 }
 
 }  // namespace pelletdem

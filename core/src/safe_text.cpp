@@ -56,4 +56,8 @@ bool gnuplot_single_quoted(std::string_view text, std::string& out) {
   return true;
 }
 
+bool gnuplot_file_literal(const std::filesystem::path& file, std::string& out) {
+  return gnuplot_single_quoted(std::filesystem::absolute(file).lexically_normal().string(), out);
+}
+
 }  // namespace pelletdem

@@ -341,7 +341,7 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
   for (double r : sim->particles.radius) r_min = std::min(r_min, r);
   sim->neighbors.set_skin(doc["neighbor"]["skin_fraction"].get<double>() * r_min);
 
-  // Time step (spec §1.3).
+  // Time step (docs/theory.md §1.3).
   const Json& ts = doc["time_step"];
   const double dt_rayleigh = rayleigh_timestep(sim->particles, sim->materials);
   sim->fixed_dt = ts["mode"] == "fixed";

@@ -6,16 +6,19 @@
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <string_view>
 #include <thread>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/interruption.hpp"
 #include "pelletdem/sweep.hpp"
 
 extern char** environ;
@@ -32,6 +35,11 @@ fs::path input_file(const fs::path& out_dir, const SweepRun& run) {
 fs::path log_file(const fs::path& out_dir, const SweepRun& run) {
   return out_dir / "runs" / (run.hash + ".log");
 }
+/// Written when the run's process ended without a summary of its own (exit 2, 4, 5, a crash):
+/// its outcome is then "error", whatever an earlier attempt left in the run directory.
+fs::path error_file(const fs::path& out_dir, const SweepRun& run) {
+  return out_dir / "runs" / (run.hash + ".error");
+}
 
 /// The run's scenario with its file paths absolute, so it runs from runs/.
 Json runnable_document(const SweepRun& run) {
@@ -45,9 +53,19 @@ Json runnable_document(const SweepRun& run) {
   return doc;
 }
 
+std::string last_line(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
 /// Starts `pelletdem run` for one run and waits for it; returns its exit code (or 128 + signal).
 int run_child(const SweepExecution& ex, const SweepRun& run) {
   const fs::path input = input_file(ex.out_dir, run);
+  std::error_code ec;
+  fs::remove(error_file(ex.out_dir, run), ec);
   {
     std::ofstream f(input);
     f << runnable_document(run).dump(2) << '\n';
@@ -83,16 +101,14 @@ int run_child(const SweepExecution& ex, const SweepRun& run) {
     if (errno != EINTR) throw std::runtime_error("waitpid failed for run " + run.hash);
   }
   fs::remove(input);
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
-
-std::string last_line(const fs::path& file) {
-  std::ifstream in(file);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return last;
+  const int code =
+      WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  // 0: finished; 3: unstable, 130/143: interrupted — each with the summary that says so.
+  if (code != 0 && code != 3 && code != 130 && code != 143) {
+    std::ofstream(error_file(ex.out_dir, run))
+        << "exit " << code << ": " << last_line(log_file(ex.out_dir, run)) << '\n';
+  }
+  return code;
 }
 
 }  // namespace
@@ -109,7 +125,10 @@ RunOutcome read_outcome(const fs::path& out_dir, const SweepRun& run) {
   RunOutcome o;
   o.status = "not_run";
   const fs::path summary = run_directory(out_dir, run) / "summary.json";
-  if (fs::is_regular_file(summary)) {
+  if (fs::is_regular_file(error_file(out_dir, run))) {
+    o.status = "error";
+    o.error = last_line(error_file(out_dir, run));
+  } else if (fs::is_regular_file(summary)) {
     try {
       std::ifstream in(summary);
       o.summary = Json::parse(in);
@@ -143,9 +162,12 @@ void claim_sweep_directory(const fs::path& dir, const std::string& kind) {
 }
 
 std::vector<RunOutcome> execute_sweep(const std::vector<SweepRun>& runs, const SweepExecution& ex) {
+  // Runs with the same hash (repeated values or seeds, rounded integers) run once.
   std::vector<std::size_t> todo;
   std::size_t reused = 0;
+  std::set<std::string> seen;
   for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!seen.insert(runs[i].hash).second) continue;
     if (read_outcome(ex.out_dir, runs[i]).finished())
       ++reused;
     else
@@ -162,7 +184,11 @@ std::vector<RunOutcome> execute_sweep(const std::vector<SweepRun>& runs, const S
     for (;;) {
       const auto k = ex.next();
       if (!k || *k >= runs.size()) return std::nullopt;
-      if (!read_outcome(ex.out_dir, runs[*k]).finished()) return k;
+      const bool first_of_its_hash =
+          std::find_if(runs.begin(), runs.begin() + static_cast<long>(*k), [&](const SweepRun& r) {
+            return r.hash == runs[*k].hash;
+          }) == runs.begin() + static_cast<long>(*k);
+      if (first_of_its_hash && !read_outcome(ex.out_dir, runs[*k]).finished()) return k;
     }
   };
   std::mutex mutex;
@@ -176,7 +202,9 @@ std::vector<RunOutcome> execute_sweep(const std::vector<SweepRun>& runs, const S
   std::exception_ptr first_error;
   const auto worker = [&] {
     try {
-      while (const auto k = take()) {
+      while (interrupt_signal() == 0) {
+        const auto k = take();
+        if (!k) break;
         const int rc = run_child(ex, runs[*k]);
         const RunOutcome o = read_outcome(ex.out_dir, runs[*k]);
         std::lock_guard<std::mutex> lock(mutex);

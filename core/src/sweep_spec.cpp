@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 
 #include "pelletdem/design.hpp"
 #include "pelletdem/error.hpp"
@@ -70,9 +71,14 @@ void multiply_value(Json& doc, const std::string& pointer, double factor,
 
 double SweepParameter::from_unit(double u) const {
   const double lo = *min, hi = *max;
-  double v =
+  const double v0 =
       log_scale ? std::exp(std::log(lo) + u * (std::log(hi) - std::log(lo))) : lo + u * (hi - lo);
-  return integer ? std::round(v) : v;
+  if (!integer) return v0;
+  // The nearest integer inside the bounds.
+  double v = std::round(v0);
+  if (v < lo) v = std::ceil(lo);
+  if (v > hi) v = std::floor(hi);
+  return v;
 }
 
 double SweepParameter::to_unit(double value) const {
@@ -163,7 +169,15 @@ SweepRun make_sweep_run(const BaseScenario& base, const std::vector<SweepParamet
   } catch (const InputError& e) {
     throw InputError(where, "the scenario it makes is invalid: " + std::string(e.what()));
   }
-  run.hash = fnv1a_hex(run.document.dump());
+  // The hash covers the packing file's content too: a regenerated packing is a new run.
+  std::string identity = run.document.dump();
+  if (run.document["particles"].contains("file")) {
+    std::ifstream packing(
+        base.base_dir / run.document["particles"]["file"]["path"].get<std::string>(),
+        std::ios::binary);
+    identity += "\npacking:" + fnv1a_hex(std::string(std::istreambuf_iterator<char>(packing), {}));
+  }
+  run.hash = fnv1a_hex(identity);
   return run;
 }
 

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <map>
 
+#include "pelletdem/error.hpp"
 #include "pelletdem/kpi_statistics.hpp"
 #include "pelletdem/safe_text.hpp"
 #include "pelletdem/sweep.hpp"
@@ -78,7 +79,7 @@ void write_sweep_tables(const fs::path& dir, const std::string& title,
       csv << ',' << csv_field(o.error) << '\n';
     }
     csv.flush();
-    if (!csv) throw std::runtime_error("cannot write " + (dir / "sweep.csv").string());
+    if (!csv) throw IoError((dir / "sweep.csv").string());
   }
   fs::rename(dir / "sweep.csv.tmp", dir / "sweep.csv");
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/vtk_writer.hpp"
 
+#include "pelletdem/error.hpp"
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -51,7 +52,7 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
       << "    </Piece>\n"
       << "  </PolyData>\n"
       << "</VTKFile>\n";
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  if (!out) throw IoError(file.string());
 }
 
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
@@ -93,7 +94,7 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
       << "    </Piece>\n"
       << "  </PolyData>\n"
       << "</VTKFile>\n";
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+  if (!out) throw IoError(file.string());
 }
 
 namespace {
@@ -108,6 +109,8 @@ void write_pvd(const std::filesystem::path& file,
         << "\"/>\n";
   }
   pvd << "  </Collection>\n</VTKFile>\n";
+  pvd.flush();
+  if (!pvd) throw IoError(file.string());
 }
 
 }  // namespace

@@ -8,10 +8,10 @@ paper tables kept with the project):
   scenarios/paper/tmw_<N>_<test>_cn<CN>.json           constant coordination number runs
 
 Table 2 inputs: particles E 15 GPa, nu 0.25, mu_s 0.5, mu_r 0.5, e 0.5; plates E 7.6 GPa
-(nu 0.3, spec A6), particle-plate mu_s 1, mu_r 0, e 1e-4; bonds E 0.55 GPa, nu 0.3,
+(nu 0.3, docs/theory.md §10 (A6)), particle-plate mu_s 1, mu_r 0, e 1e-4; bonds E 0.55 GPa, nu 0.3,
 radius multiplier 1, S_C/S_T/S_S 70/35/15 MPa, CoV 0.8. Pellet 6 x 20 mm, 0.737 g.
-Plates close at 10 mm/s (relative, spec A16). Bond damping is not reported in the paper;
-stiffness-proportional with xi = 0.1 at omega_max is used (spec A10)."""
+Plates close at 10 mm/s (relative, docs/theory.md §10 (A16)). Bond damping is not reported in the paper;
+stiffness-proportional with xi = 0.1 at omega_max is used (docs/theory.md §10 (A10))."""
 import json
 from pathlib import Path
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Bond creation (spec §3.1, §6): one bond for every unordered pair whose
+/// Bond creation (docs/theory.md §3.1, §6): one bond for every unordered pair whose
 /// contact-radius-multiplied spheres overlap, d < CRM·(r_i + r_j); and the
 /// exact CRM that reaches a target coordination number (bonds per particle).
 #include <vector>
@@ -13,7 +13,7 @@ namespace pelletdem {
 std::vector<std::pair<Index, Index>> find_bond_pairs(const ParticleStore& particles, double crm);
 
 /// The CRM giving exactly round(target_cn · N) bonds: midway between the two sorted distance
-/// ratios around that count (spec §6). Throws std::invalid_argument if the CRM would be < 1
+/// ratios around that count (docs/theory.md §6). Throws std::invalid_argument if the CRM would be < 1
 /// or the count cannot be reached with CRM ≤ max_crm.
 double crm_for_coordination_number(const ParticleStore& particles, double target_cn,
                                    double max_crm = 3.0);

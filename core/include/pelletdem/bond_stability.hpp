@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Stable time step of a bond network (spec §1.3): the element-eigenvalue (Irons/Fried)
+/// Stable time step of a bond network (docs/theory.md §1.3): the element-eigenvalue (Irons/Fried)
 /// bound. For each bond, λ_b = λ_max(M̃^−½ K_b M̃^−½) with the lumped mass shares
 /// M̃ = diag(m_α/z_α ×3, I_α/z_α ×3, m_β/z_β ×3, I_β/z_β ×3), z = bonds of the particle;
 /// then ω_max² ≤ max_b λ_b and Δt_crit = 2/ω_max.

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Analysis of a compression curve, shared by simulated and measured curves
-/// (spec §7.3–7.5): peak stress, strain at peak, and Young's modulus from the
-/// linear part by the sliding-window rule of spec §7.5:
+/// (docs/theory.md §7.3–7.5): peak stress, strain at peak, and Young's modulus from the
+/// linear part by the sliding-window rule of docs/theory.md §7.5:
 ///   for s = 0.10, 0.15, …, 0.60 the window runs from the first pre-peak sample with
 ///   σ ≥ s·σ_f to the first with σ ≥ (s + 0.30)·σ_f; windows of ≥ 5 samples are fitted
 ///   by ordinary least squares σ = a + E·ε; E_p is the largest slope. The secant

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Uniaxial and diametrical compression between two kinematic plates (spec §7,
+/// Uniaxial and diametrical compression between two kinematic plates (docs/theory.md §7,
 /// paper Eqs. 1–4):
 ///   uniaxial     σ = F/(π r²),  ε = (l0 − l)/l0
 ///   diametrical  σ = F/(r l0),  ε = (d0 − d)/d0     (Eq. 3 as printed; the standard
-///                Brazilian 2F/(π d l) = F/(π r l) is written too, spec A18)
+///                Brazilian 2F/(π d l) = F/(π r l) is written too, docs/theory.md §10 (A18))
 /// with F = ½(F_top + F_bottom) averaged over each sampling interval of plate closing,
-/// and l = plate gap + deepest overlap at each plate (spec A17). The run stops when
+/// and l = plate gap + deepest overlap at each plate (docs/theory.md §10 (A17)). The run stops when
 /// F ≤ (1 − drop)·F_peak for `drop_samples` consecutive samples ("failure"), or at the
 /// maximum strain ("no_failure").
 #include <vector>
@@ -20,7 +20,7 @@ namespace pelletdem {
 struct CompressionSettings {
   bool diametrical = false;
   double closing_speed = 0.01;  ///< m/s, relative (or per plate with each_plate)
-  bool each_plate = false;      ///< closing_speed applies to each plate (spec A16)
+  bool each_plate = false;      ///< closing_speed applies to each plate (docs/theory.md §10 (A16))
   std::string plate_material;
   double sample_every_closing = 0.2e-6;  ///< m of plate closing per sample
   double drop_fraction = 0.2;

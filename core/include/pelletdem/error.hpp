@@ -29,6 +29,18 @@ class PluginError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// An output that could not be written (disk full, read-only, file too large): names the file.
+class IoError : public std::runtime_error {
+ public:
+  explicit IoError(const std::string& file)
+      : std::runtime_error("cannot write " + file + " (disk full, read-only or too large?)"),
+        file_(file) {}
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
 /// A simulation that went unstable or could not continue.
 class RunError : public std::runtime_error {
  public:

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Velocity-Verlet (kick–drift–kick) integration of translation and rotation,
-/// spec §1.2. Spheres have isotropic inertia, so I·dw/dt = T (no gyroscopic
+/// docs/theory.md §1.2. Spheres have isotropic inertia, so I·dw/dt = T (no gyroscopic
 /// term). Kinematic particles have zero inverse mass and inertia, so kicks
 /// leave their prescribed v, w unchanged while the drift still moves them.
 #include "pelletdem/particle_store.hpp"

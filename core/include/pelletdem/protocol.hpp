@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Loading protocols: what drives a run and decides when it is over. `free`
-/// only runs to the stop criteria; `uniaxial` and `diametrical` (spec §7) place
+/// only runs to the stop criteria; `uniaxial` and `diametrical` (docs/theory.md §7) place
 /// two plates, close them, sample the plate forces into a stress–strain curve
 /// and stop when the specimen has failed.
 #include <filesystem>

@@ -2,6 +2,7 @@
 #pragma once
 /// Text that leaves the program: names that become file names, fields that go
 /// into CSV headers, strings that go into gnuplot scripts.
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -24,5 +25,9 @@ std::string csv_field(std::string_view text);
 /// A gnuplot single-quoted string literal: `'` doubled. Returns false (and leaves `out` alone)
 /// for text with control characters, which no gnuplot literal can carry.
 bool gnuplot_single_quoted(std::string_view text, std::string& out);
+
+/// A file name as a gnuplot string literal, made absolute first: gnuplot reads a name that
+/// starts with '|' or '<' as a command to run, and an absolute path never does.
+bool gnuplot_file_literal(const std::filesystem::path& file, std::string& out);
 
 }  // namespace pelletdem

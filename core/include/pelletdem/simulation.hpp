@@ -2,7 +2,7 @@
 #pragma once
 /// The simulation kernel: owns the particle store, the neighbour list with
 /// contact history, the geometry and the models, and runs the step loop
-/// (velocity Verlet, spec §1.2). Models are called once per step with a batch.
+/// (velocity Verlet, docs/theory.md §1.2). Models are called once per step with a batch.
 #include <array>
 #include <chrono>
 #include <limits>
@@ -49,7 +49,7 @@ struct BreakRecord {
   Vec3 midpoint = Vec3::Zero();               ///< m
 };
 
-/// Bond creation settings (spec §3.1).
+/// Bond creation settings (docs/theory.md §3.1).
 struct BondCreation {
   double contact_radius_multiplier = 1.0;   ///< CRM ≥ 1 (the one used, once bonds exist)
   double target_coordination_number = 0.0;  ///< > 0: choose the CRM that reaches this CN
@@ -79,7 +79,7 @@ class Simulation {
   double local_damping = 0.0;
   bool fixed_dt = false;        ///< dt given by the scenario (refused, not reduced, if unstable)
   double bond_fraction = 0.8;   ///< auto dt ≤ bond_fraction · bond stability bound          ///<
-                                ///< local non-viscous damping α_d (0 = off), spec §3.4
+                                ///< local non-viscous damping α_d (0 = off), docs/theory.md §3.4
   Vec3 gravity = Vec3::Zero();  ///< m/s²
   double dt = 0.0;              ///< s
   Vec3 domain_min = Vec3::Constant(-1e300);

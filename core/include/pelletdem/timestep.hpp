@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Critical time-step estimates (spec §1.3).
+/// Critical time-step estimates (docs/theory.md §1.3).
 #include "pelletdem/materials.hpp"
 #include "pelletdem/particle_store.hpp"
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
 // Parallel bond: Potyondy, D.O. & Cundall, P.A. (2004), "A bonded-particle model for
-// rock", Int. J. Rock Mech. Min. Sci. 41:1329–1364; pelletdem spec §4.1.
+// rock", Int. J. Rock Mech. Min. Sci. 41:1329–1364; pelletdem docs/theory.md §4.1.
 //
 // Geometry: R̄ = λ̄ min(R_A, R_B), A = πR̄², I = πR̄⁴/4, J = πR̄⁴/2; stiffness per unit area
 // k̄_n, k̄_s (Pa/m), given, or beam-equivalent k̄_n = E_b/L0, k̄_s = G_b/L0. Contact point
@@ -9,7 +9,7 @@
 //
 // Per step, with V the velocity of B relative to A at x_c and Δθ = (ω_B − ω_A)Δt, after
 // turning the stored shear force and bending moment with the contact plane (swing of n and
-// mean twist, as the beam frame of spec §3.3):
+// mean twist, as the beam frame of docs/theory.md §3.3):
 //   N ← N + k̄_n A ΔU_n   (tension > 0)     F_s ← F_s − k̄_s A ΔU_s
 //   M_t ← M_t − k̄_s J Δθ_n                  M_b ← M_b − k̄_n I Δθ_s
 //   loads on B: F_B = −N n + F_s,  M_B = M_t n + M_b + (x_c − x_B) × F_B
@@ -200,7 +200,7 @@ class ParallelBond final : public BondModel {
       s[kLimitS] = draw_strength(rng, p_.shear, p_.shear_cov, p_.truncation);
 
       // Stiffness matrix by unit increments through the law itself, then the element bound
-      // with lumped mass shares (spec §1.3).
+      // with lumped mass shares (docs/theory.md §1.3).
       Eigen::Matrix<double, 12, 12> k;
       for (int c = 0; c < 12; ++c) {
         double probe[kStride];

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 //
 // Vectorised Timoshenko beam bond update (EBPM: Brown, Chen & Ooi 2014, Granular Matter
-// 16:299–311; the target paper's Eqs. 7–19; pelletdem spec §3.3–3.5). Per bond and step:
+// 16:299–311; the target paper's Eqs. 7–19; pelletdem docs/theory.md §3.3–3.5). Per bond and step:
 //   n = (x_β − x_α)/|x_β − x_α|,  e1m = (e1 + n)/|e1 + n|,  ψ = ½(ω_α + ω_β)·n Δt,
 //   mid-step frame (e1m, e2m, e3m) = swing e1 → e1m, then twist ψ/2 about e1m;
 //   new frame (n, e2n, e3n)        = swing e1 → n,   then twist ψ   about n;
@@ -221,7 +221,7 @@ struct V3 {
       const V3 e2n{e2c[b], e2c[n_b + b], e2c[2 * n_b + b]};
       const V3 e3n = cross(n, e2n);
 
-      // K·Δu in block form (spec §3.2).
+      // K·Δu in block form (docs/theory.md §3.2).
       const BeamStiffness stiffness{kac[b], ksc[b], kcc[b], ktc[b], knc[b], kfc[b]};
       const double ka = stiffness.axial;
       double kdu[12];
@@ -238,7 +238,7 @@ struct V3 {
       f[6] = select_bits(total_form, -f[0], f[6]);
       u[6] = select_bits(total_form, u[0] + stretch, u[6]);
 
-      // Stresses and break flags (spec §3.5).
+      // Stresses and break flags (docs/theory.md §3.5).
       const auto [sigma_t, sigma_c, tau] = beam_stresses(f, rbc[b]);
       const double lim_t = ltc[b], lim_c = lcc[b], lim_s = lsc[b];
       const std::uint64_t modes = (std::uint64_t{sigma_t >= lim_t} * kTension) |

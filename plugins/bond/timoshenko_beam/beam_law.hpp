@@ -2,8 +2,8 @@
 #pragma once
 /// The two formulas of the Timoshenko beam bond that both the vectorised kernel and the scalar
 /// paths (stiffness matrix, stored energy, break records) use, written once, branch-free.
-///   K·u in block form (spec §3.2, paper Eqs. 8–16), DOF order [d_α θ_α d_β θ_β] local;
-///   σ_t = N/A + M_b r_b/I,  σ_c = −N/A + M_b r_b/I,  τ = V/A + M_t r_b/J  (spec §3.5), with
+///   K·u in block form (docs/theory.md §3.2, paper Eqs. 8–16), DOF order [d_α θ_α d_β θ_β] local;
+///   σ_t = N/A + M_b r_b/I,  σ_c = −N/A + M_b r_b/I,  τ = V/A + M_t r_b/J  (docs/theory.md §3.5), with
 ///   N = f[0], V = |f[1..2]|, M_t = |f[3]|, M_b = max of the two ends' bending (A11),
 ///   A = π r_b², I = π r_b⁴/4, J = 2I.
 #include <bit>

@@ -3,7 +3,7 @@
 // Timoshenko–Ehrenfest beam bond: the Edinburgh Bonded Particle Model (EBPM).
 //   Brown, N.J., Chen, J.-F., Ooi, J.Y. (2014), "A bond model for DEM simulation of
 //   cementitious materials and deformable structures", Granular Matter 16:299–311.
-//   Breakage of biomass pellets (the target paper), Eqs. 7–19; pelletdem spec §3.
+//   Breakage of biomass pellets (the target paper), Eqs. 7–19; pelletdem docs/theory.md §3.
 //
 // Geometry (fixed at creation):  r_b = λ_b·min(r_α, r_β),  L0 = |x_β − x_α|,
 //   A = π r_b²,  I = π r_b⁴/4,  J = 2I,  G_b = E_b/(2(1+ν_b)),  k = E_b I/L0,
@@ -16,19 +16,19 @@
 //   K  = [[K1,−K2,−K1,−K2],[K2,K3,−K2,K4],[−K1,K2,K1,K2],[K2,K4,−K2,K3]]
 // Eq. 7 ΔF = K Δu gives the loads on the beam ends; the loads on the particles are −K Δu.
 //
-// Incremental update (spec §3.3), per bond and step, increments Δd = Δt v½, Δθ = Δt ω½:
+// Incremental update (docs/theory.md §3.3), per bond and step, increments Δd = Δt v½, Δθ = Δt ω½:
 //   swing of the axis (φ about e1×n), twist ψ = ½(ω½_α+ω½_β)·n Δt; increments are
 //   projected on the mid-step frame (so a rigid rotation loads nothing), f ← f − K Δu
 //   is accumulated in local components of a frame that follows the bond, the axial
 //   force optionally taken in total form N = (E_b A/L0)(L − L0), and the loads are applied
 //   at the particle centres through the new frame.
 //
-// Failure (spec §3.5): N = f[0], V = |f[1..2]|, M_t = |f[3]|, M_b = max of both ends' bending:
+// Failure (docs/theory.md §3.5): N = f[0], V = |f[1..2]|, M_t = |f[3]|, M_b = max of both ends' bending:
 //   σ_t = N/A + M_b r_b/I,  σ_c = −N/A + M_b r_b/I,  τ = V/A + M_t r_b/J;
 //   the bond breaks in every mode whose stress reaches its per-bond limit (Eqs. 17–19).
 //
-// Damping (spec §3.4): stiffness proportional, f_d = −β_R K Δu/Δt, β_R = 2ξ_b/ω_max.
-// Time step (spec §1.3): element-eigenvalue bound Δt = 2/sqrt(max_b λ_max(M̃^−½ K_b M̃^−½))
+// Damping (docs/theory.md §3.4): stiffness proportional, f_d = −β_R K Δu/Δt, β_R = 2ξ_b/ω_max.
+// Time step (docs/theory.md §1.3): element-eigenvalue bound Δt = 2/sqrt(max_b λ_max(M̃^−½ K_b M̃^−½))
 // with lumped mass shares m/z, I/z (z = bonds of the particle), times sqrt(1+ξ²) − ξ.
 #include "timoshenko_beam.hpp"
 
@@ -176,7 +176,7 @@ void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::u
           draw_strength(rng, params_.shear_strength, params_.shear_cov, params_.truncation);
     }
 
-    // Element eigenvalue bound with lumped mass shares (spec §1.3).
+    // Element eigenvalue bound with lumped mass shares (docs/theory.md §1.3).
     lambda_max =
         std::max(lambda_max, bond_eigenvalue_bound(stiffness_matrix(k), p, i, j, bonds_of));
   }

@@ -2,7 +2,7 @@
 //
 // Hertz–Mindlin (no slip) contact, as documented for EDEM (DEM Solutions /
 // Altair, "Hertz-Mindlin (no slip)"), following Mindlin (1949) and Tsuji,
-// Tanaka & Ishida (1992); pelletdem spec §2.
+// Tanaka & Ishida (1992); pelletdem docs/theory.md §2.
 //
 //   1/E* = (1−ν_i²)/E_i + (1−ν_j²)/E_j        1/R* = 1/r_i + 1/r_j
 //   1/G* = 2(2−ν_i)(1+ν_i)/E_i + 2(2−ν_j)(1+ν_j)/E_j        1/m* = 1/m_i + 1/m_j
@@ -17,7 +17,7 @@
 //   c_t = −2 sqrt(5/6) β sqrt(S_t m*);  if |F_s| > μ_s max(F_n, 0): δ_t scaled
 //   back to the cap, F_d = 0 (sliding).                         F_t = F_s + F_d (on i)
 //
-// Rolling friction (spec §2.4):
+// Rolling friction (docs/theory.md §2.4):
 //   CDT (EDEM standard, default): τ_i = −μ_r F_n R_i ŵ_i with each particle's own
 //     ω and lever arm R_i = r_i − δ_n/2, limited to |τ_i| ≤ I_i|ω_i|/Δt.
 //   EPSD (Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206:269–282, "type C"):
@@ -42,7 +42,7 @@ double beta_from_restitution(double e) {
   return l / std::sqrt(l * l + kPi * kPi);
 }
 
-/// Keeps the spring in the plane normal to n and its length unchanged (spec §2.3 step 1).
+/// Keeps the spring in the plane normal to n and its length unchanged (docs/theory.md §2.3 step 1).
 Vec3 reproject(const Vec3& spring, const Vec3& n) {
   const double len2 = spring.squaredNorm();
   if (len2 == 0.0) return spring;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Rigid one-sided plane (plate) with a prescribed velocity (spec §2.5):
+// Rigid one-sided plane (plate) with a prescribed velocity (docs/theory.md §2.5):
 //   h = (x_i − p_w)·n_w,  δ_n = r_i − h > 0,  contact normal (particle → wall) = −n_w.
 #include <boost/dll/alias.hpp>
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// The packing domain: a solid cylinder with axis z through x = y = 0, radius R_c,
-/// 0 <= z <= H (spec §0 pellet frame). Admissible centre region of a sphere of
+/// 0 <= z <= H (docs/theory.md §0 pellet frame). Admissible centre region of a sphere of
 /// radius r: rho <= R_c - r, r <= z <= H - r. SI units.
 #include <cmath>
 #include <limits>
@@ -12,7 +12,7 @@ namespace pelletdem::cylinder_packing {
 /// Relative inward margin of the projections, a few ulps, so the floating-point
 /// containment test rho + r <= R_c holds without tolerance.
 inline constexpr double kWallMargin = 8.0 * std::numeric_limits<double>::epsilon();
-/// Relative gap kept between spheres: d_ij >= (r_i + r_j)(1 + kPairMargin) (spec §5.3 step 4).
+/// Relative gap kept between spheres: d_ij >= (r_i + r_j)(1 + kPairMargin) (docs/theory.md §5.3 step 4).
 inline constexpr double kPairMargin = 1e-9;
 
 struct CylinderDomain {

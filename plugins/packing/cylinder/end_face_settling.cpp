@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// End-face settling (spec §5.3 step 4, A23): a one-pass axial "deposition" of each
+// End-face settling (docs/theory.md §5.3 step 4, A23): a one-pass axial "deposition" of each
 // end layer onto its plate. The spheres of the layer are visited from the plate
 // outwards; sphere i drops along the axis to the highest of (a) its contact height
 // with the plate, z = r_i, and (b) its contact height z_j + sqrt(S² - ℓ²) on every

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// End-face settling (spec §5.3 step 4, ambiguity A23).
+/// End-face settling (docs/theory.md §5.3 step 4, ambiguity A23).
 #include <vector>
 
 #include "cylinder_domain.hpp"

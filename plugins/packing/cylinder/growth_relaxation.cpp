@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Algorithm B — growth with overlap relaxation (spec §5.3; a purely geometric
+// Algorithm B — growth with overlap relaxation (docs/theory.md §5.3; a purely geometric
 // collective-rearrangement scheme in the spirit of Jodrey & Tory 1985, Phys. Rev. A 32,
 // 2347, where overlaps of inflated spheres are relaxed while the true radius grows):
 //  * centres start uniform in each sphere's admissible region (overlaps allowed);
@@ -10,7 +10,7 @@
 //  * a stage has converged when every overlap is below tolerance·s·r_min; a stage that
 //    does not converge within max_sweeps is restored to the last converged state and Δs
 //    halved; below min_scale_step the target is reported as too dense.
-// Deviations from the spec's numbers, chosen by measurement on the Table 3 rows: the
+// Deviations from docs/theory.md §5.3's numbers, chosen by measurement on the Table 3 rows: the
 // stage tolerance is loose (1e-3 instead of 1e-6, whose slow tail made the 5683 row
 // stall at 44.9 % porosity after 250 s) and the last stage runs at
 // s_final = (1 + 1e-9)/(1 - tolerance/2) > 1 instead of 1, so its converged state is
@@ -18,7 +18,7 @@
 // shrinking (the overlaps are those of slightly inflated spheres, as in Jodrey–Tory);
 // max_sweeps is 5000 instead of 2000 (fewer restored stages on the 5683 row). Optional
 // end layers: the spheres that start nearest to each plate are held on it during growth
-// (flat end faces, spec A23).
+// (flat end faces, docs/theory.md §10 (A23)).
 #include "growth_relaxation.hpp"
 
 #include <algorithm>

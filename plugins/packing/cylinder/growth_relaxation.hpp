@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Algorithm B of spec §5.3: growth with overlap relaxation.
+/// Algorithm B of docs/theory.md §5.3: growth with overlap relaxation.
 #include <cstdint>
 #include <pelletdem/random.hpp>
 #include <vector>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Acceptance check of spec §5.1 / T17: every radius in range, every sphere inside the
+// Acceptance check of docs/theory.md §5.1 / T17: every radius in range, every sphere inside the
 // cylinder, no overlapping pair (cell-grid pair search at the physical radii), and
 // the porosity within the tolerance of the target.
 #include "packing_check.hpp"

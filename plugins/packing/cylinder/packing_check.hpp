@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Final acceptance check of a generated packing (spec §5.1, test T17).
+/// Final acceptance check of a generated packing (docs/theory.md §5.1, test T17).
 #include <pelletdem/packing_generator.hpp>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Reading and feasibility checks of the cylinder packing parameters (spec §5.1, §5.3
+// Reading and feasibility checks of the cylinder packing parameters (docs/theory.md §5.1, §5.3
 // step 1: the target solid volume must lie between N·(4/3)π r_min³ and N·(4/3)π r_max³).
 #include "parameters.hpp"
 
@@ -127,7 +127,7 @@ Parameters read_parameters(const nlohmann::json& params) {
   e.poisson_candidates = bounded_int(params, "expansion_poisson_candidates", 1, 10000);
   e.nominal_radius_iterations = bounded_int(params, "expansion_nominal_radius_iterations", 0, 100);
 
-  // Feasibility of the target solid volume with N radii in [r_min, r_max] (spec §5.3 step 1).
+  // Feasibility of the target solid volume with N radii in [r_min, r_max] (docs/theory.md §5.3 step 1).
   const double n = static_cast<double>(p.count);
   const double v_target = p.solid_volume();
   const double v_lo = n * sphere_volume(p.min_radius);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Plugin table of the cylinder packing generator (model "cylinder_packing", kind
 // packing): N non-overlapping spheres filling the pellet cylinder at a target
-// porosity (spec §5), by Algorithm B (growth_relaxation, default) or A (radius_expansion).
+// porosity (docs/theory.md §5), by Algorithm B (growth_relaxation, default) or A (radius_expansion).
 #include <boost/dll/alias.hpp>
 #include <cmath>
 #include <nlohmann/json.hpp>

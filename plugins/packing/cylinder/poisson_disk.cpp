@@ -5,7 +5,7 @@
 // candidates uniform in the shell [h, 2h] around it, each accepted if it lies in the
 // region and no node is closer than h; a node with k rejections retires. The end
 // planes are sampled first in 2-D (annulus candidates within the plane), then the
-// volume grows from all end-plane nodes, which makes the end faces flat (spec §5.2).
+// volume grows from all end-plane nodes, which makes the end faces flat (docs/theory.md §5.2).
 #include "poisson_disk.hpp"
 
 #include <algorithm>

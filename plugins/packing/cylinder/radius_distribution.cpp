@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Radius distribution of spec §5.3 step 1: r = r_min + (r_max - r_min)·u^p with the
+// Radius distribution of docs/theory.md §5.3 step 1: r = r_min + (r_max - r_min)·u^p with the
 // exponent p found by bisection (in log p) so the spheres' total volume is the
 // target solid volume φ_s·V_cyl; p < 1 favours large spheres. The extreme draws are
 // then pinned to r_min and r_max and p is re-solved for the remaining spheres.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Radii with a prescribed total solid volume (spec §5.3 step 1).
+/// Radii with a prescribed total solid volume (docs/theory.md §5.3 step 1).
 #include <cstddef>
 #include <pelletdem/random.hpp>
 #include <vector>

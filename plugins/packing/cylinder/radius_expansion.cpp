@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Algorithm A — constructive "radius expansion", spec §5.2 (an interpretation of the
+// Algorithm A — constructive "radius expansion", docs/theory.md §5.2 (an interpretation of the
 // GiD sphere-cluster tool used by the paper: delta radius factor 0.2, radius factors
 // 0.7/1.3, 900 iterations):
 //  1. r_nom sets the radius scale: start radius r_0 = f_min·r_nom, cap f_max·r_nom with
@@ -192,7 +192,7 @@ ExpansionResult expand_radii(std::size_t count, double r_min, double r_max, doub
   double lo = r_min / settings.max_radius_factor;
   double hi = r_max / settings.min_radius_factor;
   const double start =
-      r_max / settings.max_radius_factor;  // the GiD nominal radius (spec §5.2 step 1)
+      r_max / settings.max_radius_factor;  // the GiD nominal radius (docs/theory.md §5.2 step 1)
   const double p_start = attempt(start);
   if (p_start >= 0.0 && p_start > target_porosity) {
     lo = start;  // too porous at the GiD nominal radius: search larger r_nom

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Algorithm A of spec §5.2: constructive radius expansion on Poisson-disk nodes.
+/// Algorithm A of docs/theory.md §5.2: constructive radius expansion on Poisson-disk nodes.
 #include <cstdint>
 #include <pelletdem/packing_generator.hpp>
 #include <vector>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Simple-cubic lattice packing, optionally jittered from the scenario seed.
-// Used for verification cases (bonded blocks, spec T16/T18) and small demos.
+// Used for verification cases (bonded blocks, docs/theory.md §8 (T16)/T18) and small demos.
 #include <boost/dll/alias.hpp>
 #include <nlohmann/json.hpp>
 #include <pelletdem/error.hpp>
