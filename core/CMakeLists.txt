@@ -14,6 +14,7 @@ add_library(pelletdem_core SHARED
   src/design.cpp
   src/contact_batch.cpp
   src/integrator.cpp
+  src/json_file.cpp
   src/interruption.cpp
   src/materials.cpp
   src/measured_curve.cpp

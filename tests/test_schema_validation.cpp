@@ -2,9 +2,15 @@
 // Scenario validation: each malformed scenario (the minimal valid one with one
 // JSON Patch applied) must fail before a step runs with an InputError naming
 // the exact JSON pointer of the offending value and a readable rule.
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <pelletdem/error.hpp>
+#include <pelletdem/json_file.hpp>
+#include <pelletdem/measured_curve.hpp>
+#include <pelletdem/packing_csv.hpp>
 #include <pelletdem/scenario.hpp>
 #include <pelletdem/schema_validation.hpp>
 #include <string>
@@ -391,4 +397,47 @@ TEST_CASE("load_scenario fills scenario and plugin parameter defaults", "[schema
     CHECK(params.at("rolling_model") == "cdt");
     CHECK(params.at("rolling_damping_ratio") == 0.3);
   }
+}
+
+TEST_CASE("Repeated JSON keys and CSV columns are errors, never last-one-wins",
+          "[schema][duplicates]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("pelletdem_dup_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  struct Case {
+    const char* text;
+    const char* pointer;
+  };
+  const std::vector<Case> cases = {
+      {R"({"name": "a", "name": "b"})", "/name"},
+      {R"({"stop": {"max_steps": 1, "max_steps": 2}})", "/stop/max_steps"},
+      {R"({"particles": {"inline": [{"radius": 1}, {"radius": 1, "radius": 2}]}})",
+       "/particles/inline/1/radius"},
+      {R"({"a": [1, [2, 3], {"b/c": 1, "b/c": 2}]})", "/a/2/b~1c"},
+  };
+  for (const auto& c : cases) {
+    std::ofstream(dir / "dup.json") << c.text;
+    std::string pointer = "<no error>";
+    try {
+      pelletdem::read_json_file(dir / "dup.json");
+    } catch (const pelletdem::InputError& e) {
+      pointer = e.pointer();
+      CHECK(e.rule().find("duplicate key") != std::string::npos);
+    }
+    INFO(c.text);
+    CHECK(pointer == c.pointer);
+  }
+  // Through the scenario loader too.
+  std::ofstream(dir / "scenario.json") << R"({"name": "x", "seed": 1, "seed": 2})";
+  CHECK_THROWS_WITH(
+      pelletdem::load_scenario_file(dir / "scenario.json", pelletdem::test::builtin_registry()),
+      Catch::Contains("/seed: duplicate key"));
+  // A packing CSV with x twice (it used to put the sphere at the second x).
+  std::ofstream(dir / "p.csv") << "x,y,z,r,x\n0,0,0,1e-3,5\n";
+  CHECK_THROWS_WITH(
+      pelletdem::read_packing_csv(dir / "p.csv", "/particles/file/path", std::nullopt),
+      Catch::Contains("duplicate column 'x'"));
+  std::ofstream(dir / "c.csv") << "displacement_m,force_N,force_N\n0,1,2\n";
+  CHECK_THROWS_WITH(pelletdem::read_measured_curve(dir / "c.csv", {false, 6e-3, 20e-3}),
+                    Catch::Contains("duplicate column 'force_N'"));
 }

@@ -3,6 +3,7 @@
 
 #include "pelletdem/calibration.hpp"
 #include "pelletdem/error.hpp"
+#include "pelletdem/json_file.hpp"
 #include "pelletdem/safe_text.hpp"
 #include "pelletdem/scenario.hpp"
 #include "pelletdem/schema_validation.hpp"
@@ -14,16 +15,6 @@ namespace {
 
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
-
-Json read_json(const fs::path& file, const std::string& pointer) {
-  std::ifstream in(file);
-  if (!in) throw InputError(pointer, "cannot open " + file.string());
-  try {
-    return Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError(pointer, file.filename().string() + " is not valid JSON: " + e.what());
-  }
-}
 
 /// The pellet's entry in a targets file: data/paper_tables.json itself, its
 /// table4_experiments array, or one entry.
@@ -89,7 +80,7 @@ const std::vector<KpiDefinition>& compression_kpis() {
 }
 
 CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& registry) {
-  Json doc = read_json(file, "/");
+  Json doc = read_json_file(file, "/");
   static const Json schema = parse_schema_text(pelletdem_schema_calibration, "calibration");
   validate_against_schema(schema, doc);
   apply_schema_defaults(schema, doc);
@@ -114,7 +105,7 @@ CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& regi
   Json entries;
   if (t.contains("file")) {
     if (!t.contains("pellet")) throw InputError("/targets/pellet", "is required with a file");
-    entries = find_pellet(read_json(dir / t["file"].get<std::string>(), "/targets/file"),
+    entries = find_pellet(read_json_file(dir / t["file"].get<std::string>(), "/targets/file"),
                           t["pellet"].get<std::string>(), "/targets/pellet");
   } else {
     entries = t["inline"];

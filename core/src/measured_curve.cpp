@@ -28,6 +28,9 @@ std::vector<CurvePoint> read_measured_curve(const std::filesystem::path& file,
     int c = 0;
     while (std::getline(ss, cell, ',')) {
       while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+      if ((cell == "displacement_m" && col_d >= 0) || (cell == "force_N" && col_f >= 0))
+        throw InputError(name,
+                         "line " + std::to_string(line_no) + ": duplicate column '" + cell + "'");
       if (cell == "displacement_m") col_d = c;
       if (cell == "force_N") col_f = c;
       ++c;

@@ -44,6 +44,7 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
   std::string line;
   std::size_t line_no = 0;
   std::array<int, 4> col{-1, -1, -1, -1};  // x y z r
+  bool seen_id = false;
   std::size_t n_cols = 0;
   while (std::getline(in, line)) {
     ++line_no;
@@ -53,6 +54,11 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const std::string& h = cells[c];
       const int idx = h == "x" ? 0 : h == "y" ? 1 : h == "z" ? 2 : h == "r" ? 3 : -1;
+      // A repeated column is an error: the last one would otherwise win silently.
+      if ((idx >= 0 && col[static_cast<std::size_t>(idx)] >= 0) || (h == "id" && seen_id))
+        throw InputError(
+            pointer, name + " line " + std::to_string(line_no) + ": duplicate column '" + h + "'");
+      seen_id = seen_id || h == "id";
       if (idx >= 0)
         col[static_cast<std::size_t>(idx)] = static_cast<int>(c);
       else if (h != "id")

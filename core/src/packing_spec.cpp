@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/json_file.hpp"
 #include "pelletdem/safe_text.hpp"
 #include "pelletdem/packing_generator.hpp"
 #include "pelletdem/scenario.hpp"
@@ -26,14 +27,7 @@ std::optional<CylinderContainer> container_of(const Json& params) {
 }  // namespace
 
 PackingSpec load_packing_spec(const std::filesystem::path& file, PluginRegistry& registry) {
-  std::ifstream in(file);
-  if (!in) throw InputError("/", "cannot open " + file.string());
-  Json doc;
-  try {
-    doc = Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError("/", file.filename().string() + " is not valid JSON: " + e.what());
-  }
+  Json doc = read_json_file(file);
   PackingSpec spec;
   if (doc.contains("particles")) {  // a scenario
     const Scenario scenario =

@@ -9,6 +9,7 @@
 #include "pelletdem/error.hpp"
 #include "pelletdem/safe_text.hpp"
 #include "pelletdem/format.hpp"
+#include "pelletdem/json_file.hpp"
 #include "pelletdem/neighbor_list.hpp"
 #include "pelletdem/packing_csv.hpp"
 #include "pelletdem/packing_generator.hpp"
@@ -196,14 +197,7 @@ Scenario load_scenario(Json document, const fs::path& base_dir, PluginRegistry& 
 }
 
 Scenario load_scenario_file(const fs::path& file, PluginRegistry& registry) {
-  std::ifstream in(file);
-  if (!in) throw InputError("/", "cannot open scenario file " + file.string());
-  Json doc;
-  try {
-    doc = Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError("/", file.filename().string() + " is not valid JSON: " + e.what());
-  }
+  Json doc = read_json_file(file);
   return load_scenario(std::move(doc), fs::absolute(file).parent_path(), registry);
 }
 

@@ -6,6 +6,7 @@
 
 #include "pelletdem/design.hpp"
 #include "pelletdem/error.hpp"
+#include "pelletdem/json_file.hpp"
 #include "pelletdem/safe_text.hpp"
 #include "pelletdem/scenario.hpp"
 #include "pelletdem/schema_validation.hpp"
@@ -18,16 +19,6 @@ namespace {
 
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
-
-Json read_json_file(const fs::path& file, const std::string& pointer) {
-  std::ifstream in(file);
-  if (!in) throw InputError(pointer, "cannot open " + file.string());
-  try {
-    return Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError(pointer, file.filename().string() + " is not valid JSON: " + e.what());
-  }
-}
 
 std::string fnv1a_hex(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ULL;

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/json_file.hpp"
+
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <vector>
+
+#include "pelletdem/error.hpp"
+
+namespace pelletdem {
+namespace {
+
+using Json = nlohmann::json;
+
+/// RFC 6901 token: '~' → "~0", '/' → "~1".
+std::string escape_token(const std::string& t) {
+  std::string out;
+  for (char c : t) {
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
+  }
+  return out;
+}
+
+/// Tracks where the parser is, to name a repeated key by its pointer.
+class DuplicateKeyCheck {
+ public:
+  bool operator()(int, Json::parse_event_t event, Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start:
+        frames_.push_back({true, {}, {}, 0});
+        break;
+      case Json::parse_event_t::array_start:
+        frames_.push_back({false, {}, {}, 0});
+        break;
+      case Json::parse_event_t::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second)
+          throw InputError(pointer(), "duplicate key (each key may appear once in an object)");
+        break;
+      }
+      case Json::parse_event_t::object_end:
+      case Json::parse_event_t::array_end:
+        frames_.pop_back();
+        if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+        break;
+      case Json::parse_event_t::value:
+        if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    std::size_t index;
+  };
+  std::string pointer() const {
+    std::string p;
+    for (const Frame& f : frames_)
+      p += "/" + (f.object ? escape_token(f.key) : std::to_string(f.index));
+    return p;
+  }
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
+Json parse_json_strict(const std::string& text, const std::string& source) {
+  DuplicateKeyCheck check;
+  try {
+    return Json::parse(text, [&](int depth, Json::parse_event_t event, Json& parsed) {
+      return check(depth, event, parsed);
+    });
+  } catch (const Json::parse_error& e) {
+    throw InputError("/", source + " is not valid JSON: " + e.what());
+  }
+}
+
+Json read_json_file(const std::filesystem::path& file, const std::string& pointer) {
+  std::ifstream in(file);
+  if (!in) throw InputError(pointer, "cannot open " + file.string());
+  const std::string text{std::istreambuf_iterator<char>(in), {}};
+  try {
+    return parse_json_strict(text, file.filename().string());
+  } catch (const InputError& e) {
+    if (pointer == "/" || e.rule().find("duplicate key") != std::string::npos) throw;
+    throw InputError(pointer, e.rule());
+  }
+}
+
+}  // namespace pelletdem
