@@ -140,11 +140,35 @@ assert abs(k["youngs_modulus_Pa"] / 300e6 - 1) < 1e-6, k["youngs_modulus_Pa"]
 EOF
 set +e
 printf 'displacement_m,force_N\n0.001,abc\n' >"$work/broken.csv"
-"$pelletdem" analyze "$work/broken.csv" >"$work/broken.stdout" 2>"$work/broken.stderr"
+"$pelletdem" analyze --diameter 6e-3 --length 20e-3 "$work/broken.csv" >"$work/broken.stdout" 2>"$work/broken.stderr"
 rc=$?
 set -e
 [[ $rc -eq 2 ]] || fail "analyze on a bad file: exit code $rc, expected 2"
 grep -q "line 2" "$work/broken.stderr" || fail "analyze error does not name the line: $(cat "$work/broken.stderr")"
+# analyze refuses what it cannot analyse, and assumes no specimen size.
+analyze_refused() { # <label> <pattern> <csv text> [flags...]
+  local label=$1 pattern=$2 text=$3
+  shift 3
+  printf '%b' "$text" >"$work/refuse.csv"
+  set +e
+  "$pelletdem" analyze "$@" "$work/refuse.csv" >"$work/refuse.stdout" 2>"$work/refuse.stderr"
+  local rc=$?
+  set -e
+  [[ $rc -eq 2 ]] || fail "analyze $label: exit $rc, expected 2"
+  grep -q -- "$pattern" "$work/refuse.stderr" || fail "analyze $label: $(cat "$work/refuse.stderr")"
+}
+rows=$(python3 -c 'print("".join(f"{k*1e-5},{k}\\n" for k in range(30)))')
+analyze_refused "without --diameter" "--diameter: is required" "displacement_m,force_N\n$rows" --length 20e-3
+analyze_refused "without --length" "--length: is required" "displacement_m,force_N\n$rows" --diameter 6e-3
+analyze_refused "3 rows" "at least 10" "displacement_m,force_N\n0,0\n1e-5,1\n2e-5,2\n" --diameter 6e-3 --length 20e-3
+analyze_refused "reversing" "decreases at data row" "displacement_m,force_N\n$rows\n1e-5,3\n" --diameter 6e-3 --length 20e-3
+zeros=$(python3 -c 'print("".join(f"{k*1e-5},0\\n" for k in range(30)))')
+analyze_refused "all zero" "never positive" "displacement_m,force_N\n$zeros" --diameter 6e-3 --length 20e-3
+# A 3 mm pellet: the stress follows its own diameter (4x the 6 mm stress at the same force).
+"$pelletdem" analyze --diameter 3e-3 --length 20e-3 "$work/measured.csv" >/dev/null 2>&1 || fail "analyze 3 mm"
+python3 -c 'import json,sys; k=json.load(open(sys.argv[1])); assert abs(k["peak_stress_Pa"]/60e6-1) < 1e-6, k["peak_stress_Pa"]' \
+  "$work/measured_kpis.json" || fail "analyze 3 mm: peak stress not 4x"
+
 
 # (f) Outputs never harm the user's files.
 expect_refused() { # <label> <pattern in stderr> <command...>

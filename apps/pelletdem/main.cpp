@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -158,9 +159,20 @@ int command_pack(const std::string& file, const std::string& out) {
 
 int command_analyze(const std::string& file, const std::string& protocol, double diameter,
                     double length) {
+  if (!(diameter > 0.0))
+    throw InputError("--diameter", "is required: the specimen diameter in m (e.g. 6e-3)");
+  if (!(length > 0.0))
+    throw InputError("--length", "is required: the specimen length in m (e.g. 20e-3)");
   pelletdem::SpecimenGeometry g{protocol == "diametrical", diameter, length};
   const auto curve = pelletdem::read_measured_curve(file, g);
   const auto a = pelletdem::analyze_curve(curve);
+  for (double v : {a.peak_stress, a.strain_at_peak, a.youngs_modulus}) {
+    if (!std::isfinite(v)) throw InputError(file, "the analysis gave a non-finite KPI");
+  }
+  if (!(a.youngs_modulus > 0.0)) {
+    throw InputError(file, "no modulus: no window of the curve before the peak has enough points "
+                           "(sample more densely)");
+  }
   auto kpis = a.to_json();
   kpis["protocol"] = protocol;
   kpis["samples"] = curve.size();
@@ -256,12 +268,14 @@ int main(int argc, char** argv) {
   auto* analyze = app.add_subcommand(
       "analyze", "KPIs of a measured force-displacement curve (CSV: displacement_m, force_N)");
   std::string protocol = "uniaxial";
-  double diameter = 6e-3, length = 20e-3;
+  double diameter = 0.0, length = 0.0;  // required: no pellet size is assumed
   analyze->add_option("curve", file, "CSV file")->required();
   analyze->add_option("--protocol", protocol, "uniaxial or diametrical")
       ->check(CLI::IsMember({"uniaxial", "diametrical"}));
-  analyze->add_option("--diameter", diameter, "Specimen diameter, m")->check(CLI::PositiveNumber);
-  analyze->add_option("--length", length, "Specimen length, m")->check(CLI::PositiveNumber);
+  analyze->add_option("--diameter", diameter, "Specimen diameter, m (required)")
+      ->check(CLI::PositiveNumber);
+  analyze->add_option("--length", length, "Specimen length, m (required)")
+      ->check(CLI::PositiveNumber);
   auto* compare = app.add_subcommand(
       "compare", "Run the model-comparison suite and write Markdown and CSV tables");
   compare->add_option("suite", file, "Suite JSON file")->required();

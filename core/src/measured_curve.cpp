@@ -70,6 +70,21 @@ std::vector<CurvePoint> read_measured_curve(const std::filesystem::path& file,
     curve.push_back({d / reference, stress});
   }
   if (curve.empty()) throw InputError(name, "no data rows");
+  // Curves the analysis cannot read honestly are refused, never turned into a modulus of 0 or
+  // a negative strain.
+  constexpr std::size_t kMinimumPoints = 10;
+  if (curve.size() < kMinimumPoints)
+    throw InputError(name, std::to_string(curve.size()) + " data rows; the analysis needs at least " +
+                               std::to_string(kMinimumPoints));
+  for (std::size_t k = 1; k < curve.size(); ++k) {
+    if (curve[k].strain < curve[k - 1].strain)
+      throw InputError(name, "displacement_m decreases at data row " + std::to_string(k + 1) +
+                                 " (the closing must not reverse)");
+  }
+  bool any_force = false;
+  for (const auto& c : curve) any_force = any_force || c.stress > 0.0;
+  if (!any_force) throw InputError(name, "force_N is never positive (no compression recorded)");
+  if (curve.front().strain < 0.0) throw InputError(name, "displacement_m starts below 0");
   return curve;
 }
 
