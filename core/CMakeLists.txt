@@ -3,7 +3,17 @@ pelletdem_embed_text(packing_schema_src ${PROJECT_SOURCE_DIR}/schemas/packing_sp
 pelletdem_embed_text(sweep_schema_src ${PROJECT_SOURCE_DIR}/schemas/sweep.schema.json pelletdem_schema_sweep)
 pelletdem_embed_text(calibration_schema_src ${PROJECT_SOURCE_DIR}/schemas/calibration.schema.json pelletdem_schema_calibration)
 
+# The version and the commit it was built from, for --version and summary.json.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
+                OUTPUT_VARIABLE PELLETDEM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                RESULT_VARIABLE git_rc ERROR_QUIET)
+if(NOT git_rc EQUAL 0 OR PELLETDEM_GIT_COMMIT STREQUAL "")
+  set(PELLETDEM_GIT_COMMIT "unknown")
+endif()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
+
 add_library(pelletdem_core SHARED
+  ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp
   src/bond_creation.cpp
   src/bond_stability.cpp
   src/bond_store.cpp

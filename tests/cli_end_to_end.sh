@@ -276,4 +276,24 @@ EOF
   fail "bond: null with a compression protocol exited with $?: $(tail -3 "$work/nobond.log")"
 grep -q "Young's modulus" "$work/nobond.log" || fail "bond: null printed no KPIs"
 
+# (j) The command line itself: --version, an unknown command, flag errors, empty names, compare
+# and bench failures — each with its exit code.
+"$pelletdem" --version | grep -qE "^pelletdem [0-9]+\.[0-9]+\.[0-9]+ \(commit [0-9a-f]{12}|unknown\)" ||
+  fail "--version: $("$pelletdem" --version)"
+python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["pelletdem_version"] and s["pelletdem_commit"]' \
+  "$out/summary.json" || fail "summary.json has no version and commit"
+expect_refused "unknown command" "unknown command 'frobnicate'" "$pelletdem" frobnicate
+expect_refused "--threads 0" "not in range 1 to 1024" "$pelletdem" run "$src/scenarios/default.json" --threads 0
+expect_refused "plugins --schema ''" "--schema: needs a plugin name" "$pelletdem" plugins --schema ''
+expect_refused "bench --json into a missing directory" "does not exist" \
+  "$pelletdem" bench --workloads b --steps 1 --repeats 1 --json "$work/no/such/dir/bench.json"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d["models"]=[]; json.dump(d,open(sys.argv[2],"w"))' \
+  "$src/scenarios/comparison/fast.json" "$work/empty_suite.json"
+set +e
+"$pelletdem" compare "$work/empty_suite.json" --out "$work/empty_compare" >/dev/null 2>"$work/compare.stderr"
+rc=$?
+set -e
+[[ $rc -eq 3 ]] || fail "compare on an empty suite: exit $rc, expected 3"
+grep -q "ran no case" "$work/compare.stderr" || fail "compare on an empty suite: $(cat "$work/compare.stderr")"
+
 echo "cli_end_to_end: all checks passed"

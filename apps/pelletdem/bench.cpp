@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <pelletdem/error.hpp>
 #include <pelletdem/random.hpp>
@@ -77,6 +78,11 @@ Json bed_walls() {
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
+  if (!o.json.empty()) {  // refused before minutes of benchmarking, not after
+    const auto parent = std::filesystem::absolute(o.json).parent_path();
+    if (!std::filesystem::is_directory(parent))
+      throw pelletdem::InputError("--json", "the directory " + parent.string() + " does not exist");
+  }
   omp_set_num_threads(o.threads);
   PluginRegistry registry;
   registry.load_default_locations();
@@ -166,7 +172,12 @@ int run_bench(const BenchOptions& o) {
         entry["peak_memory_MB"].get<double>());
     report.push_back(entry);
   }
-  if (!o.json.empty()) std::ofstream(o.json) << report.dump(2) << "\n";
+  if (!o.json.empty()) {
+    std::ofstream out(o.json);
+    out << report.dump(2) << "\n";
+    out.flush();
+    if (!out) throw pelletdem::IoError(o.json);
+  }
   return 0;
 }
 

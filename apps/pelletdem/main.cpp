@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <pelletdem/build_info.hpp>
 #include <pelletdem/error.hpp>
 #include <pelletdem/interruption.hpp>
 #include <pelletdem/measured_curve.hpp>
@@ -215,13 +216,18 @@ int command_compare(const std::string& file, const std::string& out) {
   std::cout << "\n"
             << rows.size() - failed << " rows passed or informational, " << failed
             << " not passed; tables in " << dir.string() << "\n";
-  return 0;
+  if (rows.empty()) {
+    std::cerr << "error: the suite ran no case\n";
+    return kExitUnstable;
+  }
+  return failed > 0 ? kExitUnstable : 0;
 }
 
-int command_plugins(const std::string& schema_name) {
+int command_plugins(const std::string& schema_name, bool schema_requested) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
-  if (!schema_name.empty()) {
+  if (schema_requested) {
+    if (schema_name.empty()) throw InputError("--schema", "needs a plugin name (see `pelletdem plugins`)");
     for (const auto& p : registry.plugins()) {
       if (p.name == schema_name) {
         std::cout << nlohmann::json::parse(p.parameter_schema).dump(2) << "\n";
@@ -247,6 +253,8 @@ int main(int argc, char** argv) {
   pelletdem::cli::set_mpi(&mpi_session);
   CLI::App app{"pelletdem: DEM of bonded-particle agglomerates (biomass pellets)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("pelletdem ") + pelletdem::version() + " (commit " +
+                                        pelletdem::source_commit() + ")");
   std::string file, out, schema_name;
   int threads = 1;
   bool quiet = false;
@@ -254,7 +262,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run a scenario and write its outputs");
   run->add_option("scenario", file, "Scenario JSON file")->required();
   run->add_option("--out", out, "Output directory (default out/<scenario name>)");
-  run->add_option("--threads", threads, "Worker threads")->check(CLI::PositiveNumber);
+  run->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
   run->add_flag("--quiet", quiet, "No progress output");
   run->add_flag("--overwrite", overwrite,
                 "Replace the outputs of an earlier run in the output directory (only the files "
@@ -272,10 +280,20 @@ int main(int argc, char** argv) {
   analyze->add_option("curve", file, "CSV file")->required();
   analyze->add_option("--protocol", protocol, "uniaxial or diametrical")
       ->check(CLI::IsMember({"uniaxial", "diametrical"}));
+  // A length in m: a finite number > 0, said plainly when it is not.
+  const CLI::Validator positive_length(
+      [](std::string& text) {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        return end != text.c_str() && *end == '\0' && std::isfinite(v) && v > 0.0
+                   ? std::string()
+                   : "must be a length in m greater than 0, not '" + text + "'";
+      },
+      "METRES");
   analyze->add_option("--diameter", diameter, "Specimen diameter, m (required)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_length);
   analyze->add_option("--length", length, "Specimen length, m (required)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_length);
   auto* compare = app.add_subcommand(
       "compare", "Run the model-comparison suite and write Markdown and CSV tables");
   compare->add_option("suite", file, "Suite JSON file")->required();
@@ -284,11 +302,11 @@ int main(int argc, char** argv) {
       "bench", "Benchmark the fixed workloads (a: 7965 bonded, b: 961 bonded, c: 7965 unbonded)");
   pelletdem::cli::BenchOptions bench_options;
   bench->add_option("--threads", bench_options.threads, "Worker threads")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1024));
   bench->add_option("--steps", bench_options.steps, "Timed steps per repeat")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 100000000));
   bench->add_option("--repeats", bench_options.repeats, "Repeats (median reported)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1000));
   bench->add_option("--workloads", bench_options.workloads, "Workloads to run");
   bench->add_option("--scenarios", bench_options.scenarios, "Directory of the paper scenarios");
   bench->add_option("--json", bench_options.json, "Write the results as JSON");
@@ -310,7 +328,24 @@ int main(int argc, char** argv) {
   }
   auto* plugins = app.add_subcommand("plugins", "List loaded plugins");
   plugins->add_option("--schema", schema_name, "Print the parameter schema of the named plugin");
-  CLI11_PARSE(app, argc, argv);
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "error: unknown command '" << argv[1] << "' (commands: " << names << ")\n";
+      return kExitInput;
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; every command-line error is invalid input (exit code 2).
+    return app.exit(e) == 0 ? 0 : kExitInput;
+  }
 
   if (*run || *sweep || *calibrate) pelletdem::install_interrupt_handlers();
   const auto dispatch = [&]() -> int {
@@ -321,7 +356,7 @@ int main(int argc, char** argv) {
     if (*compare) return command_compare(file, out);
     if (*bench) return pelletdem::cli::run_bench(bench_options);
     if (*analyze) return command_analyze(file, protocol, diameter, length);
-    if (*plugins) return command_plugins(schema_name);
+    if (*plugins) return command_plugins(schema_name, plugins->count("--schema") > 0);
     if (*sweep) return pelletdem::cli::run_sweep(sweep_options);
     if (*calibrate) return pelletdem::cli::run_calibrate(sweep_options);
     return 0;

@@ -11,6 +11,7 @@
 #include <numeric>
 #include <optional>
 
+#include "pelletdem/build_info.hpp"
 #include "pelletdem/error.hpp"
 #include "pelletdem/interruption.hpp"
 #include "pelletdem/output_directory.hpp"
@@ -165,6 +166,8 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall,
   const auto& ph = sim.phase_times();
   Json summary{
       {"scenario", scenario.name()},
+      {"pelletdem_version", version()},
+      {"pelletdem_commit", source_commit()},
       {"status", status},
       {"stop_reason", stop_reason},
       {"particles", sim.particles.size()},
