@@ -70,6 +70,8 @@ class Calibrator {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       e.run_hashes.push_back(runs[i].hash);
       const RunOutcome& o = outcomes[i];
+      if (o.summary.is_object() && o.summary.contains("wall_time_s"))
+        e.run_wall_time_s += o.summary["wall_time_s"].get<double>();
       if (!o.finished() || !o.summary.contains("peak_stress_Pa")) {
         ++e.unfinished;
         continue;
@@ -319,7 +321,11 @@ class Calibrator {
     for (const auto& [test, m] : spec_.targets)
       for (const auto& [k, t] : m) targets[test][k] = {{"mean", t.mean}, {"sd", t.sd}};
     std::size_t runs = 0;
-    for (const auto& h : history_) runs += h.runs;
+    double run_wall = 0.0;
+    for (const auto& h : history_) {
+      runs += h.runs;
+      run_wall += h.run_wall_time_s;
+    }
     return Json{{"name", spec_.name},
                 {"base_scenarios", bases},
                 {"parameters", params},
@@ -337,6 +343,7 @@ class Calibrator {
                 {"optimizer", spec_.algorithm},
                 {"optimizer_stop", stop_reason_},
                 {"wall_time_s", wall},
+                {"runs_wall_time_s", run_wall},
                 {"sensitivity", sensitivity()}};
   }
 

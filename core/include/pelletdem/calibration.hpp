@@ -67,6 +67,7 @@ struct Evaluation {
   double objective = 0.0;
   double max_abs_z = 0.0;
   std::size_t runs = 0, unfinished = 0;
+  double run_wall_time_s = 0.0;  ///< the runs' own wall times, summed (reused runs included)
   std::vector<std::string> run_hashes;
 };
 
