@@ -296,4 +296,10 @@ set -e
 [[ $rc -eq 3 ]] || fail "compare on an empty suite: exit $rc, expected 3"
 grep -q "ran no case" "$work/compare.stderr" || fail "compare on an empty suite: $(cat "$work/compare.stderr")"
 
+# (k) A plugin path holding foreign libraries (the system's): none is loaded, the run completes
+# and the process exits cleanly.
+libdir=$(dirname "$(ldconfig -p | awk '/libz\.so\.1 / {print $NF; exit}')")
+PELLETDEM_PLUGIN_PATH=$libdir "$pelletdem" run "$src/scenarios/default.json" --out "$work/foreign" --quiet \
+  >"$work/foreign.log" 2>&1 || fail "run with PELLETDEM_PLUGIN_PATH=$libdir exited with $? ($(tail -2 "$work/foreign.log"))"
+
 echo "cli_end_to_end: all checks passed"

@@ -23,6 +23,24 @@ namespace {
 
 const std::string kTableSymbol = PELLETDEM_STRINGIFY(PELLETDEM_PLUGIN_TABLE_SYMBOL);
 
+/// Reads the exported symbols from the file without loading it: a library that is not a
+/// plugin (a system library on PELLETDEM_PLUGIN_PATH) is never dlopen'ed, so none of its
+/// constructors or destructors ever runs in this process.
+enum class TableExport { ours, other_abi, none, unreadable };
+TableExport table_export(const fs::path& file) {
+  try {
+    boost::dll::library_info info(file);
+    TableExport found = TableExport::none;
+    for (const auto& s : info.symbols()) {
+      if (s == kTableSymbol) return TableExport::ours;
+      if (s.rfind(PELLETDEM_PLUGIN_TABLE_PREFIX, 0) == 0) found = TableExport::other_abi;
+    }
+    return found;
+  } catch (const std::exception&) {
+    return TableExport::unreadable;
+  }
+}
+
 /// Looks for a plugin table of another ABI version among the exported symbols.
 std::string other_abi_symbol(const fs::path& file) {
   try {
@@ -47,6 +65,15 @@ void PluginRegistry::load_file(const fs::path& file) {
     if (fs::equivalent(info.file, canonical, ec)) return;  // already loaded
   }
 
+  const TableExport exported = table_export(canonical);
+  if (exported == TableExport::none)
+    throw PluginError(where + ": not a pelletdem plugin (no exported symbol '" + kTableSymbol +
+                      "')");
+  if (exported == TableExport::other_abi) {
+    throw PluginError(where + ": plugin ABI mismatch: library exports '" +
+                      other_abi_symbol(canonical) + "', this pelletdem needs '" + kTableSymbol +
+                      "'; rebuild the plugin");
+  }
   auto lib = std::make_shared<boost::dll::shared_library>();
   try {
     lib->load(canonical, boost::dll::load_mode::rtld_now);
