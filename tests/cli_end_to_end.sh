@@ -302,4 +302,16 @@ libdir=$(dirname "$(ldconfig -p | awk '/libz\.so\.1 / {print $NF; exit}')")
 PELLETDEM_PLUGIN_PATH=$libdir "$pelletdem" run "$src/scenarios/default.json" --out "$work/foreign" --quiet \
   >"$work/foreign.log" 2>&1 || fail "run with PELLETDEM_PLUGIN_PATH=$libdir exited with $? ($(tail -2 "$work/foreign.log"))"
 
+# (l) A result that is not a finite number (a 1e-300 m pellet diameter) is an error (exit 3,
+# status unstable naming the KPI), never a null in a summary that looks complete.
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d["protocol"]["pellet_diameter"]=1e-300; d["name"]="tiny"; json.dump(d,open(sys.argv[2],"w"))' \
+  "$src/tests/fixtures/sweep/cubic_block_uniaxial.json" "$work/tiny.json"
+set +e
+"$pelletdem" run "$work/tiny.json" --out "$work/tiny" --quiet >/dev/null 2>&1
+rc=$?
+set -e
+[[ $rc -eq 3 ]] || fail "non-finite KPI: exit $rc, expected 3"
+python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["status"]=="unstable" and "peak_stress_Pa" in s["error"]["cause"], s.get("error")' \
+  "$work/tiny/summary.json" || fail "non-finite KPI: summary"
+
 echo "cli_end_to_end: all checks passed"

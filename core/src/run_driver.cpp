@@ -358,7 +358,14 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
       summary["interrupted"] = {
           {"signal", stop_reason}, {"step", sim.steps()}, {"time_s", sim.time()}};
     }
-    summary.update(sim.protocol->finish(out, sim));
+    const Json protocol_results = sim.protocol->finish(out, sim);
+    summary.update(protocol_results);
+    // A KPI that is not a finite number is an error, never a null in a summary that looks done.
+    for (const auto& [key, value] : protocol_results.items()) {
+      if (value.is_number_float() && !std::isfinite(value.get<double>()))
+        throw RunError(sim.steps(), "the result " + key +
+                                        " is not a finite number; check the specimen size and loads");
+    }
     write_json_atomically(summary_file, summary);
     out.finalize();
     return summary;
