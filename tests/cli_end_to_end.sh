@@ -314,4 +314,25 @@ set -e
 python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["status"]=="unstable" and "peak_stress_Pa" in s["error"]["cause"], s.get("error")' \
   "$work/tiny/summary.json" || fail "non-finite KPI: summary"
 
+# (m) Even a run killed outright (SIGKILL: no handler can run) leaves whole rows in every CSV,
+# curve.csv included, and no summary that looks complete.
+"$pelletdem" run "$work/slow.json" --out "$work/killed" --quiet >/dev/null 2>&1 &
+pid=$!
+sleep 2
+kill -s KILL "$pid"
+set +e
+wait "$pid"
+set -e
+python3 - "$work/killed" <<'EOF' || fail "SIGKILL: outputs"
+import csv, os, sys
+d = sys.argv[1]
+assert not os.path.exists(os.path.join(d, "summary.json"))
+for name in ("forces.csv", "breaks.csv", "curve.csv"):
+    text = open(os.path.join(d, name)).read()
+    assert text.endswith("\n"), name
+    rows = list(csv.reader(text.splitlines()))
+    assert all(len(r) == len(rows[0]) for r in rows), name
+assert sum(1 for _ in open(os.path.join(d, "curve.csv"))) >= 3, "curve.csv is not written as the run goes"
+EOF
+
 echo "cli_end_to_end: all checks passed"

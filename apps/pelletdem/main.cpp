@@ -171,8 +171,9 @@ int command_analyze(const std::string& file, const std::string& protocol, double
     if (!std::isfinite(v)) throw InputError(file, "the analysis gave a non-finite KPI");
   }
   if (!(a.youngs_modulus > 0.0)) {
-    throw InputError(file, "no modulus: no window of the curve before the peak has enough points "
-                           "(sample more densely)");
+    throw InputError(file,
+                     "no modulus: no window of the curve before the peak has enough points "
+                     "(sample more densely)");
   }
   auto kpis = a.to_json();
   kpis["protocol"] = protocol;
@@ -224,7 +225,8 @@ int command_compare(const std::string& file, const std::string& out) {
   // rows record what a model cannot do, as the suite intends.
   std::size_t broken = 0;
   for (const auto& r : rows) broken += r.verdict == "fail" || r.verdict == "error";
-  if (broken > 0) std::cerr << "error: " << broken << " rows failed their tolerance or did not run\n";
+  if (broken > 0)
+    std::cerr << "error: " << broken << " rows failed their tolerance or did not run\n";
   return broken > 0 ? kExitUnstable : 0;
 }
 
@@ -232,7 +234,8 @@ int command_plugins(const std::string& schema_name, bool schema_requested) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
   if (schema_requested) {
-    if (schema_name.empty()) throw InputError("--schema", "needs a plugin name (see `pelletdem plugins`)");
+    if (schema_name.empty())
+      throw InputError("--schema", "needs a plugin name (see `pelletdem plugins`)");
     for (const auto& p : registry.plugins()) {
       if (p.name == schema_name) {
         std::cout << nlohmann::json::parse(p.parameter_schema).dump(2) << "\n";
@@ -297,8 +300,7 @@ int main(int argc, char** argv) {
       "METRES");
   analyze->add_option("--diameter", diameter, "Specimen diameter, m (required)")
       ->check(positive_length);
-  analyze->add_option("--length", length, "Specimen length, m (required)")
-      ->check(positive_length);
+  analyze->add_option("--length", length, "Specimen length, m (required)")->check(positive_length);
   auto* compare = app.add_subcommand(
       "compare", "Run the model-comparison suite and write Markdown and CSV tables");
   compare->add_option("suite", file, "Suite JSON file")->required();

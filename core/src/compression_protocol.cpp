@@ -78,6 +78,22 @@ void CompressionProtocol::after_step(Simulation& sim) {
   }
 }
 
+namespace {
+
+constexpr const char* kCurveHeader =
+    "time_s,plate_gap_m,force_top_N,force_bottom_N,force_N,length_m,strain,stress_Pa,"
+    "brazilian_stress_Pa,bonds_broken,broken_tension,broken_compression,broken_shear,"
+    "kinetic_energy_J,bond_energy_J\n";
+
+void write_curve_row(std::ostream& out, const CompressionSample& c) {
+  out << c.time << ',' << c.gap << ',' << c.force_top << ',' << c.force_bottom << ',' << c.force
+      << ',' << c.length << ',' << c.strain << ',' << c.stress << ',' << c.brazilian_stress << ','
+      << c.broken << ',' << c.broken_tension << ',' << c.broken_compression << ',' << c.broken_shear
+      << ',' << c.kinetic_energy << ',' << c.bond_energy << '\n';
+}
+
+}  // namespace
+
 void CompressionProtocol::take_sample(const Simulation& sim) {
   const GeometryEntry& bottom = sim.geometry[bottom_];
   const GeometryEntry& top = sim.geometry[top_];
@@ -100,6 +116,11 @@ void CompressionProtocol::take_sample(const Simulation& sim) {
   c.kinetic_energy = sim.kinetic_energy();
   c.bond_energy = sim.bond_energy();
   samples_.push_back(c);
+  if (curve_) {
+    write_curve_row(*curve_, c);
+    curve_->flush();
+    if (!*curve_) throw IoError(curve_file_);
+  }
   sum_top_ = sum_bottom_ = 0.0;
   accumulated_ = 0;
 
@@ -128,24 +149,20 @@ double CompressionProtocol::progress(const Simulation&) const {
   return samples_.empty() ? 0.0 : samples_.back().strain / s_.max_strain;
 }
 
+void CompressionProtocol::open_outputs(OutputDirectory& out) {
+  curve_file_ = out.file("curve.csv").string();
+  curve_ = std::make_unique<std::ofstream>(curve_file_);
+  curve_->precision(12);
+  *curve_ << kCurveHeader;
+  for (const auto& c : samples_) write_curve_row(*curve_, c);
+  curve_->flush();
+  if (!*curve_) throw IoError(curve_file_);
+}
+
 Json CompressionProtocol::finish(OutputDirectory& out_dir, const Simulation& sim) {
-  const fs::path curve = out_dir.file("curve.csv");
-  {
-    std::ofstream out(curve);
-    out.precision(12);
-    out << "time_s,plate_gap_m,force_top_N,force_bottom_N,force_N,length_m,strain,stress_Pa,"
-           "brazilian_stress_Pa,"
-           "bonds_broken,broken_tension,broken_compression,broken_shear,kinetic_energy_J,bond_"
-           "energy_J\n";
-    for (const auto& c : samples_) {
-      out << c.time << ',' << c.gap << ',' << c.force_top << ',' << c.force_bottom << ',' << c.force
-          << ',' << c.length << ',' << c.strain << ',' << c.stress << ',' << c.brazilian_stress
-          << ',' << c.broken << ',' << c.broken_tension << ',' << c.broken_compression << ','
-          << c.broken_shear << ',' << c.kinetic_energy << ',' << c.bond_energy << '\n';
-    }
-    out.flush();
-    if (!out) throw IoError(curve.string());
-  }
+  if (!curve_) open_outputs(out_dir);  // a caller that did not stream gets the whole curve now
+  curve_->close();
+  const fs::path curve = curve_file_;
   std::vector<CurvePoint> points;
   for (const auto& c : samples_) points.push_back({c.strain, c.stress});
   const CurveAnalysis analysis = analyze_curve(points);
@@ -193,8 +210,7 @@ bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const Cu
   // Paths and title enter the script as gnuplot string literals, quotes doubled; text that no
   // literal can carry (control characters) means no plot, never a broken script.
   std::string png_literal, title_literal, curve_literal;
-  if (!gnuplot_file_literal(png, png_literal) ||
-      !gnuplot_single_quoted(title, title_literal) ||
+  if (!gnuplot_file_literal(png, png_literal) || !gnuplot_single_quoted(title, title_literal) ||
       !gnuplot_file_literal(curve_csv, curve_literal)) {
     return false;
   }

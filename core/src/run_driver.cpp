@@ -263,6 +263,7 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   VtkSeries vtk(out);
   std::optional<BreakLog> break_log;
   if (sim.bond_model) break_log.emplace(out.file("breaks.csv"));
+  sim.protocol->open_outputs(out);
   const auto bond_frame = [&]() -> const BondStore* {
     return sim.bonds_created() ? &sim.bonds : nullptr;
   };
@@ -363,8 +364,9 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
     // A KPI that is not a finite number is an error, never a null in a summary that looks done.
     for (const auto& [key, value] : protocol_results.items()) {
       if (value.is_number_float() && !std::isfinite(value.get<double>()))
-        throw RunError(sim.steps(), "the result " + key +
-                                        " is not a finite number; check the specimen size and loads");
+        throw RunError(
+            sim.steps(),
+            "the result " + key + " is not a finite number; check the specimen size and loads");
     }
     write_json_atomically(summary_file, summary);
     out.finalize();

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <fstream>
+#include <memory>
 /// Uniaxial and diametrical compression between two kinematic plates (docs/theory.md §7,
 /// paper Eqs. 1–4):
 ///   uniaxial     σ = F/(π r²),  ε = (l0 − l)/l0
@@ -47,6 +49,8 @@ class CompressionProtocol final : public Protocol {
   std::string stop_reason() const override { return stop_reason_; }
   double planned_steps(const Simulation& sim) const override;
   double progress(const Simulation& sim) const override;
+  /// curve.csv, one row per sample, each written whole and flushed as it is taken.
+  void open_outputs(OutputDirectory& out) override;
   nlohmann::json finish(OutputDirectory& out, const Simulation& sim) override;
 
   const std::vector<CompressionSample>& samples() const { return samples_; }
@@ -70,6 +74,8 @@ class CompressionProtocol final : public Protocol {
   std::string status_ = "no_failure";
   std::string stop_reason_;
   std::vector<CompressionSample> samples_;
+  std::unique_ptr<std::ofstream> curve_;
+  std::string curve_file_;
 };
 
 /// Writes stress_strain.png with gnuplot (curve, peak, modulus line); false if gnuplot is

@@ -29,6 +29,8 @@ class Protocol {
   virtual double planned_steps(const Simulation& sim) const = 0;
   /// Fraction done by the protocol's own measure (0 if it has none).
   virtual double progress(const Simulation& sim) const = 0;
+  /// Opens the outputs the protocol writes as the run goes (called once, before the first step).
+  virtual void open_outputs(OutputDirectory& out) { (void)out; }
   /// Writes the protocol's outputs (curve, plot) and returns what goes into summary.json.
   virtual nlohmann::json finish(OutputDirectory& out, const Simulation& sim) = 0;
 };
