@@ -335,4 +335,15 @@ for name in ("forces.csv", "breaks.csv", "curve.csv"):
 assert sum(1 for _ in open(os.path.join(d, "curve.csv"))) >= 3, "curve.csv is not written as the run goes"
 EOF
 
+# (n) pack never replaces files unless asked, and refuses a directory as --out.
+printf '{"name": "tiny_lattice", "generator": {"model": "lattice", "params": {"counts": [2, 2, 2], "radius": 1e-3, "spacing": 2.5e-3}}}' >"$work/lattice_spec.json"
+"$pelletdem" pack "$work/lattice_spec.json" --out "$work/packs/tiny.csv" >/dev/null 2>&1 || fail "pack failed"
+before=$(sha256sum "$work/packs/tiny.csv")
+expect_refused "pack over an existing file" "exists; pass --overwrite" \
+  "$pelletdem" pack "$work/lattice_spec.json" --out "$work/packs/tiny.csv"
+[[ $(sha256sum "$work/packs/tiny.csv") == "$before" ]] || fail "a refused pack changed the file"
+"$pelletdem" pack "$work/lattice_spec.json" --out "$work/packs/tiny.csv" --overwrite >/dev/null 2>&1 ||
+  fail "pack --overwrite failed"
+expect_refused "pack into a directory" "is a directory" "$pelletdem" pack "$work/lattice_spec.json" --out "$work/packs/"
+
 echo "cli_end_to_end: all checks passed"

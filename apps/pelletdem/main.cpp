@@ -18,6 +18,7 @@
 #include <pelletdem/packing_csv.hpp>
 #include <pelletdem/packing_spec.hpp>
 #include <pelletdem/run_driver.hpp>
+#include <pelletdem/safe_text.hpp>
 #include <pelletdem/scenario.hpp>
 
 #include "bench.hpp"
@@ -107,15 +108,27 @@ int command_validate(const std::string& file) {
   return 0;
 }
 
-int command_pack(const std::string& file, const std::string& out) {
+int command_pack(const std::string& file, const std::string& out, bool overwrite) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
   const auto spec = pelletdem::load_packing_spec(file, registry);
+  // The three outputs, checked before the (possibly long) generation: never a directory, and
+  // never over an existing file unless asked.
+  if (!out.empty() && (out.back() == '/' || fs::is_directory(out)))
+    throw InputError("--out", "'" + out + "' is a directory; give the packing CSV file's path");
+  if (out.empty()) pelletdem::require_safe_name(spec.name, "/name");
+  const fs::path csv_path = out.empty() ? fs::path(spec.name + ".csv") : fs::path(out);
+  for (const fs::path& f :
+       {csv_path, csv_path.parent_path() / (csv_path.stem().string() + "_radius_distribution.csv"),
+        csv_path.parent_path() / (csv_path.stem().string() + "_report.json")}) {
+    if (fs::exists(fs::symlink_status(f)) && !overwrite)
+      throw InputError("--out", "'" + f.string() + "' exists; pass --overwrite to replace it");
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const auto spheres = pelletdem::generate_packing(spec, registry);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const fs::path csv = out.empty() ? fs::path(spec.name + ".csv") : fs::path(out);
+  const fs::path csv = csv_path;
   if (csv.has_parent_path()) fs::create_directories(csv.parent_path());
   pelletdem::write_packing_csv(csv, spheres);
   auto report =
@@ -131,9 +144,16 @@ int command_pack(const std::string& file, const std::string& out) {
     d << "radius_m,cumulative_mass_fraction\n";
     for (const auto& [r, f] : pelletdem::cumulative_mass_fractions(spheres))
       d << r << ',' << f << '\n';
+    d.flush();
+    if (!d) throw pelletdem::IoError(distribution.string());
   }
   const fs::path json = csv.parent_path() / (csv.stem().string() + "_report.json");
-  std::ofstream(json) << report.dump(2) << "\n";
+  {
+    std::ofstream j(json);
+    j << report.dump(2) << "\n";
+    j.flush();
+    if (!j) throw pelletdem::IoError(json.string());
+  }
   std::printf("packing           %s (%s, seed %llu)\n", spec.name.c_str(), spec.model.c_str(),
               static_cast<unsigned long long>(spec.seed));
   std::printf("spheres           %zu\n", spheres.size());
@@ -281,6 +301,8 @@ int main(int argc, char** argv) {
       app.add_subcommand("pack", "Generate a packing and write it as CSV with its statistics");
   pack->add_option("spec", file, "Packing specification or scenario JSON file")->required();
   pack->add_option("--out", out, "Output CSV file (default <name>.csv)");
+  bool pack_overwrite = false;
+  pack->add_flag("--overwrite", pack_overwrite, "Replace existing output files");
   auto* analyze = app.add_subcommand(
       "analyze", "KPIs of a measured force-displacement curve (CSV: displacement_m, force_N)");
   std::string protocol = "uniaxial";
@@ -359,7 +381,7 @@ int main(int argc, char** argv) {
     if (quiet || sweep_options.quiet) spdlog::set_level(spdlog::level::warn);
     if (*run) return command_run(file, out, threads, quiet, overwrite);
     if (*validate) return command_validate(file);
-    if (*pack) return command_pack(file, out);
+    if (*pack) return command_pack(file, out, pack_overwrite);
     if (*compare) return command_compare(file, out);
     if (*bench) return pelletdem::cli::run_bench(bench_options);
     if (*analyze) return command_analyze(file, protocol, diameter, length);

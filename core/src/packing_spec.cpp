@@ -5,8 +5,8 @@
 
 #include "pelletdem/error.hpp"
 #include "pelletdem/json_file.hpp"
-#include "pelletdem/safe_text.hpp"
 #include "pelletdem/packing_generator.hpp"
+#include "pelletdem/safe_text.hpp"
 #include "pelletdem/scenario.hpp"
 #include "pelletdem/schema_validation.hpp"
 
@@ -45,7 +45,7 @@ PackingSpec load_packing_spec(const std::filesystem::path& file, PluginRegistry&
     validate_against_schema(schema, doc);
     apply_schema_defaults(schema, doc);
     spec.name = doc.value("name", file.stem().string());
-    require_safe_name(spec.name, "/name");  // it names the default output file
+    if (doc.contains("name")) require_safe_name(spec.name, "/name");  // it names the output
     spec.model = doc["generator"]["model"].get<std::string>();
     const PluginInfo* info = registry.find(PluginKind::packing, spec.model);
     if (!info) {
