@@ -346,4 +346,10 @@ expect_refused "pack over an existing file" "exists; pass --overwrite" \
   fail "pack --overwrite failed"
 expect_refused "pack into a directory" "is a directory" "$pelletdem" pack "$work/lattice_spec.json" --out "$work/packs/"
 
+# (o) validate runs the checks run runs: a scenario that nothing would stop is refused by both.
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d["stop"]={"max_wall_time": 10}; json.dump(d,open(sys.argv[2],"w"))' \
+  "$src/scenarios/default.json" "$work/no_stop.json"
+expect_refused "validate without a stop" "/stop: needs end_time or max_steps" "$pelletdem" validate "$work/no_stop.json"
+expect_refused "run without a stop" "/stop: needs end_time or max_steps" "$pelletdem" run "$work/no_stop.json" --out "$work/no_stop"
+
 echo "cli_end_to_end: all checks passed"

@@ -103,8 +103,9 @@ int command_validate(const std::string& file) {
   registry.load_default_locations();
   const auto scenario = pelletdem::load_scenario_file(file, registry);
   auto sim = pelletdem::build_simulation(scenario, registry);
+  const double steps = pelletdem::planned_run_steps(scenario, *sim);  // as `run` checks it
   std::cout << file << ": valid (" << sim->particles.size() << " particles, dt = " << sim->dt
-            << " s)\n";
+            << " s, at most " << steps << " steps)\n";
   return 0;
 }
 

@@ -225,6 +225,20 @@ void write_resolved_scenario(const Scenario& scenario, OutputDirectory& out) {
 
 }  // namespace
 
+double planned_run_steps(const Scenario& scenario, const Simulation& sim) {
+  const Json& stop = scenario.document["stop"];
+  const double max_steps = stop.contains("max_steps") ? stop["max_steps"].get<double>()
+                                                      : std::numeric_limits<double>::infinity();
+  const double end_time = stop.contains("end_time") ? stop["end_time"].get<double>()
+                                                    : std::numeric_limits<double>::infinity();
+  double planned = std::min(max_steps, std::ceil(end_time / sim.dt));
+  if (sim.protocol->planned_steps(sim) > 0.0)
+    planned = std::min(planned, sim.protocol->planned_steps(sim));
+  if (!std::isfinite(planned))
+    throw InputError("/stop", "needs end_time or max_steps (or a compression protocol)");
+  return planned;
+}
+
 void write_json_atomically(const fs::path& file, const Json& value) {
   const fs::path tmp = file.string() + ".tmp";
   {
@@ -247,12 +261,7 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   if (doc["stop"].contains("max_steps")) stop.max_steps = doc["stop"]["max_steps"].get<double>();
   if (doc["stop"].contains("max_wall_time"))
     stop.max_wall_time = doc["stop"]["max_wall_time"].get<double>();
-  double planned_steps = std::min(stop.max_steps, std::ceil(stop.end_time / sim.dt));
-  if (sim.protocol->planned_steps(sim) > 0.0)
-    planned_steps = std::min(planned_steps, sim.protocol->planned_steps(sim));
-  if (!std::isfinite(planned_steps)) {
-    throw InputError("/stop", "needs end_time or max_steps (or a compression protocol)");
-  }
+  const double planned_steps = planned_run_steps(scenario, sim);
   omp_set_num_threads(options.threads);  // results do not depend on it (no parallel reductions)
 
   OutputDirectory out(options.out_dir, options.overwrite);

@@ -152,6 +152,8 @@ SweepRun make_sweep_run(const BaseScenario& base, const std::vector<SweepParamet
   }
   SweepRun run;
   run.values = values;
+  for (std::size_t k = 0; k < parameters.size(); ++k)  // the values as the scenario got them
+    if (parameters[k].integer) run.values[k] = static_cast<double>(std::llround(values[k]));
   run.seed = seed;
   run.packing_seed = packing_seed;
   run.base_dir = base.base_dir;

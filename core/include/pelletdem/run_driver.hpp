@@ -2,8 +2,8 @@
 #pragma once
 /// Runs a built simulation to its stop criterion and writes the outputs:
 /// scenario.json (the resolved scenario), forces.csv (geometry force time
-/// series), a VTK particle series, and summary.json — written last, through a temporary file and a rename, so an
-/// interrupted run never leaves a summary that looks complete.
+/// series), a VTK particle series, and summary.json — written last, through a temporary file and a
+/// rename, so an interrupted run never leaves a summary that looks complete.
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -22,6 +22,10 @@ struct RunOptions {
 /// Returns the summary (also written to out_dir/summary.json). On instability the summary
 /// says so (status "unstable", step, cause) and the RunError is rethrown.
 nlohmann::json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions& options);
+
+/// The number of steps the run plans (its stop criteria, or the compression protocol's
+/// max_strain). Throws InputError("/stop", …) when nothing would stop the run.
+double planned_run_steps(const Scenario& scenario, const Simulation& sim);
 
 /// Writes JSON through `<file>.tmp` and an atomic rename.
 void write_json_atomically(const std::filesystem::path& file, const nlohmann::json& value);
