@@ -111,9 +111,9 @@ c = json.load(open(os.path.join(d, "calibration.json")))
 eb = c["parameters"]["/bond/params/youngs_modulus"]
 exact = 4 * 300e6 * 5 / (6 * math.pi)
 print(f"calibrated E_b = {eb:.6g} Pa, analytic {exact:.6g} Pa, error {100 * abs(eb / exact - 1):.3f} %")
-assert abs(eb / exact - 1) < 0.01, eb
+assert abs(eb / exact - 1) < 0.003, eb  # measured 0.05 %; the block's own E is exact to 0.06 %
 assert c["every_kpi_within_1_sigma"] is True
-assert abs(c["kpis"]["uniaxial"]["youngs_modulus"]["mean"] / 300e6 - 1) < 0.01
+assert abs(c["kpis"]["uniaxial"]["youngs_modulus"]["mean"] / 300e6 - 1) < 0.002
 history = list(csv.DictReader(open(os.path.join(d, "history.csv"))))
 assert len(history) == c["evaluations"] and history[0]["phase"] == "screening"
 assert c["sensitivity"][0]["src"]["bond_E_Pa"] > 0.9  # E rises with E_b

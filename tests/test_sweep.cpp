@@ -45,15 +45,28 @@ Json block_sweep() {
               {"design", {{"type", "list"}, {"values", {{2e8}, {4e8}}}}}};
 }
 
-std::string error_of_sweep(const Json& doc) {
-  try {
-    const auto spec =
-        load_sweep_file(write_beside_fixtures(doc, "sweep.json"), test::builtin_registry());
-    expand_sweep(spec, test::builtin_registry());
-  } catch (const InputError& e) {
-    return e.what();
+/// A malformed input: an edit of a good document and the start of the one-line error.
+struct BadFile {
+  const char* what;
+  std::function<void(Json&)> edit;
+  const char* expected;
+};
+
+/// Applies each edit to `good`, loads the result with `load`, and checks the error line.
+void check_bad_files(const Json& good, const std::vector<BadFile>& cases,
+                     const std::function<void(const Json&)>& load) {
+  for (const auto& c : cases) {
+    Json doc = good;
+    c.edit(doc);
+    std::string error = "<no error>";
+    try {
+      load(doc);
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+    INFO(c.what << ": " << error);
+    CHECK(error.rfind(c.expected, 0) == 0);
   }
-  return "<no error>";
 }
 
 }  // namespace
@@ -152,12 +165,7 @@ TEST_CASE("Strength seeds vary on one packing; packing seeds vary the packing", 
 }
 
 TEST_CASE("Bad sweep files are refused naming the pointer", "[sweep][errors]") {
-  struct Case {
-    const char* what;
-    std::function<void(Json&)> edit;
-    const char* expected;  // start of the error line
-  };
-  const std::vector<Case> cases = {
+  const std::vector<BadFile> cases = {
       {"no base", [](Json& d) { d.erase("base"); }, "/base"},
       {"missing base file", [](Json& d) { d["base"] = "nope.json"; }, "/base: file not found"},
       {"unknown design", [](Json& d) { d["design"]["type"] = "random"; }, "/design/type"},
@@ -199,23 +207,16 @@ TEST_CASE("Bad sweep files are refused naming the pointer", "[sweep][errors]") {
        [](Json& d) { d["parameters"][0]["multiply"] = {"/bond/params/tensile_strength"}; },
        "/parameters/0"},
   };
-  for (const auto& c : cases) {
-    Json doc = block_sweep();
-    c.edit(doc);
-    const std::string error = error_of_sweep(doc);
-    INFO(c.what << ": " << error);
-    CHECK(error.rfind(c.expected, 0) == 0);
-  }
+  check_bad_files(block_sweep(), cases, [](const Json& doc) {
+    const auto spec =
+        load_sweep_file(write_beside_fixtures(doc, "sweep.json"), test::builtin_registry());
+    expand_sweep(spec, test::builtin_registry());
+  });
 }
 
 TEST_CASE("Bad calibration files are refused naming the pointer", "[calibration][errors]") {
   const Json good = Json::parse(std::ifstream(kFixtures / "block_calibration.json"));
-  struct Case {
-    const char* what;
-    std::function<void(Json&)> edit;
-    const char* expected;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<BadFile> cases = {
       {"target without sd",
        [](Json& d) {
          d["targets"]["inline"]["uniaxial"]["E_MPa"] = {300, 0};
@@ -255,18 +256,9 @@ TEST_CASE("Bad calibration files are refused naming the pointer", "[calibration]
        },
        "/overrides: make an invalid scenario: /bond/params/poisson_ratio"},
   };
-  for (const auto& c : cases) {
-    Json doc = good;
-    c.edit(doc);
-    std::string error = "<no error>";
-    try {
-      load_calibration_file(write_beside_fixtures(doc, "cal.json"), test::builtin_registry());
-    } catch (const InputError& e) {
-      error = e.what();
-    }
-    INFO(c.what << ": " << error);
-    CHECK(error.rfind(c.expected, 0) == 0);
-  }
+  check_bad_files(good, cases, [](const Json& doc) {
+    load_calibration_file(write_beside_fixtures(doc, "cal.json"), test::builtin_registry());
+  });
   // Targets from the paper's tables, as a user's file would give them.
   Json doc = good;
   doc["targets"] = {

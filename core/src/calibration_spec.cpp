@@ -49,19 +49,8 @@ std::map<std::string, Target> test_targets(const Json& entry, const std::string&
 void apply_overrides(BaseScenario& base, const Json& overrides, PluginRegistry& registry) {
   if (overrides.empty()) return;
   Json doc = base.document;
-  for (const auto& [pointer, value] : overrides.items()) {
-    Json::json_pointer p;
-    try {
-      p = Json::json_pointer(pointer);
-    } catch (const Json::exception&) {
-      throw InputError("/overrides", "'" + pointer + "' is not a JSON pointer");
-    }
-    if (!doc.contains(p) &&
-        !(doc.contains(p.parent_pointer()) && doc[p.parent_pointer()].is_object()))
-      throw InputError("/overrides", "the scenario has no " + p.parent_pointer().to_string() +
-                                         " to hold " + pointer);
-    doc[p] = value;
-  }
+  for (const auto& [pointer, value] : overrides.items())
+    set_scenario_value(doc, pointer, value, "/overrides");
   try {
     base.document = load_scenario(doc, base.base_dir, registry).document;
   } catch (const InputError& e) {
@@ -80,10 +69,8 @@ const std::vector<KpiDefinition>& compression_kpis() {
 }
 
 CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& registry) {
-  Json doc = read_json_file(file, "/");
   static const Json schema = parse_schema_text(pelletdem_schema_calibration, "calibration");
-  validate_against_schema(schema, doc);
-  apply_schema_defaults(schema, doc);
+  const Json doc = load_validated_file(file, schema);
   CalibrationSpec spec;
   spec.document = doc;
   spec.file = file;

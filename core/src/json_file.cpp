@@ -13,20 +13,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-/// RFC 6901 token: '~' → "~0", '/' → "~1".
-std::string escape_token(const std::string& t) {
-  std::string out;
-  for (char c : t) {
-    if (c == '~')
-      out += "~0";
-    else if (c == '/')
-      out += "~1";
-    else
-      out += c;
-  }
-  return out;
-}
-
 /// Tracks where the parser is, to name a repeated key by its pointer.
 class DuplicateKeyCheck {
  public:
@@ -64,11 +50,10 @@ class DuplicateKeyCheck {
     std::string key;
     std::size_t index;
   };
-  std::string pointer() const {
-    std::string p;
-    for (const Frame& f : frames_)
-      p += "/" + (f.object ? escape_token(f.key) : std::to_string(f.index));
-    return p;
+  std::string pointer() const {  // json_pointer escapes each token (RFC 6901)
+    Json::json_pointer p;
+    for (const Frame& f : frames_) p.push_back(f.object ? f.key : std::to_string(f.index));
+    return p.to_string();
   }
   std::vector<Frame> frames_;
 };

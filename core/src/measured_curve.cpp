@@ -74,7 +74,8 @@ std::vector<CurvePoint> read_measured_curve(const std::filesystem::path& file,
   // a negative strain.
   constexpr std::size_t kMinimumPoints = 10;
   if (curve.size() < kMinimumPoints)
-    throw InputError(name, std::to_string(curve.size()) + " data rows; the analysis needs at least " +
+    throw InputError(name, std::to_string(curve.size()) +
+                               " data rows; the analysis needs at least " +
                                std::to_string(kMinimumPoints));
   for (std::size_t k = 1; k < curve.size(); ++k) {
     if (curve[k].strain < curve[k - 1].strain)

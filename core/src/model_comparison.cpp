@@ -8,8 +8,8 @@
 
 #include "pelletdem/compression_protocol.hpp"
 #include "pelletdem/error.hpp"
-#include "pelletdem/safe_text.hpp"
 #include "pelletdem/random.hpp"
+#include "pelletdem/safe_text.hpp"
 #include "pelletdem/scenario.hpp"
 
 namespace pelletdem {
@@ -326,7 +326,8 @@ void write_comparison(const std::vector<ComparisonRow>& rows, const std::filesys
         "|\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     csv << csv_field(r.case_name) << ',' << csv_field(r.model) << ',' << csv_field(r.quantity)
-        << ',' << r.measured << ',' << r.reference << ',' << r.error << ',' << r.tolerance << ',' << r.verdict << '\n';
+        << ',' << r.measured << ',' << r.reference << ',' << r.error << ',' << r.tolerance << ','
+        << r.verdict << '\n';
     md << "| " << r.case_name << " | " << r.model << " | " << r.quantity << " | " << r.measured
        << " | ";
     if (std::isnan(r.reference))

@@ -39,6 +39,15 @@ struct StopCriteria {
   }
 };
 
+StopCriteria stop_criteria(const Json& doc) {
+  StopCriteria stop;
+  const Json& s = doc["stop"];
+  if (s.contains("end_time")) stop.end_time = s["end_time"].get<double>();
+  if (s.contains("max_steps")) stop.max_steps = s["max_steps"].get<double>();
+  if (s.contains("max_wall_time")) stop.max_wall_time = s["max_wall_time"].get<double>();
+  return stop;
+}
+
 class ForceSeries {
  public:
   ForceSeries(const fs::path& file, const Simulation& sim) : file_(file.string()), out_(file) {
@@ -226,12 +235,8 @@ void write_resolved_scenario(const Scenario& scenario, OutputDirectory& out) {
 }  // namespace
 
 double planned_run_steps(const Scenario& scenario, const Simulation& sim) {
-  const Json& stop = scenario.document["stop"];
-  const double max_steps = stop.contains("max_steps") ? stop["max_steps"].get<double>()
-                                                      : std::numeric_limits<double>::infinity();
-  const double end_time = stop.contains("end_time") ? stop["end_time"].get<double>()
-                                                    : std::numeric_limits<double>::infinity();
-  double planned = std::min(max_steps, std::ceil(end_time / sim.dt));
+  const StopCriteria stop = stop_criteria(scenario.document);
+  double planned = std::min(stop.max_steps, std::ceil(stop.end_time / sim.dt));
   if (sim.protocol->planned_steps(sim) > 0.0)
     planned = std::min(planned, sim.protocol->planned_steps(sim));
   if (!std::isfinite(planned))
@@ -256,11 +261,7 @@ void write_json_atomically(const fs::path& file, const Json& value) {
 
 Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions& options) {
   const Json& doc = scenario.document;
-  StopCriteria stop;
-  if (doc["stop"].contains("end_time")) stop.end_time = doc["stop"]["end_time"].get<double>();
-  if (doc["stop"].contains("max_steps")) stop.max_steps = doc["stop"]["max_steps"].get<double>();
-  if (doc["stop"].contains("max_wall_time"))
-    stop.max_wall_time = doc["stop"]["max_wall_time"].get<double>();
+  const StopCriteria stop = stop_criteria(doc);
   const double planned_steps = planned_run_steps(scenario, sim);
   omp_set_num_threads(options.threads);  // results do not depend on it (no parallel reductions)
 

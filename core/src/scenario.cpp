@@ -7,12 +7,12 @@
 #include <set>
 
 #include "pelletdem/error.hpp"
-#include "pelletdem/safe_text.hpp"
 #include "pelletdem/format.hpp"
 #include "pelletdem/json_file.hpp"
 #include "pelletdem/neighbor_list.hpp"
 #include "pelletdem/packing_csv.hpp"
 #include "pelletdem/packing_generator.hpp"
+#include "pelletdem/safe_text.hpp"
 #include "pelletdem/schema_validation.hpp"
 #include "pelletdem/spatial_order.hpp"
 #include "pelletdem/timestep.hpp"

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/json_file.hpp"
 
 namespace pelletdem {
 namespace {
@@ -229,6 +230,13 @@ Json parse_schema_text(const char* text, const std::string& name) {
   } catch (const Json::parse_error& e) {
     throw std::logic_error("embedded schema '" + name + "' is not valid JSON: " + e.what());
   }
+}
+
+Json load_validated_file(const std::filesystem::path& file, const Json& schema) {
+  Json doc = read_json_file(file);
+  validate_against_schema(schema, doc);
+  apply_schema_defaults(schema, doc);
+  return doc;
 }
 
 }  // namespace pelletdem

@@ -6,7 +6,6 @@
 
 #include "pelletdem/design.hpp"
 #include "pelletdem/error.hpp"
-#include "pelletdem/json_file.hpp"
 #include "pelletdem/safe_text.hpp"
 #include "pelletdem/scenario.hpp"
 #include "pelletdem/schema_validation.hpp"
@@ -39,17 +38,6 @@ Json::json_pointer parse_pointer(const std::string& text, const std::string& whe
   }
 }
 
-/// The scenario location a value goes to must exist in the base (with its defaults), or be a
-/// new key of an existing object: a misspelt pointer is an error, never a silent new key.
-void set_value(Json& doc, const std::string& pointer, const Json& value, const std::string& where) {
-  const auto p = parse_pointer(pointer, where);
-  if (!doc.contains(p) &&
-      (!doc.contains(p.parent_pointer()) || !doc[p.parent_pointer()].is_object()))
-    throw InputError(
-        where, "the scenario has no " + p.parent_pointer().to_string() + " to hold " + pointer);
-  doc[p] = value;
-}
-
 void multiply_value(Json& doc, const std::string& pointer, double factor,
                     const std::string& where) {
   const auto p = parse_pointer(pointer, where);
@@ -59,6 +47,16 @@ void multiply_value(Json& doc, const std::string& pointer, double factor,
 }
 
 }  // namespace
+
+void set_scenario_value(Json& doc, const std::string& pointer, const Json& value,
+                        const std::string& where) {
+  const auto p = parse_pointer(pointer, where);
+  if (!doc.contains(p) &&
+      (!doc.contains(p.parent_pointer()) || !doc[p.parent_pointer()].is_object()))
+    throw InputError(
+        where, "the scenario has no " + p.parent_pointer().to_string() + " to hold " + pointer);
+  doc[p] = value;
+}
 
 double SweepParameter::from_unit(double u) const {
   const double lo = *min, hi = *max;
@@ -135,7 +133,7 @@ SweepRun make_sweep_run(const BaseScenario& base, const std::vector<SweepParamet
     if (!p.pointer.empty()) {
       const Json v =
           p.integer ? Json(static_cast<std::int64_t>(std::llround(values[k]))) : Json(values[k]);
-      set_value(doc, p.pointer, v, where + " (" + p.pointer + ")");
+      set_scenario_value(doc, p.pointer, v, where + " (" + p.pointer + ")");
     }
     for (const auto& m : p.multiply) multiply_value(doc, m, values[k], where + " (" + m + ")");
   }
@@ -175,10 +173,8 @@ SweepRun make_sweep_run(const BaseScenario& base, const std::vector<SweepParamet
 }
 
 SweepSpec load_sweep_file(const fs::path& file, PluginRegistry& registry) {
-  Json doc = read_json_file(file, "/");
   static const Json schema = parse_schema_text(pelletdem_schema_sweep, "sweep");
-  validate_against_schema(schema, doc);
-  apply_schema_defaults(schema, doc);
+  const Json doc = load_validated_file(file, schema);
   SweepSpec spec;
   spec.document = doc;
   spec.name = doc["name"].get<std::string>();

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/vtk_writer.hpp"
 
-#include "pelletdem/error.hpp"
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
+
+#include "pelletdem/error.hpp"
 
 namespace pelletdem {
 namespace {

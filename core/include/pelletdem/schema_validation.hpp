@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <filesystem>
 /// JSON Schema validation (valijson, draft 7) with one-line errors that name
 /// the JSON pointer and the rule, and default filling from the schema.
 #include <nlohmann/json.hpp>
@@ -17,5 +18,9 @@ void apply_schema_defaults(const nlohmann::json& schema, nlohmann::json& instanc
 
 /// Parses embedded schema text; a malformed schema is a programming error (std::logic_error).
 nlohmann::json parse_schema_text(const char* text, const std::string& name);
+
+/// Reads a JSON input file (read_json_file: duplicate keys refused), validates it against
+/// `schema` and fills the schema's defaults.
+nlohmann::json load_validated_file(const std::filesystem::path& file, const nlohmann::json& schema);
 
 }  // namespace pelletdem

@@ -33,6 +33,12 @@ struct SweepParameter {
   double to_unit(double value) const;
 };
 
+/// Sets `value` at `pointer` in a scenario document. The place must exist, or be a new key of
+/// an existing object: a misspelt pointer is an InputError naming `where`, never a silently
+/// added key.
+void set_scenario_value(nlohmann::json& doc, const std::string& pointer,
+                        const nlohmann::json& value, const std::string& where);
+
 /// A base scenario, validated, with its defaults; edits apply to this document.
 struct BaseScenario {
   std::filesystem::path file;
