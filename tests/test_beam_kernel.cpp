@@ -88,7 +88,7 @@ struct KernelCase {
     broke.assign(kBonds, 0);
   }
 
-  KernelArgs args() {
+  KernelArgs args(BendingMoment moment = BendingMoment::larger_end, double shear_factor = 1.0) {
     return KernelArgs{first.data(),
                       second.data(),
                       live.data(),
@@ -108,7 +108,9 @@ struct KernelCase {
                       1e-7,
                       0.05,
                       true,
-                      true};
+                      true,
+                      moment,
+                      shear_factor};
   }
 };
 
@@ -131,11 +133,12 @@ void require_identical(const KernelCase& x, const KernelCase& y) {
 
 }  // namespace
 
-TEST_CASE("The bond kernel is bit-identical on every instruction set and for any split",
-          "[bond][kernel]") {
+namespace {
+
+void check_kernel_identity(BendingMoment moment, double shear_factor) {
   KernelCase reference;
   const KernelCase initial = reference;
-  update_bonds(KernelIsa::baseline, reference.args(), 0, KernelCase::kBonds);
+  update_bonds(KernelIsa::baseline, reference.args(moment, shear_factor), 0, KernelCase::kBonds);
 
   // The case exercises what it should: some bonds break, broken bonds keep their state.
   std::size_t breaking = 0;
@@ -158,7 +161,7 @@ TEST_CASE("The bond kernel is bit-identical on every instruction set and for any
       continue;
     }
     KernelCase other = initial;
-    update_bonds(isa, other.args(), 0, KernelCase::kBonds);
+    update_bonds(isa, other.args(moment, shear_factor), 0, KernelCase::kBonds);
     require_identical(reference, other);
   }
   // Ranges that cut vectors and blocks anywhere.
@@ -169,7 +172,16 @@ TEST_CASE("The bond kernel is bit-identical on every instruction set and for any
                                {260, 261},
                                {261, 640},
                                {640, KernelCase::kBonds}}) {
-    update_bonds(best, split.args(), b0, b1);
+    update_bonds(best, split.args(moment, shear_factor), b0, b1);
   }
   require_identical(reference, split);
+}
+
+}  // namespace
+
+TEST_CASE("The bond kernel is bit-identical on every instruction set and for any split",
+          "[bond][kernel]") {
+  check_kernel_identity(BendingMoment::larger_end, 1.0);
+  check_kernel_identity(BendingMoment::mean_of_ends, 4.0 / 3.0);
+  check_kernel_identity(BendingMoment::mid_span, 1.0);
 }

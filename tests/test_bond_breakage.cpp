@@ -19,13 +19,16 @@ const nlohmann::json kExactStrengths = {{"breakage", true},         {"tensile_co
                                         {"tensile_strength", 35e6}, {"compressive_strength", 70e6},
                                         {"shear_strength", 15e6}};
 
-/// A clamped α and a kinematic β with the given motion; returns the simulation.
-std::unique_ptr<Simulation> driven_pair(const Vec3& v_beta, const Vec3& w_alpha,
-                                        const Vec3& w_beta) {
+/// A clamped α and a kinematic β with the given motion; returns the simulation. `options` are
+/// further bond parameters (failure-criterion choices, other strengths).
+std::unique_ptr<Simulation> driven_pair(const Vec3& v_beta, const Vec3& w_alpha, const Vec3& w_beta,
+                                        const nlohmann::json& options = nlohmann::json::object()) {
+  nlohmann::json params = kExactStrengths;
+  for (const auto& [k, v] : options.items()) params[k] = v;
   auto doc =
       test::bonded_scenario({sphere(Vec3::Zero(), Chain::r, Vec3::Zero(), w_alpha, true),
                              sphere(Vec3(Chain::length, 0, 0), Chain::r, v_beta, w_beta, true)},
-                            1.0001, kExactStrengths);
+                            1.0001, params);
   return test::build(doc);
 }
 
@@ -92,6 +95,59 @@ TEST_CASE("T7d bending break by opposite end rotations, tension flag only", "[bo
   REQUIRE(step > 0);
   CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
   CHECK(sim->breaks.front().event.modes == kTension);
+}
+
+TEST_CASE("T7e the three bending-moment definitions of the failure check (A11 options)",
+          "[bond][T7e]") {
+  // α clamped, β rotated about z at w: the end moments are M_β = k (4+Φ)/(1+Φ) θ and
+  // M_α = k (2−Φ)/(1+Φ) θ with k = E I/L (docs/theory.md §3.2), so the tensile limit
+  // M r/I = S_T is reached at θ* = S_T I/(r c) with c the definition's moment per radian.
+  const double w = 50.0;
+  const double k = Chain::youngs * Chain::inertia() / Chain::length;
+  const double phi = Chain::phi();
+  const double near = k * (4.0 + phi) / (1.0 + phi), far = k * (2.0 - phi) / (1.0 + phi);
+  const double limit_moment = 35e6 * Chain::inertia() / Chain::r;
+  for (const auto& [name, per_radian] :
+       {std::pair<const char*, double>{"larger_end", std::max(std::fabs(near), std::fabs(far))},
+        {"mean_of_ends", 0.5 * (std::fabs(near) + std::fabs(far))},
+        {"mid_span", 0.5 * std::fabs(near - far)}}) {
+    INFO(name);
+    auto sim = driven_pair(Vec3::Zero(), Vec3::Zero(), Vec3(0, 0, w), {{"bending_moment", name}});
+    const auto expected = analytic_step(limit_moment / per_radian, w * sim->dt);
+    const auto step = run_to_break(*sim, expected + 1000);
+    REQUIRE(step > 0);
+    CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
+    CHECK(sim->breaks.front().event.modes == kTension);
+  }
+  // mid_span is the relative-rotation moment E I Δθ/L exactly.
+  CHECK(0.5 * std::fabs(near - far) == Approx(k).epsilon(1e-12));
+}
+
+TEST_CASE("T7f shear stress V/A or the solid-circle peak 4V/(3A)", "[bond][T7f]") {
+  // β moved sideways by d: V = 12 k d/(L²(1+Φ)) and both end moments 6 k d/(L(1+Φ)), so
+  // τ/σ_t = c_V r/(2L) = c_V/4; with S_S = 5 MPa the shear limit comes first (σ_t ≤ 20 MPa
+  // < S_T), at d* = S_S A (L²(1+Φ))/(12 k c_V).
+  const double v = 1e-3;
+  const double k = Chain::youngs * Chain::inertia() / Chain::length;
+  const double shear_stiffness = 12.0 * k / (Chain::length * Chain::length * (1.0 + Chain::phi()));
+  std::uint64_t steps[2] = {0, 0};
+  int n = 0;
+  for (const auto& [name, factor] :
+       {std::pair<const char*, double>{"mean", 1.0}, {"solid_circle_peak", 4.0 / 3.0}}) {
+    INFO(name);
+    auto sim = driven_pair(Vec3(0, v, 0), Vec3::Zero(), Vec3::Zero(),
+                           {{"shear_stress", name}, {"shear_strength", 5e6}});
+    const double d = 5e6 * Chain::area() / (factor * shear_stiffness);
+    const auto expected = analytic_step(d, v * sim->dt);
+    const auto step = run_to_break(*sim, 2 * expected);
+    REQUIRE(step > 0);
+    // The chord turns by d/L ≈ 0.04 rad on the way: 0.2 % is the geometric nonlinearity.
+    CHECK(static_cast<double>(step) == Approx(static_cast<double>(expected)).epsilon(2e-3));
+    CHECK(sim->breaks.front().event.modes == kShear);
+    steps[n++] = step;
+  }
+  CHECK(static_cast<double>(steps[1]) / static_cast<double>(steps[0]) ==
+        Approx(0.75).epsilon(2e-3));
 }
 
 namespace {

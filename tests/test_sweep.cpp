@@ -164,6 +164,37 @@ TEST_CASE("Strength seeds vary on one packing; packing seeds vary the packing", 
   CHECK(runs[3].document["particles"]["packing_seed"] == 4);
 }
 
+TEST_CASE("Choice parameters set discrete options; overrides apply to every run", "[sweep]") {
+  Json doc = block_sweep();
+  doc["parameters"] = {
+      {{"name", "moment"},
+       {"pointer", "/bond/params/bending_moment"},
+       {"choices", {"larger_end", "mean_of_ends", "mid_span"}}},
+      {{"pointer", "/bond/params/shared_normal_draw"}, {"choices", {false, true}}}};
+  doc["design"] = {{"type", "grid"}};
+  doc["overrides"] = {{"/bond/params/tensile_strength", 5e7}};
+  const auto spec =
+      load_sweep_file(write_beside_fixtures(doc, "sweep.json"), test::builtin_registry());
+  const auto runs = expand_sweep(spec, test::builtin_registry());
+  REQUIRE(runs.size() == 6);  // every option of each by default
+  std::set<std::pair<std::string, bool>> seen;
+  for (const auto& r : runs) {
+    const Json& b = r.document["bond"]["params"];
+    CHECK(b["tensile_strength"].get<double>() == 5e7);
+    seen.insert({b["bending_moment"].get<std::string>(), b["shared_normal_draw"].get<bool>()});
+    CHECK(spec.parameters[0].display(r.values[0]) == b["bending_moment"].get<std::string>());
+  }
+  CHECK(seen.size() == 6);
+  CHECK(spec.parameters[1].display(1.0) == "true");
+  // A list design names options by index.
+  doc["design"] = {{"type", "list"}, {"values", {{2, 0}}}};
+  const auto listed = expand_sweep(
+      load_sweep_file(write_beside_fixtures(doc, "sweep.json"), test::builtin_registry()),
+      test::builtin_registry());
+  REQUIRE(listed.size() == 1);
+  CHECK(listed[0].document["bond"]["params"]["bending_moment"] == "mid_span");
+}
+
 TEST_CASE("Bad sweep files are refused naming the pointer", "[sweep][errors]") {
   const std::vector<BadFile> cases = {
       {"no base", [](Json& d) { d.erase("base"); }, "/base"},
@@ -203,6 +234,31 @@ TEST_CASE("Bad sweep files are refused naming the pointer", "[sweep][errors]") {
        },
        "/realisations/packing_seeds"},
       {"unsafe name", [](Json& d) { d["name"] = "../x"; }, "/name"},
+      {"choice index out of range",
+       [](Json& d) {
+         d["parameters"][0] = {{"pointer", "/bond/params/bending_moment"},
+                               {"choices", {"larger_end", "mid_span"}}};
+         d["design"]["values"] = {{0.0}, {2.0}};
+       },
+       "/design/values/1/0: must be an index into the choices"},
+      {"choice grid value out of range",
+       [](Json& d) {
+         d["parameters"][0] = {{"pointer", "/bond/params/bending_moment"},
+                               {"choices", {"larger_end"}},
+                               {"values", {1}}};
+       },
+       "/parameters/0/values/0: must be an index into choices"},
+      {"choice that the bond model refuses",
+       [](Json& d) {
+         d["parameters"][0] = {{"pointer", "/bond/params/bending_moment"}, {"choices", {"middle"}}};
+         d["design"] = {{"type", "grid"}};
+       },
+       "/design (point 0): the scenario it makes is invalid: /bond/params/bending_moment"},
+      {"override at a misspelt pointer",
+       [](Json& d) {
+         d["overrides"] = {{"/bond/parms/x", 1}};
+       },
+       "/overrides/~1bond~1parms~1x: the scenario has no /bond/parms"},
       {"pointer and multiply together",
        [](Json& d) { d["parameters"][0]["multiply"] = {"/bond/params/tensile_strength"}; },
        "/parameters/0"},
@@ -249,7 +305,7 @@ TEST_CASE("Bad calibration files are refused naming the pointer", "[calibration]
        [](Json& d) {
          d["overrides"] = {{"/bond/parms/x", 1}};
        },
-       "/overrides: the scenario has no /bond/parms"},
+       "/overrides/~1bond~1parms~1x: the scenario has no /bond/parms"},
       {"override that breaks the scenario",
        [](Json& d) {
          d["overrides"] = {{"/bond/params/poisson_ratio", 7}};

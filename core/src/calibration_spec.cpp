@@ -45,19 +45,6 @@ std::map<std::string, Target> test_targets(const Json& entry, const std::string&
   return out;
 }
 
-/// Sets each override in the base scenario and validates it again.
-void apply_overrides(BaseScenario& base, const Json& overrides, PluginRegistry& registry) {
-  if (overrides.empty()) return;
-  Json doc = base.document;
-  for (const auto& [pointer, value] : overrides.items())
-    set_scenario_value(doc, pointer, value, "/overrides");
-  try {
-    base.document = load_scenario(doc, base.base_dir, registry).document;
-  } catch (const InputError& e) {
-    throw InputError("/overrides", "make an invalid scenario: " + std::string(e.what()));
-  }
-}
-
 }  // namespace
 
 const std::vector<KpiDefinition>& compression_kpis() {
@@ -80,7 +67,7 @@ CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& regi
   for (const auto& [test, path] : doc["tests"].items()) {
     spec.tests[test] =
         load_base_scenario(dir / path.get<std::string>(), registry, "/tests/" + test);
-    apply_overrides(spec.tests[test], doc["overrides"], registry);
+    apply_overrides(spec.tests[test], doc["overrides"], registry, "/overrides");
     const Json& protocol = spec.tests[test].document["protocol"];
     if (protocol.value("type", "free") != test)
       throw InputError("/tests/" + test, "the scenario's protocol is '" +

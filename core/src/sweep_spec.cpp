@@ -58,6 +58,17 @@ void set_scenario_value(Json& doc, const std::string& pointer, const Json& value
   doc[p] = value;
 }
 
+std::string SweepParameter::display(double value) const {
+  if (!choices.empty()) {
+    const auto k = static_cast<std::size_t>(std::llround(value));
+    if (k < choices.size())
+      return choices[k].is_string() ? choices[k].get<std::string>() : choices[k].dump();
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", value);
+  return buf;
+}
+
 double SweepParameter::from_unit(double u) const {
   const double lo = *min, hi = *max;
   const double v0 =
@@ -92,6 +103,19 @@ BaseScenario load_base_scenario(const fs::path& file, PluginRegistry& registry,
   return base;
 }
 
+void apply_overrides(BaseScenario& base, const Json& overrides, PluginRegistry& registry,
+                     const std::string& at) {
+  if (overrides.empty()) return;
+  Json doc = base.document;
+  for (const auto& [pointer, value] : overrides.items())
+    set_scenario_value(doc, pointer, value, (Json::json_pointer(at) / pointer).to_string());
+  try {
+    base.document = load_scenario(doc, base.base_dir, registry).document;
+  } catch (const InputError& e) {
+    throw InputError(at, "make an invalid scenario: " + std::string(e.what()));
+  }
+}
+
 std::vector<SweepParameter> parse_sweep_parameters(const Json& array, const std::string& at) {
   std::vector<SweepParameter> out;
   for (std::size_t k = 0; k < array.size(); ++k) {
@@ -108,8 +132,29 @@ std::vector<SweepParameter> parse_sweep_parameters(const Json& array, const std:
     p.log_scale = j.value("scale", "linear") == "log";
     p.integer = j.value("integer", false);
     if (j.contains("values")) p.values = j["values"].get<std::vector<double>>();
+    if (j.contains("choices")) {
+      if (p.pointer.empty()) throw InputError(ptr + "/choices", "needs a pointer to set");
+      if (j.contains("min") || j.contains("max") || j.contains("multiply"))
+        throw InputError(ptr + "/choices", "goes without min, max and multiply");
+      p.choices = j["choices"].get<std::vector<Json>>();
+      p.integer = true;  // the value is an index
+      p.min = 0.0;
+      p.max = static_cast<double>(p.choices.size() - 1);
+      if (p.values.empty()) {
+        for (std::size_t c = 0; c < p.choices.size(); ++c)
+          p.values.push_back(static_cast<double>(c));
+      }
+      for (std::size_t v = 0; v < p.values.size(); ++v) {
+        const double x = p.values[v];
+        if (x != std::floor(x) || x < 0.0 || x > *p.max)
+          throw InputError(
+              ptr + "/values/" + std::to_string(v),
+              "must be an index into choices, 0 to " + std::to_string(p.choices.size() - 1));
+      }
+    }
     if (p.min.has_value() != p.max.has_value()) throw InputError(ptr, "min and max go together");
-    if (p.min && !(*p.min < *p.max)) throw InputError(ptr + "/max", "must be greater than min");
+    if (p.min && p.choices.empty() && !(*p.min < *p.max))
+      throw InputError(ptr + "/max", "must be greater than min");
     if (p.min && p.log_scale && !(*p.min > 0.0))
       throw InputError(ptr + "/min", "must be > 0 for a log scale");
     for (const auto& q : out) {
@@ -130,7 +175,15 @@ SweepRun make_sweep_run(const BaseScenario& base, const std::vector<SweepParamet
     const SweepParameter& p = parameters[k];
     if (!std::isfinite(values[k]))
       throw InputError(where + "/" + std::to_string(k), "is not a finite number");
-    if (!p.pointer.empty()) {
+    if (!p.choices.empty()) {
+      const double x = values[k];
+      if (x != std::floor(x) || x < 0.0 || x >= static_cast<double>(p.choices.size()))
+        throw InputError(where + "/" + std::to_string(k), "must be an index into the choices of " +
+                                                              p.name + ", 0 to " +
+                                                              std::to_string(p.choices.size() - 1));
+      set_scenario_value(doc, p.pointer, p.choices[static_cast<std::size_t>(x)],
+                         where + " (" + p.pointer + ")");
+    } else if (!p.pointer.empty()) {
       const Json v =
           p.integer ? Json(static_cast<std::int64_t>(std::llround(values[k]))) : Json(values[k]);
       set_scenario_value(doc, p.pointer, v, where + " (" + p.pointer + ")");
@@ -181,6 +234,8 @@ SweepSpec load_sweep_file(const fs::path& file, PluginRegistry& registry) {
   require_safe_name(spec.name, "/name");
   const fs::path dir = fs::absolute(file).parent_path();
   spec.base = load_base_scenario(dir / doc["base"].get<std::string>(), registry, "/base");
+  if (doc.contains("overrides"))
+    apply_overrides(spec.base, doc["overrides"], registry, "/overrides");
   spec.parameters = parse_sweep_parameters(doc["parameters"], "/parameters");
   const Json& design = doc["design"];
   const std::string type = design["type"].get<std::string>();

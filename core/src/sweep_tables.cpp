@@ -68,11 +68,8 @@ void write_sweep_tables(const fs::path& dir, const std::string& title,
       const SweepRun& r = runs[i];
       const RunOutcome& o = outcomes[i];
       csv << i << ',' << r.point << ',' << r.hash << ',' << csv_field(r.label);
-      for (double v : r.values) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%.10g", v);
-        csv << ',' << buf;
-      }
+      for (std::size_t k = 0; k < r.values.size(); ++k)
+        csv << ',' << csv_field(parameters[k].display(r.values[k]));
       csv << ',' << r.seed << ',' << (r.packing_seed ? std::to_string(*r.packing_seed) : "") << ','
           << o.status << ',' << csv_field(o.stop_reason);
       for (const auto& k : kKpiColumns) csv << ',' << number_or_empty(o.summary, k.pointer);
@@ -110,10 +107,13 @@ void write_sweep_tables(const fs::path& dir, const std::string& title,
       }
     }
     md << "| " << key.first << " | ";
-    for (double v : runs[members.front()].values) {
+    const SweepRun& first = runs[members.front()];
+    for (std::size_t k = 0; k < first.values.size(); ++k) {
       char buf[32];
-      std::snprintf(buf, sizeof buf, "%.4g", v);
-      md << buf << " | ";
+      std::snprintf(buf, sizeof buf, "%.4g", first.values[k]);
+      md << (parameters[k].choices.empty() ? std::string(buf)
+                                           : parameters[k].display(first.values[k]))
+         << " | ";
     }
     const auto cell = [&](const std::vector<double>& x, int digits) {
       if (x.empty()) return std::string("–");

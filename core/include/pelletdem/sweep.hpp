@@ -27,6 +27,11 @@ struct SweepParameter {
   bool log_scale = false;
   bool integer = false;
   std::vector<double> values;
+  /// For a parameter of discrete options (a model choice, a flag): the options; the parameter's
+  /// value is the option's index, and the scenario gets the option itself.
+  std::vector<nlohmann::json> choices;
+  /// The value as the tables show it: the option for a choice, else the number.
+  std::string display(double value) const;
   /// The value at u in [0, 1] between the bounds (linear or logarithmic).
   double from_unit(double u) const;
   /// The inverse of from_unit.
@@ -48,6 +53,11 @@ struct BaseScenario {
 
 BaseScenario load_base_scenario(const std::filesystem::path& file, PluginRegistry& registry,
                                 const std::string& pointer);
+
+/// Sets each value of `overrides` (an object from JSON pointer to value) in the base scenario
+/// and validates it again; errors name `at`.
+void apply_overrides(BaseScenario& base, const nlohmann::json& overrides, PluginRegistry& registry,
+                     const std::string& at);
 
 /// One scenario of a sweep.
 struct SweepRun {

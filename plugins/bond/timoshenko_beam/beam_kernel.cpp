@@ -116,6 +116,7 @@ struct V3 {
 }
 
 /// The whole update; inlined into one function per instruction set below.
+template <BendingMoment kMoment>
 [[gnu::always_inline]] inline void update_bonds_body(const KernelArgs& a, std::size_t begin,
                                                      std::size_t end) {
   const std::size_t n_b = a.bond_count;
@@ -154,6 +155,7 @@ struct V3 {
   const double damp = a.damping_per_dt;
   const bool total_form = a.axial_total_form;
   const bool breakage = a.breakage;
+  const double shear_factor = a.shear_stress_factor;
 
   // Two passes over blocks that stay in L1: fewer live values per loop, so fewer register spills.
   constexpr std::size_t kBlock = 256;
@@ -239,7 +241,7 @@ struct V3 {
       u[6] = select_bits(total_form, u[0] + stretch, u[6]);
 
       // Stresses and break flags (docs/theory.md §3.5).
-      const auto [sigma_t, sigma_c, tau] = beam_stresses(f, rbc[b]);
+      const auto [sigma_t, sigma_c, tau] = beam_stresses<kMoment>(f, rbc[b], shear_factor);
       const double lim_t = ltc[b], lim_c = lcc[b], lim_s = lsc[b];
       const std::uint64_t modes = (std::uint64_t{sigma_t >= lim_t} * kTension) |
                                   (std::uint64_t{sigma_c >= lim_c} * kCompression) |
@@ -268,18 +270,34 @@ struct V3 {
   }
 }
 
+/// One inlined copy of the body per bending-moment definition.
+[[gnu::always_inline]] inline void dispatch_moment(const KernelArgs& a, std::size_t begin,
+                                                   std::size_t end) {
+  switch (a.moment) {
+    case BendingMoment::mean_of_ends:
+      update_bonds_body<BendingMoment::mean_of_ends>(a, begin, end);
+      return;
+    case BendingMoment::mid_span:
+      update_bonds_body<BendingMoment::mid_span>(a, begin, end);
+      return;
+    case BendingMoment::larger_end:
+      update_bonds_body<BendingMoment::larger_end>(a, begin, end);
+      return;
+  }
+}
+
 __attribute__((target("avx512f"))) void update_avx512(const KernelArgs& a, std::size_t begin,
                                                       std::size_t end) {
-  update_bonds_body(a, begin, end);
+  dispatch_moment(a, begin, end);
 }
 
 __attribute__((target("avx2"))) void update_avx2(const KernelArgs& a, std::size_t begin,
                                                  std::size_t end) {
-  update_bonds_body(a, begin, end);
+  dispatch_moment(a, begin, end);
 }
 
 void update_baseline(const KernelArgs& a, std::size_t begin, std::size_t end) {
-  update_bonds_body(a, begin, end);
+  dispatch_moment(a, begin, end);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <pelletdem/types.hpp>
 
+#include "beam_law.hpp"
+
 namespace pelletdem::timoshenko_beam {
 
 /// State columns; component c of bond b lives at state[c * bond_count + b].
@@ -52,6 +54,8 @@ struct KernelArgs {
   double damping_per_dt;     ///< β_R/Δt (0 without stiffness-proportional damping)
   bool axial_total_form;
   bool breakage;
+  BendingMoment moment;        ///< the bending moment of the failure check
+  double shear_stress_factor;  ///< c_V in τ = c_V V/A + M_t r_b/J
 };
 
 /// Instruction sets the kernel is compiled for (one function each, chosen at run time).

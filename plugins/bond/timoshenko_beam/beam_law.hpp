@@ -3,9 +3,15 @@
 /// The two formulas of the Timoshenko beam bond that both the vectorised kernel and the scalar
 /// paths (stiffness matrix, stored energy, break records) use, written once, branch-free.
 ///   K·u in block form (docs/theory.md §3.2, paper Eqs. 8–16), DOF order [d_α θ_α d_β θ_β] local;
-///   σ_t = N/A + M_b r_b/I,  σ_c = −N/A + M_b r_b/I,  τ = V/A + M_t r_b/J  (docs/theory.md §3.5), with
-///   N = f[0], V = |f[1..2]|, M_t = |f[3]|, M_b = max of the two ends' bending (A11),
-///   A = π r_b², I = π r_b⁴/4, J = 2I.
+///   σ_t = N/A + M_b r_b/I,  σ_c = −N/A + M_b r_b/I,  τ = V/A + M_t r_b/J  (docs/theory.md §3.5),
+///   with N = f[0], V = |f[1..2]|, M_t = |f[3]|, A = π r_b², I = π r_b⁴/4, J = 2I.
+/// The bending moment M_b of the failure check is one of (A11, docs/theory.md §3.5):
+///   larger_end   max(|M_α|, |M_β|)          (default: the most loaded section)
+///   mean_of_ends (|M_α| + |M_β|)/2
+///   mid_span     |M_β − M_α|/2              (the moment at mid-span, which is the
+///                                             relative-rotation part E_b I (θ_β − θ_α)/L0)
+/// with M_α = f[4..5], M_β = f[10..11]; the shear term is c_V V/A with c_V = 1 (section mean)
+/// or 4/3 (the peak of a solid circular section at its neutral axis).
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -50,23 +56,56 @@ struct BeamStiffness {
   out[11] = k2z + k.bend_far * u[5] + k.bend_near * u[11];
 }
 
+/// Which bending moment enters the failure stress.
+enum class BendingMoment : std::uint8_t { larger_end, mean_of_ends, mid_span };
+
 struct BeamStresses {
   double sigma_t;  ///< largest tensile normal stress, Pa
   double sigma_c;  ///< largest compressive normal stress (magnitude), Pa
   double tau;      ///< largest shear stress, Pa
 };
 
-/// Stresses of the loads f (local, on the particles) in a bond of radius r_b.
-[[gnu::always_inline]] inline BeamStresses beam_stresses(const double* f, double r_b) {
+/// The bending moment magnitude of the failure check (the template keeps the bond loop
+/// free of a per-bond switch).
+template <BendingMoment kMoment>
+[[gnu::always_inline]] inline double failure_moment(const double* f) {
+  if constexpr (kMoment == BendingMoment::larger_end) {
+    const double bend_a = f[4] * f[4] + f[5] * f[5], bend_b = f[10] * f[10] + f[11] * f[11];
+    return std::sqrt(select_bits(bend_a > bend_b, bend_a, bend_b));
+  } else if constexpr (kMoment == BendingMoment::mean_of_ends) {
+    return 0.5 * (std::sqrt(f[4] * f[4] + f[5] * f[5]) + std::sqrt(f[10] * f[10] + f[11] * f[11]));
+  } else {
+    const double dy = f[10] - f[4], dz = f[11] - f[5];
+    return 0.5 * std::sqrt(dy * dy + dz * dz);
+  }
+}
+
+/// Stresses of the loads f (local, on the particles) in a bond of radius r_b; shear_factor is
+/// c_V (1 or 4/3).
+template <BendingMoment kMoment>
+[[gnu::always_inline]] inline BeamStresses beam_stresses(const double* f, double r_b,
+                                                         double shear_factor) {
   const double area = kPi * r_b * r_b;
   const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
   const double shear = std::sqrt(f[1] * f[1] + f[2] * f[2]);
   const double twist = std::fabs(f[3]);
-  const double bend_a = f[4] * f[4] + f[5] * f[5], bend_b = f[10] * f[10] + f[11] * f[11];
-  const double bend = std::sqrt(select_bits(bend_a > bend_b, bend_a, bend_b));
-  const double bending_stress = bend * r_b / inertia;
+  const double bending_stress = failure_moment<kMoment>(f) * r_b / inertia;
   return BeamStresses{f[0] / area + bending_stress, -f[0] / area + bending_stress,
-                      shear / area + twist * r_b / (2.0 * inertia)};
+                      shear / area * shear_factor + twist * r_b / (2.0 * inertia)};
+}
+
+/// The same, with the moment definition chosen at run time (the scalar paths).
+inline BeamStresses beam_stresses(const double* f, double r_b, BendingMoment moment,
+                                  double shear_factor) {
+  switch (moment) {
+    case BendingMoment::mean_of_ends:
+      return beam_stresses<BendingMoment::mean_of_ends>(f, r_b, shear_factor);
+    case BendingMoment::mid_span:
+      return beam_stresses<BendingMoment::mid_span>(f, r_b, shear_factor);
+    case BendingMoment::larger_end:
+      break;
+  }
+  return beam_stresses<BendingMoment::larger_end>(f, r_b, shear_factor);
 }
 
 }  // namespace pelletdem::timoshenko_beam

@@ -23,7 +23,8 @@
 //   force optionally taken in total form N = (E_b A/L0)(L − L0), and the loads are applied
 //   at the particle centres through the new frame.
 //
-// Failure (docs/theory.md §3.5): N = f[0], V = |f[1..2]|, M_t = |f[3]|, M_b = max of both ends' bending:
+// Failure (docs/theory.md §3.5): N = f[0], V = |f[1..2]|, M_t = |f[3]|, M_b = max of both ends'
+// bending:
 //   σ_t = N/A + M_b r_b/I,  σ_c = −N/A + M_b r_b/I,  τ = V/A + M_t r_b/J;
 //   the bond breaks in every mode whose stress reaches its per-bond limit (Eqs. 17–19).
 //
@@ -120,6 +121,11 @@ void TimoshenkoBeam::configure(const nlohmann::json& j) {
   params_.truncation = j.at("strength_truncation") == "clamp" ? StrengthTruncation::clamp
                                                               : StrengthTruncation::reject;
   params_.shared_normal_draw = j.at("shared_normal_draw").get<bool>();
+  const std::string moment = j.at("bending_moment").get<std::string>();
+  params_.moment = moment == "mean_of_ends" ? BendingMoment::mean_of_ends
+                   : moment == "mid_span"   ? BendingMoment::mid_span
+                                            : BendingMoment::larger_end;
+  params_.shear_stress_factor = j.at("shear_stress") == "solid_circle_peak" ? 4.0 / 3.0 : 1.0;
   params_.breakage = j.at("breakage").get<bool>();
   params_.axial_total_form = j.at("axial_total_form").get<bool>();
   params_.stiffness_damping = j.at("damping").at("type") == "stiffness_proportional";
@@ -218,7 +224,9 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
                         ctx.dt,
                         ctx.dt > 0.0 ? stiffness_damping_beta_ / ctx.dt : 0.0,
                         params_.axial_total_form,
-                        params_.breakage};
+                        params_.breakage,
+                        params_.moment,
+                        params_.shear_stress_factor};
   // Fixed-size chunks: each bond reads the particles and writes only its own slots, and
   // every kernel clone computes the same IEEE operations, so the split and the thread
   // count do not change the results.
@@ -236,7 +244,8 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
     if (!broke_now_[b]) continue;
     bonds.intact[b] = 0;
     const Vec12 f = column_block(s, kF, b);
-    const BeamStresses st = beam_stresses(f.data(), s(kRb, b));
+    const BeamStresses st =
+        beam_stresses(f.data(), s(kRb, b), params_.moment, params_.shear_stress_factor);
     const Vec12 u = column_block(s, kU, b);
     breaks.push_back(BreakEvent{b, static_cast<std::uint8_t>(broke_now_[b]), st.sigma_t, st.sigma_c,
                                 st.tau, s(kLimitT, b), s(kLimitC, b), s(kLimitS, b),

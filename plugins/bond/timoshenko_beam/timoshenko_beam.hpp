@@ -20,6 +20,8 @@ struct Parameters {
   double compressive_cov = 0.8, tensile_cov = 0.8, shear_cov = 0.8;
   StrengthTruncation truncation = StrengthTruncation::reject;
   bool shared_normal_draw = false;
+  BendingMoment moment = BendingMoment::larger_end;  ///< bending moment of the failure check
+  double shear_stress_factor = 1.0;                  ///< c_V: 1 (mean) or 4/3 (solid-circle peak)
   bool breakage = true;
   bool axial_total_form = true;
   bool stiffness_damping = false;
