@@ -84,6 +84,19 @@ a, b = (json.load(open(p)) for p in sys.argv[1:])
 assert a["peak_stress_Pa"] == b["peak_stress_Pa"] and a["steps"] == b["steps"], (a["peak_stress_Pa"], b["peak_stress_Pa"])
 EOF
 
+# (c2) --reuse copies an earlier directory's identical finished runs instead of running them.
+"$pelletdem" sweep "$fixtures/small_pellet_sweep.json" --out "$work/reused" --reuse "$work/sweep" \
+  --jobs 2 >"$work/reuse.log" 2>&1 || fail "sweep --reuse exited with $?"
+grep -q "reused 4 finished runs of earlier directories" "$work/reuse.log" || fail "reuse: $(cat "$work/reuse.log")"
+grep -q "4 finished earlier and reused, 0 to run" "$work/reuse.log" || fail "reuse ran runs: $(cat "$work/reuse.log")"
+same_table "$work/first.csv" "$work/reused/sweep.csv" || fail "the reused sweep differs"
+set +e
+"$pelletdem" sweep "$fixtures/small_pellet_sweep.json" --out "$work/reused2" --reuse "$work" >"$work/reuse_bad.log" 2>&1
+rc=$?
+set -e
+[[ $rc -eq 2 ]] && grep -q -- "--reuse: '.*' is not a sweep or calibration directory" "$work/reuse_bad.log" ||
+  fail "--reuse of a plain directory: exit $rc: $(cat "$work/reuse_bad.log")"
+
 # (d) A bad sweep is refused before any run, naming the variant and pointer.
 python3 - "$fixtures/small_pellet_sweep.json" "$work/bad_sweep.json" "$fixtures" <<'EOF'
 import json, sys

@@ -355,6 +355,9 @@ int main(int argc, char** argv) {
     sub->add_option("--threads", sweep_options.threads, "Threads per run")
         ->check(CLI::Range(1, 1024));
     sub->add_flag("--quiet", sweep_options.quiet, "No progress output");
+    sub->add_option("--reuse", sweep_options.reuse,
+                    "Earlier sweep or calibration directory whose identical finished runs are "
+                    "copied instead of run again (repeatable)");
   }
   auto* plugins = app.add_subcommand("plugins", "List loaded plugins");
   plugins->add_option("--schema", schema_name, "Print the parameter schema of the named plugin");

@@ -49,8 +49,31 @@ SweepExecution make_execution(const fs::path& out_dir, const SweepOptions& o) {
   return ex;
 }
 
+/// The --reuse directories, checked: each an earlier sweep or calibration, not --out itself.
+std::vector<fs::path> reuse_directories(const SweepOptions& o, const fs::path& out_dir) {
+  std::vector<fs::path> dirs;
+  for (const auto& r : o.reuse) {
+    const fs::path dir = r;
+    if (!fs::is_regular_file(dir / "pelletdem_sweep.manifest") &&
+        !fs::is_regular_file(dir / "pelletdem_calibration.manifest"))
+      throw InputError("--reuse", "'" + r + "' is not a sweep or calibration directory");
+    std::error_code ec;
+    if (fs::equivalent(dir, out_dir, ec))
+      throw InputError("--reuse", "'" + r + "' is the output directory itself");
+    dirs.push_back(dir);
+  }
+  return dirs;
+}
+
 std::vector<RunOutcome> execute_everywhere(const std::vector<SweepRun>& runs,
-                                           const SweepExecution& ex) {
+                                           const SweepExecution& ex,
+                                           const std::vector<fs::path>& reuse) {
+  // Rank 0 copies the reusable runs before any rank takes one.
+  if (mpi().rank() == 0 && !reuse.empty()) {
+    const std::size_t n = reuse_finished_runs(runs, ex.out_dir, reuse);
+    if (!ex.quiet) std::cerr << "reused " << n << " finished runs of earlier directories\n";
+  }
+  mpi().sum(0);
   mpi().open_counter();
   auto outcomes = execute_sweep(runs, ex);
   mpi().close_counter();  // a barrier: every rank's runs are on disk
@@ -90,6 +113,7 @@ int run_sweep(const SweepOptions& o) {
   const SweepSpec spec = load_sweep_file(o.file, registry);
   const auto runs = expand_sweep(spec, registry);  // every variant validated before any runs
   const fs::path dir = o.out.empty() ? fs::path("out") / spec.name : fs::path(o.out);
+  const auto reuse = reuse_directories(o, dir);
   claim_on_rank0(dir, "sweep");
   if (mpi().rank() == 0) {
     std::ofstream(dir / "sweep.json") << spec.document.dump(2) << '\n';
@@ -99,7 +123,7 @@ int run_sweep(const SweepOptions& o) {
                    runs.size(), dir.string(),
                    mpi().active() ? " on " + std::to_string(mpi().size()) + " MPI ranks" : "");
   }
-  const auto outcomes = execute_everywhere(runs, make_execution(dir, o));
+  const auto outcomes = execute_everywhere(runs, make_execution(dir, o), reuse);
   if (mpi().rank() != 0) return 0;
   write_sweep_tables(dir, "Sweep " + spec.name, spec.parameters, runs, outcomes);
   std::size_t unfinished = 0;
@@ -127,6 +151,7 @@ int run_calibrate(const SweepOptions& o) {
   registry.load_default_locations();
   const CalibrationSpec spec = load_calibration_file(o.file, registry);
   const fs::path dir = o.out.empty() ? fs::path("out") / spec.name : fs::path(o.out);
+  const auto reuse = reuse_directories(o, dir);
   claim_on_rank0(dir, "calibration");
   if (mpi().rank() == 0)
     std::ofstream(dir / "calibration_input.json") << spec.document.dump(2) << '\n';
@@ -138,7 +163,7 @@ int run_calibrate(const SweepOptions& o) {
   context.write_outputs = mpi().rank() == 0;
   context.quiet = o.quiet;
   context.execute = [&](const std::vector<SweepRun>& runs) {
-    return execute_everywhere(runs, batch);
+    return execute_everywhere(runs, batch, reuse);
   };
   const CalibrationResult result = run_calibration(spec, registry, context);
   if (mpi().rank() != 0) return 0;

@@ -3,6 +3,7 @@
 /// `pelletdem sweep` and `pelletdem calibrate`: the commands over the sweep engine, local
 /// (--jobs) or spread over MPI ranks (mpirun -n K).
 #include <string>
+#include <vector>
 
 namespace pelletdem::cli {
 
@@ -12,6 +13,7 @@ struct SweepOptions {
   int jobs = 1;
   int threads = 1;
   bool quiet = false;
+  std::vector<std::string> reuse;  ///< earlier sweep/calibration directories (--reuse)
 };
 
 int run_sweep(const SweepOptions& options);

@@ -161,6 +161,25 @@ void claim_sweep_directory(const fs::path& dir, const std::string& kind) {
   std::ofstream(marker) << "# pelletdem " << kind << " directory: runs/ holds one run per hash\n";
 }
 
+std::size_t reuse_finished_runs(const std::vector<SweepRun>& runs, const fs::path& out_dir,
+                                const std::vector<fs::path>& earlier_dirs) {
+  std::size_t copied = 0;
+  for (const SweepRun& run : runs) {
+    if (read_outcome(out_dir, run).finished()) continue;
+    for (const fs::path& earlier : earlier_dirs) {
+      if (!read_outcome(earlier, run).finished()) continue;
+      const fs::path target = run_directory(out_dir, run);
+      std::error_code ec;
+      fs::remove_all(target, ec);  // a started, unfinished attempt of this sweep
+      fs::copy(run_directory(earlier, run), target, fs::copy_options::recursive, ec);
+      if (ec) throw IoError(target.string());
+      ++copied;
+      break;
+    }
+  }
+  return copied;
+}
+
 std::vector<RunOutcome> execute_sweep(const std::vector<SweepRun>& runs, const SweepExecution& ex) {
   // Runs with the same hash (repeated values or seeds, rounded integers) run once.
   std::vector<std::size_t> todo;

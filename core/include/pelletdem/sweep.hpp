@@ -127,6 +127,12 @@ RunOutcome read_outcome(const std::filesystem::path& out_dir, const SweepRun& ru
 /// kind (which is resumed). Anything else is refused naming --out.
 void claim_sweep_directory(const std::filesystem::path& dir, const std::string& kind);
 
+/// Copies into out_dir/runs/ each run that an earlier sweep or calibration directory finished
+/// (found by its hash, so only an identical scenario is reused); returns how many.
+std::size_t reuse_finished_runs(const std::vector<SweepRun>& runs,
+                                const std::filesystem::path& out_dir,
+                                const std::vector<std::filesystem::path>& earlier_dirs);
+
 /// Runs every run that has no finished outcome (each as `pelletdem run` in its own process,
 /// `jobs` at once) and returns all outcomes in run order.
 std::vector<RunOutcome> execute_sweep(const std::vector<SweepRun>& runs,
