@@ -98,12 +98,13 @@ TEST_CASE("A bonded run writes breaks.csv, the bond network and bond counts", "[
   doc["stop"] = {{"max_steps", 3000}};
   doc["output"] = {{"vtk_frames", 3}};
   auto scenario = load_scenario(doc, ".", test::builtin_registry());
-  auto sim = build_simulation(scenario, test::builtin_registry());
+  auto run = build_run(scenario, test::builtin_registry());
+  auto& sim = run.simulation;
   RunOptions options;
   options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_bond_outputs";
   options.quiet = true;
   std::filesystem::remove_all(options.out_dir);
-  const auto summary = run_simulation(scenario, *sim, options);
+  const auto summary = run_simulation(scenario, run, options);
   const auto& bonds = summary["bonds"];
   CHECK(bonds["bonds_initial"] == sim->bonds_initial());
   CHECK(bonds["coordination_number"].get<double>() ==

@@ -130,7 +130,8 @@ TEST_CASE("T11 long-wave axial speed in a 200-sphere chain", "[bond][T11]") {
 namespace {
 
 /// Exact highest angular frequency of an isolated two-sphere bond: the 12×12 generalised
-/// eigenproblem K v = ω² M v, with K assembled here from docs/theory.md §3.2 (independently of the plugin).
+/// eigenproblem K v = ω² M v, with K assembled here from docs/theory.md §3.2 (independently of the
+/// plugin).
 double exact_omega_max() {
   const double e = Chain::youngs, nu = Chain::poisson, len = Chain::length;
   const double k = e * Chain::inertia() / len, phi = Chain::phi(), c = 1.0 + phi;

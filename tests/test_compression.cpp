@@ -89,12 +89,12 @@ nlohmann::json cubic_block(int n, int m, bool breakage) {
 TEST_CASE("T18 bonded cubic block: modulus through the whole pipeline", "[compression][T18]") {
   const int n = 3, m = 10;
   auto scenario = load_scenario(cubic_block(n, m, false), ".", test::builtin_registry());
-  auto sim = build_simulation(scenario, test::builtin_registry());
+  auto run = build_run(scenario, test::builtin_registry());
   RunOptions options;
   options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_t18";
   options.quiet = true;
   options.overwrite = true;  // the test's own earlier run
-  const auto summary = run_simulation(scenario, *sim, options);
+  const auto summary = run_simulation(scenario, run, options);
   // Each of the n² columns carries E_b·A·(bond strain). The end caps (half spheres at the
   // plates) are rigid, so the bond strain is ε·m/(m−1): E = (π E_b/4)·m/(m−1) exactly.
   const double e_columns = kPi * 0.55e9 / 4.0;
@@ -107,7 +107,7 @@ TEST_CASE("T18 bonded cubic block: modulus through the whole pipeline", "[compre
   CHECK(measured == Approx(expected).epsilon(0.01));
 
   // Without the overlap correction (length = plate gap only) the plate compliance counts as strain.
-  auto* protocol = dynamic_cast<CompressionProtocol*>(sim->protocol.get());
+  auto* protocol = dynamic_cast<CompressionProtocol*>(run.protocol.get());
   REQUIRE(protocol != nullptr);
   std::vector<CurvePoint> uncorrected;
   for (const auto& s : protocol->samples()) {
@@ -150,12 +150,12 @@ nlohmann::json small_pellet() {
 TEST_CASE("A short uniaxial compression fails, stops on the force drop and writes every output",
           "[compression]") {
   auto scenario = load_scenario(small_pellet(), ".", test::builtin_registry());
-  auto sim = build_simulation(scenario, test::builtin_registry());
+  auto run = build_run(scenario, test::builtin_registry());
   RunOptions options;
   options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_short_uniaxial";
   options.quiet = true;
   std::filesystem::remove_all(options.out_dir);
-  const auto summary = run_simulation(scenario, *sim, options);
+  const auto summary = run_simulation(scenario, run, options);
   INFO(summary.dump(1));
   CHECK(summary["status"] == "failure");
   CHECK(summary["stop_reason"] == "force drop");
@@ -189,14 +189,15 @@ TEST_CASE("Halving the time step changes the peak stress by less than 1 %",
     doc["output"] = {{"vtk_frames", 0}};
     if (halving) doc["time_step"] = {{"mode", "fixed"}, {"value", 0.5 * dt_auto}};
     auto scenario = load_scenario(doc, ".", test::builtin_registry());
-    auto sim = build_simulation(scenario, test::builtin_registry());
+    auto run = build_run(scenario, test::builtin_registry());
+    auto& sim = run.simulation;
     if (!halving) dt_auto = sim->dt;
     RunOptions options;
     options.out_dir = std::filesystem::temp_directory_path() /
                       ("pelletdem_dt_halving_" + std::to_string(halving));
     options.quiet = true;
     options.overwrite = true;
-    peaks.push_back(run_simulation(scenario, *sim, options)["peak_stress_Pa"].get<double>());
+    peaks.push_back(run_simulation(scenario, run, options)["peak_stress_Pa"].get<double>());
   }
   INFO("peak stress at dt " << peaks[0] << " Pa, at dt/2 " << peaks[1] << " Pa");
   CHECK(peaks[1] == Approx(peaks[0]).epsilon(0.01));

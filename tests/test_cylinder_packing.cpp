@@ -120,7 +120,7 @@ struct T17Summary {
   double porosity = 1.0;
   std::size_t bottom_contacts = 0;  ///< spheres with z - r < 0.05·r_min
   std::size_t top_contacts = 0;     ///< spheres with H - z - r < 0.05·r_min
-  double density = 0.0;             ///< kg/m³ giving the pellet mass 0.737 g (docs/theory.md §5.6)
+  double density = 0.0;  ///< kg/m³ giving the pellet mass 0.737 g (docs/theory.md §5.6)
 };
 
 /// Test T17 (docs/theory.md §8): N exact, r in [r_min, r_max], no overlap, inside the cylinder
@@ -162,7 +162,8 @@ T17Summary check_t17(const std::vector<Sphere>& spheres, std::size_t count, doub
 
 T17Summary check_row(const Table3Row& row, const std::vector<Sphere>& spheres) {
   const T17Summary t = check_t17(spheres, row.count, row.r_min, row.r_max, row.porosity);
-  // Density from the packing (docs/theory.md §5.6) matches Table 3 except the inconsistent 5683 row (A13).
+  // Density from the packing (docs/theory.md §5.6) matches Table 3 except the inconsistent 5683 row
+  // (A13).
   if (row.count != 5683) {
     INFO("density " << t.density << " kg/m3, Table 3 " << row.density);
     CHECK(std::abs(t.density / row.density - 1.0) < 0.02);

@@ -50,7 +50,7 @@ TEST_CASE("T1 Hertz normal force between two spheres", "[hertz][T1]") {
     CHECK(f_on_second.x() == Approx(expected).epsilon(1e-12));
     CHECK(std::abs(f_on_second.y()) + std::abs(f_on_second.z()) == 0.0);
     CHECK((sim->particles.force[0] + f_on_second).norm() == 0.0);  // Newton's third law
-    CHECK(expected == Approx(c.published).epsilon(5e-5));          // docs/theory.md §8's printed digits
+    CHECK(expected == Approx(c.published).epsilon(5e-5));  // docs/theory.md §8's printed digits
   }
   // Tangent stiffness S_n = 2E*sqrt(R*δ) via the contact period bound 2·sqrt(m*/S_n).
   auto sim = pair_at_overlap(1e-6);

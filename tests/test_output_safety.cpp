@@ -149,12 +149,12 @@ TEST_CASE("A run refuses a directory with the user's files before writing anythi
   write_text(dir / "breaks.csv", "user breaks\n");
   auto doc = test::minimal_scenario();
   const auto scenario = load_scenario(doc, ".", test::builtin_registry());
-  auto sim = build_simulation(scenario, test::builtin_registry());
+  auto run = build_run(scenario, test::builtin_registry());
   RunOptions options;
   options.out_dir = dir;
   options.quiet = true;
   options.overwrite = true;
-  CHECK_THROWS_AS(run_simulation(scenario, *sim, options), InputError);
+  CHECK_THROWS_AS(run_simulation(scenario, run, options), InputError);
   CHECK(read_text(dir / "breaks.csv") == "user breaks\n");
   CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 1);
 
@@ -163,8 +163,8 @@ TEST_CASE("A run refuses a directory with the user's files before writing anythi
   const fs::path fresh = dir / "fresh";
   options.out_dir = fresh;
   options.overwrite = false;
-  auto sim2 = build_simulation(scenario, test::builtin_registry());
-  run_simulation(scenario, *sim2, options);
+  auto run_sim2 = build_run(scenario, test::builtin_registry());
+  run_simulation(scenario, run_sim2, options);
   for (const char* f : {"summary.json", "forces.csv", "scenario.json", kRunManifestName})
     CHECK(fs::exists(fresh / f));
   const auto copy = nlohmann::json::parse(read_text(fresh / "scenario.json"));
@@ -195,11 +195,11 @@ TEST_CASE("CSV fields are quoted and gnuplot strings escaped", "[safety][escapin
                               {"material", "plate"},
                               {"params", {{"point", {0, 0, -2e-3}}, {"normal", {0, 0, 1}}}}}});
   const auto scenario = load_scenario(doc, ".", test::builtin_registry());
-  auto sim = build_simulation(scenario, test::builtin_registry());
+  auto run = build_run(scenario, test::builtin_registry());
   RunOptions options;
   options.out_dir = scratch("csv_header");
   options.quiet = true;
-  run_simulation(scenario, *sim, options);
+  run_simulation(scenario, run, options);
   std::ifstream forces(options.out_dir / "forces.csv");
   std::string header;
   std::getline(forces, header);

@@ -112,18 +112,19 @@ int run_bench(const BenchOptions& o) {
     std::size_t particles = 0, bond_count = 0;
     for (int r = 0; r < o.repeats; ++r) {
       const Scenario scenario = load_scenario(doc, o.scenarios, registry);
-      auto sim = build_simulation(scenario, registry);
+      auto run = build_run(scenario, registry);
+      auto& sim = run.simulation;
       // Close the plates until they touch a good part of the pellet, untimed, so contacts exist.
       for (int n = 0; n < 200; ++n) {
         sim->step();
-        sim->protocol->after_step(*sim);
+        run.protocol->after_step(*sim);
       }
       const PhaseTimes before = sim->phase_times();
       std::size_t contact_evals = 0, bond_evals = 0;
       const auto t0 = std::chrono::steady_clock::now();
       for (int n = 0; n < o.steps; ++n) {
         sim->step();
-        sim->protocol->after_step(*sim);
+        run.protocol->after_step(*sim);
         contact_evals += sim->pair_contacts().size() + sim->wall_contacts().size();
         bond_evals += sim->bonds_created() ? sim->bonds_intact() : 0;
       }

@@ -74,15 +74,15 @@ int command_run(const std::string& file, const std::string& out, int threads, bo
   registry.load_default_locations();
   for (const auto& f : registry.load_failures()) spdlog::warn("plugin: {}", f);
   const auto scenario = pelletdem::load_scenario_file(file, registry);
-  auto sim = pelletdem::build_simulation(scenario,
-                                         registry);  // all input checks happen before outputs exist
+  auto run = pelletdem::build_run(scenario,
+                                  registry);  // all input checks happen before outputs exist
   pelletdem::RunOptions options;
   options.out_dir = out.empty() ? fs::path("out") / scenario.name() : fs::path(out);
   options.threads = threads;
   options.quiet = quiet;
   options.overwrite = overwrite;
   try {
-    const auto summary = pelletdem::run_simulation(scenario, *sim, options);
+    const auto summary = pelletdem::run_simulation(scenario, run, options);
     print_results(summary);
     std::cout << "outputs in        " << options.out_dir.string() << "\n";
     if (summary["status"] == "interrupted") {
@@ -102,8 +102,9 @@ int command_validate(const std::string& file) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
   const auto scenario = pelletdem::load_scenario_file(file, registry);
-  auto sim = pelletdem::build_simulation(scenario, registry);
-  const double steps = pelletdem::planned_run_steps(scenario, *sim);  // as `run` checks it
+  auto run = pelletdem::build_run(scenario, registry);
+  auto& sim = run.simulation;
+  const double steps = pelletdem::planned_run_steps(scenario, run);  // as `run` checks it
   std::cout << file << ": valid (" << sim->particles.size() << " particles, dt = " << sim->dt
             << " s, at most " << steps << " steps)\n";
   return 0;

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/plugin_registry.hpp"
 #include "pelletdem/safe_text.hpp"
 #include "pelletdem/simulation.hpp"
 

@@ -67,11 +67,11 @@ Json scenario(const Json& spheres, const Model& m, const Json& extra_params = Js
           {"stop", {{"max_steps", 1}}}};
 }
 
-std::unique_ptr<Simulation> build(const Json& doc, const PluginRegistry& registry) {
+Run build(const Json& doc, const PluginRegistry& registry) {
   // load_scenario may load plugins named by a scenario; ours name none, so a const registry
   // suffices.
   auto scenario_doc = load_scenario(doc, ".", const_cast<PluginRegistry&>(registry));
-  return build_simulation(scenario_doc, registry);
+  return build_run(scenario_doc, registry);
 }
 
 ComparisonRow row(const std::string& c, const Model& m, const std::string& q, double measured,
@@ -99,10 +99,11 @@ Json chain(int count, const Vec3& tip_force, const Vec3& tip_torque) {
 
 void axial_pull(const Model& m, const Reference& ref, const PluginRegistry& reg,
                 std::vector<ComparisonRow>& out) {
-  auto sim = build(scenario({sphere(Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), true),
+  auto run = build(scenario({sphere(Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), true),
                              sphere(Vec3(kL, 0, 0), Vec3(1e-3, 0, 0), Vec3::Zero(), true)},
                             m),
                    reg);
+  auto& sim = run.simulation;
   while (sim->particles.position[1].x() - kL < 1e-6) sim->step();
   const double stretch = sim->particles.position[1].x() - kL;
   out.push_back(row("axial_pull", m, "axial stiffness (N/m)",
@@ -114,7 +115,8 @@ void cantilever(const Model& m, const Reference& ref, const PluginRegistry& reg,
   const double p = 1e-4, lt = 10 * kL;
   Json doc = scenario(chain(11, Vec3(0, p, 0), Vec3::Zero()), m);
   doc["damping"] = {{"local_nonviscous", 0.7}};
-  auto sim = build(doc, reg);
+  auto run = build(doc, reg);
+  auto& sim = run.simulation;
   for (int n = 0; n < 120000; ++n) sim->step();
   const double theory = p * lt * lt * lt / (3.0 * ref.youngs * ref.inertia()) +
                         p * lt * (10.0 / 9.0) / (ref.shear_modulus() * ref.area());
@@ -127,7 +129,8 @@ void torsion(const Model& m, const Reference& ref, const PluginRegistry& reg,
   const double t = 1e-6;
   Json doc = scenario(chain(11, Vec3::Zero(), Vec3(t, 0, 0)), m);
   doc["damping"] = {{"local_nonviscous", 0.7}};
-  auto sim = build(doc, reg);
+  auto run = build(doc, reg);
+  auto& sim = run.simulation;
   double twist = 0.0;
   for (int n = 0; n < 60000; ++n) {
     sim->step();
@@ -142,10 +145,11 @@ void break_case(const std::string& name, const Model& m, const Vec3& v, const Ve
                 const Vec3& wb, std::uint8_t expected_mode, double reference,
                 const std::string& quantity, double (*measure)(const Simulation&),
                 const PluginRegistry& reg, std::vector<ComparisonRow>& out) {
-  auto sim = build(
+  auto run = build(
       scenario({sphere(Vec3::Zero(), Vec3::Zero(), wa, true), sphere(Vec3(kL, 0, 0), v, wb, true)},
                m, m.break_params),
       reg);
+  auto& sim = run.simulation;
   double last = 0.0;
   // Up to 3× the analytic elongation of the weakest reference mode, and never more than a
   // quarter of the bond length (a model without that failure mode must not drive the
@@ -178,11 +182,12 @@ double twisting_moment(const Simulation& s) {
 void objectivity(const Model& m, const PluginRegistry& reg, std::vector<ComparisonRow>& out,
                  const Reference& ref) {
   const Vec3 x[3] = {Vec3::Zero(), Vec3(kL, 0, 0), Vec3(kL, kL, 0)};
-  auto sim = build(scenario({sphere(x[0], Vec3::Zero(), Vec3::Zero(), true),
+  auto run = build(scenario({sphere(x[0], Vec3::Zero(), Vec3::Zero(), true),
                              sphere(x[1], Vec3::Zero(), Vec3::Zero(), true),
                              sphere(x[2], Vec3::Zero(), Vec3::Zero(), true)},
                             m),
                    reg);
+  auto& sim = run.simulation;
   const Vec3 axis = Vec3(1, 2, 3).normalized(), centre = (x[0] + x[1] + x[2]) / 3.0;
   const double step_angle = 2.0 * kPi / 1000.0;
   double worst = 0.0;
@@ -223,12 +228,13 @@ void compression(const Model& m, const Json& settings, const PluginRegistry& reg
                      {"sample_every_closing", 1e-6},
                      {"pellet_diameter", 2.0 * nx * 0.42e-3 / std::sqrt(kPi)}};
   doc["stop"] = {{"max_wall_time", 600}};
-  auto sim = build(doc, reg);
-  for (int n = 0; n < 20000000 && !sim->protocol->finished(); ++n) {
+  auto run = build(doc, reg);
+  auto& sim = run.simulation;
+  for (int n = 0; n < 20000000 && !run.protocol->finished(); ++n) {
     sim->step();
-    sim->protocol->after_step(*sim);
+    run.protocol->after_step(*sim);
   }
-  auto* proto = dynamic_cast<CompressionProtocol*>(sim->protocol.get());
+  auto* proto = dynamic_cast<CompressionProtocol*>(run.protocol.get());
   std::vector<CurvePoint> pts;
   for (const auto& s : proto->samples()) pts.push_back({s.strain, s.stress});
   const CurveAnalysis a = analyze_curve(pts);

@@ -234,11 +234,12 @@ void write_resolved_scenario(const Scenario& scenario, OutputDirectory& out) {
 
 }  // namespace
 
-double planned_run_steps(const Scenario& scenario, const Simulation& sim) {
+double planned_run_steps(const Scenario& scenario, const Run& run) {
+  const Simulation& sim = *run.simulation;
   const StopCriteria stop = stop_criteria(scenario.document);
   double planned = std::min(stop.max_steps, std::ceil(stop.end_time / sim.dt));
-  if (sim.protocol->planned_steps(sim) > 0.0)
-    planned = std::min(planned, sim.protocol->planned_steps(sim));
+  if (run.protocol->planned_steps(sim) > 0.0)
+    planned = std::min(planned, run.protocol->planned_steps(sim));
   if (!std::isfinite(planned))
     throw InputError("/stop", "needs end_time or max_steps (or a compression protocol)");
   return planned;
@@ -259,10 +260,12 @@ void write_json_atomically(const fs::path& file, const Json& value) {
   fs::rename(tmp, file);
 }
 
-Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions& options) {
+Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& options) {
+  Simulation& sim = *run.simulation;
+  Protocol& protocol = *run.protocol;
   const Json& doc = scenario.document;
   const StopCriteria stop = stop_criteria(doc);
-  const double planned_steps = planned_run_steps(scenario, sim);
+  const double planned_steps = planned_run_steps(scenario, run);
   omp_set_num_threads(options.threads);  // results do not depend on it (no parallel reductions)
 
   OutputDirectory out(options.out_dir, options.overwrite);
@@ -273,7 +276,7 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
   VtkSeries vtk(out);
   std::optional<BreakLog> break_log;
   if (sim.bond_model) break_log.emplace(out.file("breaks.csv"));
-  sim.protocol->open_outputs(out);
+  protocol.open_outputs(out);
   const auto bond_frame = [&]() -> const BondStore* {
     return sim.bonds_created() ? &sim.bonds : nullptr;
   };
@@ -313,16 +316,16 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
         break;
       }
       sim.step();
-      sim.protocol->after_step(sim);
+      protocol.after_step(sim);
       const std::uint64_t n = sim.steps();
       if (const int signal = interrupt_signal()) {
         status = "interrupted";
         stop_reason = signal_name(signal);
         break;
       }
-      if (sim.protocol->finished()) {
-        status = sim.protocol->status();
-        stop_reason = sim.protocol->stop_reason();
+      if (protocol.finished()) {
+        status = protocol.status();
+        stop_reason = protocol.stop_reason();
         break;
       }
       if (n % force_every == 0) forces.write(sim);
@@ -339,14 +342,13 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
         const auto now = Clock::now();
         const double since = std::chrono::duration<double>(now - last_report).count();
         if (elapsed() > stop.max_wall_time) {
-          status = sim.protocol->status() == "completed" ? "wall_time_limit" : "no_failure";
+          status = protocol.status() == "completed" ? "wall_time_limit" : "no_failure";
           stop_reason = "max_wall_time";
           break;
         }
         if (!options.quiet && since >= options.progress_interval_s) {
           const double rate = static_cast<double>(n - last_steps) / since;
-          const double frac =
-              std::min(1.0, std::max(stop.fraction(sim), sim.protocol->progress(sim)));
+          const double frac = std::min(1.0, std::max(stop.fraction(sim), protocol.progress(sim)));
           const double eta = rate > 0 ? (planned_steps - static_cast<double>(n)) / rate : 0.0;
           spdlog::info("{:5.1f} % | step {} | t = {:.4g} s | {:.0f} steps/s | ETA {:.0f} s",
                        100.0 * frac, n, sim.time(), rate, eta);
@@ -357,8 +359,7 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
     }
     sim.check_health();
     // A compression run that ended on a stop criterion before failing did not fail.
-    if (status == "completed" && sim.protocol->status() != "completed")
-      status = sim.protocol->status();
+    if (status == "completed" && protocol.status() != "completed") status = protocol.status();
     forces.write(sim);
     if (break_log) break_log->write_new(sim);
     if (vtk_frames > 0 && sim.steps() % vtk_every != 0)
@@ -369,7 +370,7 @@ Json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions&
       summary["interrupted"] = {
           {"signal", stop_reason}, {"step", sim.steps()}, {"time_s", sim.time()}};
     }
-    const Json protocol_results = sim.protocol->finish(out, sim);
+    const Json protocol_results = protocol.finish(out, sim);
     summary.update(protocol_results);
     // A KPI that is not a finite number is an error, never a null in a summary that looks done.
     for (const auto& [key, value] : protocol_results.items()) {

@@ -201,8 +201,7 @@ Scenario load_scenario_file(const fs::path& file, PluginRegistry& registry) {
   return load_scenario(std::move(doc), fs::absolute(file).parent_path(), registry);
 }
 
-std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
-                                             const PluginRegistry& registry) {
+Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
   const Json& doc = scenario.document;
   auto sim = std::make_unique<Simulation>();
 
@@ -329,7 +328,7 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
     sim->bond_creation.contact_while_bonded = b["contact_while_bonded"].get<bool>();
   }
 
-  sim->protocol = make_protocol(doc["protocol"], *sim, registry);  // may add plates
+  auto protocol = make_protocol(doc["protocol"], *sim, registry);  // may add plates
   sim->gravity = to_vec3(doc["gravity"]);
   double r_min = sim->particles.radius[0];
   for (double r : sim->particles.radius) r_min = std::min(r_min, r);
@@ -409,7 +408,12 @@ std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
   } catch (const RunError& e) {
     throw InputError("/particles", "initial state is invalid: " + e.cause());
   }
-  return sim;
+  return Run{std::move(sim), std::move(protocol)};
+}
+
+std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
+                                             const PluginRegistry& registry) {
+  return std::move(build_run(scenario, registry).simulation);
 }
 
 }  // namespace pelletdem

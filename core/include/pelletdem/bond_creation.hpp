@@ -13,8 +13,8 @@ namespace pelletdem {
 std::vector<std::pair<Index, Index>> find_bond_pairs(const ParticleStore& particles, double crm);
 
 /// The CRM giving exactly round(target_cn · N) bonds: midway between the two sorted distance
-/// ratios around that count (docs/theory.md §6). Throws std::invalid_argument if the CRM would be < 1
-/// or the count cannot be reached with CRM ≤ max_crm.
+/// ratios around that count (docs/theory.md §6). Throws std::invalid_argument if the CRM would be <
+/// 1 or the count cannot be reached with CRM ≤ max_crm.
 double crm_for_coordination_number(const ParticleStore& particles, double target_cn,
                                    double max_crm = 3.0);
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Per-bond strength limits, paper Eqs. 17–19: σ_X,b = S_X (1 + ζ_X N), N ~ N(0, 1).
-/// The paper states the limits lie in [0, 2 S_X] (docs/theory.md §10 (A12)): by default N is redrawn
-/// until |ζ N| ≤ 1 (a truncated normal: mean S, std 0.519 S for ζ = 0.8); the option
+/// The paper states the limits lie in [0, 2 S_X] (docs/theory.md §10 (A12)): by default N is
+/// redrawn until |ζ N| ≤ 1 (a truncated normal: mean S, std 0.519 S for ζ = 0.8); the option
 /// `clamp` clamps S(1 + ζN) to [0, 2S] instead.
 #include <algorithm>
 #include <cstring>

@@ -21,11 +21,11 @@ struct RunOptions {
 
 /// Returns the summary (also written to out_dir/summary.json). On instability the summary
 /// says so (status "unstable", step, cause) and the RunError is rethrown.
-nlohmann::json run_simulation(const Scenario& scenario, Simulation& sim, const RunOptions& options);
+nlohmann::json run_simulation(const Scenario& scenario, Run& run, const RunOptions& options);
 
 /// The number of steps the run plans (its stop criteria, or the compression protocol's
 /// max_strain). Throws InputError("/stop", …) when nothing would stop the run.
-double planned_run_steps(const Scenario& scenario, const Simulation& sim);
+double planned_run_steps(const Scenario& scenario, const Run& run);
 
 /// Writes JSON through `<file>.tmp` and an atomic rename.
 void write_json_atomically(const std::filesystem::path& file, const nlohmann::json& value);

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pelletdem/plugin_registry.hpp"
-#include "pelletdem/simulation.hpp"
+#include "pelletdem/run.hpp"
 
 namespace pelletdem {
 
@@ -27,7 +27,10 @@ Scenario load_scenario_file(const std::filesystem::path& file, PluginRegistry& r
 Scenario load_scenario(nlohmann::json document, const std::filesystem::path& base_dir,
                        PluginRegistry& registry);
 
-/// Makes the simulation: particles, materials, models, geometry, time step. Throws InputError.
+/// Makes the run: the simulation (particles, materials, models, geometry, time step) and the
+/// protocol that drives it, which places its plates in the simulation. Throws InputError.
+Run build_run(const Scenario& scenario, const PluginRegistry& registry);
+/// The simulation of build_run alone (its plates stay where the protocol placed them).
 std::unique_ptr<Simulation> build_simulation(const Scenario& scenario,
                                              const PluginRegistry& registry);
 

@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,8 +14,7 @@
 #include "pelletdem/contact_model.hpp"
 #include "pelletdem/geometry.hpp"
 #include "pelletdem/neighbor_list.hpp"
-#include "pelletdem/plugin_registry.hpp"
-#include "pelletdem/protocol.hpp"
+#include "pelletdem/plugin_handle.hpp"
 
 namespace pelletdem {
 
@@ -67,7 +67,6 @@ class Simulation {
   PluginInfo contact_info;
   std::vector<GeometryEntry> geometry;
   NeighborList neighbors;
-  std::unique_ptr<Protocol> protocol;  ///< what drives the run (never null after build_simulation)
   PluginHandle<BondModel> bond_model;  ///< empty for unbonded runs
   PluginInfo bond_info;
   BondCreation bond_creation;
