@@ -10,60 +10,99 @@ execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
 if(NOT git_rc EQUAL 0 OR PELLETDEM_GIT_COMMIT STREQUAL "")
   set(PELLETDEM_GIT_COMMIT "unknown")
 endif()
-configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/study/src/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
 
-add_library(pelletdem_core SHARED
+# Three layers, each compiled with only the headers below it, so the include graph runs one way:
+# study/ (scenario, protocols, outputs, sweeps) -> kernel/ (the step loop) -> sdk/ (what a plugin
+# sees). The compiler refuses a kernel file that includes a study header, and plugins, which see
+# only sdk/, one that includes either. One shared library holds all three.
+set(PELLETDEM_SDK_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/sdk/include)
+set(PELLETDEM_KERNEL_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/kernel/include)
+set(PELLETDEM_STUDY_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/study/include)
+
+function(pelletdem_layer NAME)
+  cmake_parse_arguments(L "" "" "INCLUDES;SOURCES;PRIVATE_LIBS" ${ARGN})
+  add_library(${NAME} OBJECT ${L_SOURCES})
+  set_target_properties(${NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON
+    CXX_VISIBILITY_PRESET default VISIBILITY_INLINES_HIDDEN OFF)
+  target_include_directories(${NAME} PRIVATE ${L_INCLUDES})
+  target_compile_definitions(${NAME} PRIVATE BOOST_DLL_USE_STD_FS)
+  target_link_libraries(${NAME} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers
+    OpenMP::OpenMP_CXX ${L_PRIVATE_LIBS})
+  pelletdem_target_warnings(${NAME})
+endfunction()
+
+pelletdem_layer(pelletdem_sdk_objects
+  INCLUDES ${PELLETDEM_SDK_INCLUDE}
+  SOURCES
+  sdk/src/bond_stability.cpp
+  sdk/src/bond_store.cpp
+  sdk/src/contact_batch.cpp
+  sdk/src/materials.cpp
+  sdk/src/particle_store.cpp
+  sdk/src/plugin_api.cpp)
+pelletdem_layer(pelletdem_kernel_objects
+  INCLUDES ${PELLETDEM_SDK_INCLUDE} ${PELLETDEM_KERNEL_INCLUDE}
+  SOURCES
+  kernel/src/bond_creation.cpp
+  kernel/src/integrator.cpp
+  kernel/src/neighbor_list.cpp
+  kernel/src/simulation.cpp
+  kernel/src/spatial_order.cpp
+  kernel/src/timestep.cpp)
+pelletdem_layer(pelletdem_study_objects
+  INCLUDES ${PELLETDEM_SDK_INCLUDE} ${PELLETDEM_KERNEL_INCLUDE} ${PELLETDEM_STUDY_INCLUDE}
+  PRIVATE_LIBS spdlog::spdlog PkgConfig::NLOPT
+  SOURCES
   ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp
-  src/bond_creation.cpp
-  src/bond_stability.cpp
-  src/bond_store.cpp
-  src/calibration_run.cpp
-  src/calibration_spec.cpp
-  src/compression_analysis.cpp
-  src/compression_protocol.cpp
-  src/design.cpp
-  src/contact_batch.cpp
-  src/integrator.cpp
-  src/json_file.cpp
-  src/interruption.cpp
-  src/materials.cpp
-  src/measured_curve.cpp
-  src/model_comparison.cpp
-  src/neighbor_list.cpp
-  src/output_directory.cpp
-  src/packing_csv.cpp
-  src/packing_report.cpp
-  src/packing_spec.cpp
-  src/particle_store.cpp
-  src/plugin_api.cpp
-  src/plugin_registry.cpp
-  src/protocol.cpp
-  src/run_driver.cpp
-  src/safe_text.cpp
-  src/scenario.cpp
-  src/schema_validation.cpp
-  src/simulation.cpp
-  src/spatial_order.cpp
-  src/sweep_execution.cpp
-  src/sweep_spec.cpp
-  src/sweep_tables.cpp
-  src/timestep.cpp
-  src/vtk_writer.cpp
+  study/src/calibration_run.cpp
+  study/src/calibration_spec.cpp
+  study/src/compression_analysis.cpp
+  study/src/compression_protocol.cpp
+  study/src/design.cpp
+  study/src/interruption.cpp
+  study/src/json_file.cpp
+  study/src/measured_curve.cpp
+  study/src/output_directory.cpp
+  study/src/packing_csv.cpp
+  study/src/packing_report.cpp
+  study/src/packing_spec.cpp
+  study/src/plugin_registry.cpp
+  study/src/protocol.cpp
+  study/src/run_driver.cpp
+  study/src/safe_text.cpp
+  study/src/scenario.cpp
+  study/src/schema_validation.cpp
+  study/src/sweep_execution.cpp
+  study/src/sweep_spec.cpp
+  study/src/sweep_tables.cpp
+  study/src/vtk_writer.cpp
   ${scenario_schema_src}
   ${packing_schema_src}
   ${sweep_schema_src}
   ${calibration_schema_src})
+target_include_directories(pelletdem_study_objects SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
+
+add_library(pelletdem_core SHARED
+  $<TARGET_OBJECTS:pelletdem_sdk_objects>
+  $<TARGET_OBJECTS:pelletdem_kernel_objects>
+  $<TARGET_OBJECTS:pelletdem_study_objects>)
 add_library(pelletdem::core ALIAS pelletdem_core)
 set_target_properties(pelletdem_core PROPERTIES
-  CXX_VISIBILITY_PRESET default VISIBILITY_INLINES_HIDDEN OFF
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME core)
+# What links pelletdem::core (a plugin, in the tree or installed) sees the SDK only.
 target_include_directories(pelletdem_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PELLETDEM_SDK_INCLUDE}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(pelletdem_core SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
 target_compile_definitions(pelletdem_core PUBLIC BOOST_DLL_USE_STD_FS)
 target_link_libraries(pelletdem_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Boost::headers OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS}
   PRIVATE spdlog::spdlog Boost::filesystem PkgConfig::NLOPT)
-pelletdem_target_warnings(pelletdem_core)
+
+# The applications and tests in this tree use the kernel and study layers too (never installed).
+add_library(pelletdem_internal INTERFACE)
+add_library(pelletdem::internal ALIAS pelletdem_internal)
+target_include_directories(pelletdem_internal INTERFACE
+  ${PELLETDEM_KERNEL_INCLUDE} ${PELLETDEM_STUDY_INCLUDE})
+target_link_libraries(pelletdem_internal INTERFACE pelletdem_core)

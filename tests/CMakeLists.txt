@@ -30,7 +30,7 @@ add_executable(pelletdem_tests
   test_output_safety.cpp
   test_sweep.cpp
   ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp)
-target_link_libraries(pelletdem_tests PRIVATE pelletdem::core Catch2::Catch2)
+target_link_libraries(pelletdem_tests PRIVATE pelletdem::internal Catch2::Catch2)
 # The bond kernel is also compiled into the tests (to call each instruction-set variant), with
 # the plugin's own flags for that file.
 target_include_directories(pelletdem_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam)
@@ -81,3 +81,7 @@ set_tests_properties(comparison_fast_subset PROPERTIES LABELS comparison
 add_test(NAME bench_smoke
   COMMAND $<TARGET_FILE:pelletdem> bench --steps 5 --repeats 1 --workloads b c
           --scenarios ${PROJECT_SOURCE_DIR}/scenarios/paper --json ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke.json)
+
+# The include graph of core/ runs one way (study -> kernel -> sdk); plugins see the SDK only.
+add_test(NAME include_layers
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_include_layers.py ${PROJECT_SOURCE_DIR})

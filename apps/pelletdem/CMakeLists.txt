@@ -1,5 +1,5 @@
-add_executable(pelletdem main.cpp bench.cpp mpi_session.cpp sweep_command.cpp)
-target_link_libraries(pelletdem PRIVATE pelletdem::core spdlog::spdlog CLI11::CLI11)
+add_executable(pelletdem main.cpp bench.cpp model_comparison.cpp mpi_session.cpp sweep_command.cpp)
+target_link_libraries(pelletdem PRIVATE pelletdem::internal spdlog::spdlog CLI11::CLI11)
 if(PELLETDEM_MPI)
   target_link_libraries(pelletdem PRIVATE MPI::MPI_CXX)
   target_compile_definitions(pelletdem PRIVATE PELLETDEM_WITH_MPI)

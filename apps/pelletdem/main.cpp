@@ -14,7 +14,7 @@
 #include <pelletdem/error.hpp>
 #include <pelletdem/interruption.hpp>
 #include <pelletdem/measured_curve.hpp>
-#include <pelletdem/model_comparison.hpp>
+#include "model_comparison.hpp"
 #include <pelletdem/packing_csv.hpp>
 #include <pelletdem/packing_spec.hpp>
 #include <pelletdem/run_driver.hpp>

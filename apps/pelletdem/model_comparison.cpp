@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "pelletdem/model_comparison.hpp"
+#include "model_comparison.hpp"
 
 #include <algorithm>
 #include <cmath>
