@@ -76,6 +76,8 @@ install(TARGETS pelletdem_core EXPORT pelletdemTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # Only the SDK layer is installed: what a plugin may include.
 install(DIRECTORY core/sdk/include/pelletdem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PELLETDEM_SDK_GENERATED}/pelletdem/sdk_hash.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pelletdem)
 install(TARGETS pelletdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_cylinder_packing
                 pelletdem_timoshenko_beam pelletdem_parallel_bond

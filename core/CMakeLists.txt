@@ -17,6 +17,23 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/study/src/build_info.cpp.in ${CMAKE_C
 # sees). The compiler refuses a kernel file that includes a study header, and plugins, which see
 # only sdk/, one that includes either. One shared library holds all three.
 set(PELLETDEM_SDK_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/sdk/include)
+
+# The SDK hash in every plugin's build stamp: a digest of the SDK headers, so a plugin compiled
+# against other headers is refused at load. Editing an SDK header re-runs this step.
+file(GLOB PELLETDEM_SDK_HEADERS CONFIGURE_DEPENDS ${PELLETDEM_SDK_INCLUDE}/pelletdem/*.hpp)
+list(SORT PELLETDEM_SDK_HEADERS)
+set(sdk_digest_input "")
+foreach(header IN LISTS PELLETDEM_SDK_HEADERS)
+  file(SHA256 ${header} header_digest)
+  get_filename_component(header_name ${header} NAME)
+  string(APPEND sdk_digest_input "${header_name}:${header_digest}\n")
+endforeach()
+string(SHA256 sdk_digest "${sdk_digest_input}")
+string(SUBSTRING ${sdk_digest} 0 16 PELLETDEM_SDK_HASH)
+set(PELLETDEM_SDK_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/sdk_generated)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/sdk/sdk_hash.hpp.in
+  ${PELLETDEM_SDK_GENERATED}/pelletdem/sdk_hash.hpp @ONLY)
+set(PELLETDEM_SDK_GENERATED ${PELLETDEM_SDK_GENERATED} PARENT_SCOPE)
 set(PELLETDEM_KERNEL_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/kernel/include)
 set(PELLETDEM_STUDY_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/study/include)
 
@@ -33,7 +50,7 @@ function(pelletdem_layer NAME)
 endfunction()
 
 pelletdem_layer(pelletdem_sdk_objects
-  INCLUDES ${PELLETDEM_SDK_INCLUDE}
+  INCLUDES ${PELLETDEM_SDK_INCLUDE} ${PELLETDEM_SDK_GENERATED}
   SOURCES
   sdk/src/bond_stability.cpp
   sdk/src/bond_store.cpp
@@ -42,7 +59,7 @@ pelletdem_layer(pelletdem_sdk_objects
   sdk/src/particle_store.cpp
   sdk/src/plugin_api.cpp)
 pelletdem_layer(pelletdem_kernel_objects
-  INCLUDES ${PELLETDEM_SDK_INCLUDE} ${PELLETDEM_KERNEL_INCLUDE}
+  INCLUDES ${PELLETDEM_SDK_INCLUDE} ${PELLETDEM_SDK_GENERATED} ${PELLETDEM_KERNEL_INCLUDE}
   SOURCES
   kernel/src/bond_creation.cpp
   kernel/src/integrator.cpp
@@ -51,7 +68,8 @@ pelletdem_layer(pelletdem_kernel_objects
   kernel/src/spatial_order.cpp
   kernel/src/timestep.cpp)
 pelletdem_layer(pelletdem_study_objects
-  INCLUDES ${PELLETDEM_SDK_INCLUDE} ${PELLETDEM_KERNEL_INCLUDE} ${PELLETDEM_STUDY_INCLUDE}
+  INCLUDES ${PELLETDEM_SDK_INCLUDE} ${PELLETDEM_SDK_GENERATED} ${PELLETDEM_KERNEL_INCLUDE}
+    ${PELLETDEM_STUDY_INCLUDE}
   PRIVATE_LIBS spdlog::spdlog PkgConfig::NLOPT
   SOURCES
   ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp
@@ -94,6 +112,7 @@ set_target_properties(pelletdem_core PROPERTIES
 # What links pelletdem::core (a plugin, in the tree or installed) sees the SDK only.
 target_include_directories(pelletdem_core PUBLIC
   $<BUILD_INTERFACE:${PELLETDEM_SDK_INCLUDE}>
+  $<BUILD_INTERFACE:${PELLETDEM_SDK_GENERATED}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(pelletdem_core PUBLIC BOOST_DLL_USE_STD_FS)
 target_link_libraries(pelletdem_core

@@ -124,7 +124,7 @@ TEST_CASE("a valid plugin library loads and makes its objects", "[plugins]") {
   CHECK(registry.find(PluginKind::geometry, kGoodName) == nullptr);  // kind is part of the key
   CHECK(registry.names(PluginKind::contact) == kGoodName);
 
-  auto model = registry.create<pelletdem::ContactModel>(PluginKind::contact, kGoodName);
+  auto model = registry.create<pelletdem::ContactModel>(kGoodName);
   REQUIRE(model);
   model->configure(nlohmann::json{{"label", "x"}});
   check_writes_zero_loads(*model);
@@ -136,7 +136,7 @@ TEST_CASE("a valid plugin library loads and makes its objects", "[plugins]") {
   }
   SECTION("creating an unknown model names the loaded ones") {
     try {
-      (void)registry.create<pelletdem::ContactModel>(PluginKind::contact, "no_such_model");
+      (void)registry.create<pelletdem::ContactModel>("no_such_model");
       FAIL("create() of an unknown model did not throw");
     } catch (const PluginError& e) {
       CHECK_THAT(e.what(), Contains("no_such_model") && Contains(kGoodName));
@@ -162,6 +162,23 @@ TEST_CASE("a plugin built for another ABI is refused with both symbol names", "[
   CHECK_THAT(what, Contains("ABI mismatch"));
   CHECK_THAT(what, Contains("pelletdem_plugin_table_v999"));
   CHECK_THAT(what, Contains("pelletdem_plugin_table_v" + std::to_string(pelletdem::kPluginAbi)));
+}
+
+TEST_CASE("the build stamp names every version whose types cross the plugin boundary",
+          "[plugins]") {
+  const std::string stamp = PELLETDEM_BUILD_STAMP;
+  CHECK_THAT(stamp, Contains("pelletdem-abi-" + std::to_string(pelletdem::kPluginAbi)));
+  CHECK_THAT(stamp, Contains(" gcc-"));
+  CHECK_THAT(stamp, Contains(" cxx-2020"));
+  CHECK_THAT(stamp, Contains(" cxx11abi-1"));
+  CHECK_THAT(stamp, Contains(" eigen-" + std::to_string(EIGEN_WORLD_VERSION) + "." +
+                             std::to_string(EIGEN_MAJOR_VERSION) + "."));
+  CHECK_THAT(stamp, Contains(" json-" + std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                             std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "."));
+  const std::string sdk = PELLETDEM_SDK_HASH;
+  CHECK(sdk.size() == 16);
+  CHECK(sdk.find_first_not_of("0123456789abcdef") == std::string::npos);
+  CHECK_THAT(stamp, Contains(" sdk-" + sdk));
 }
 
 TEST_CASE("a plugin with the right symbol but another build stamp is refused", "[plugins]") {
@@ -211,7 +228,7 @@ TEST_CASE("plugin objects keep their library alive after the registry is gone", 
   {
     PluginRegistry registry;
     registry.load_file(fixture("libfixture_good.so"));
-    model = registry.create<pelletdem::ContactModel>(PluginKind::contact, kGoodName);
+    model = registry.create<pelletdem::ContactModel>(kGoodName);
   }  // registry destroyed: only the handle holds the library now
   REQUIRE(model);
   CHECK(library_is_loaded(fixture("libfixture_good.so")));

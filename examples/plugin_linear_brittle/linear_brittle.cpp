@@ -29,7 +29,6 @@ class LinearBrittle final : public pelletdem::BondModel {
     compressive_ = p.at("compressive_force").get<double>();
   }
   void initialize(const pelletdem::ParticleStore& p, BondStore& bonds, std::uint64_t) override {
-    bonds.state_stride = kStride;
     bonds.state.resize(bonds.size() * kStride);
     std::vector<double> z(p.size(), 0.0);
     for (std::size_t b = 0; b < bonds.size(); ++b) {

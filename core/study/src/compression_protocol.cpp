@@ -28,7 +28,7 @@ std::size_t add_plate(Simulation& sim, const PluginRegistry& registry, const std
         "compression protocols need the 'plane' geometry plugin, which is not loaded");
   entry.info = *info;
   entry.material = material;
-  entry.object = registry.create<Geometry>(PluginKind::geometry, "plane");
+  entry.object = registry.create<Geometry>("plane");
   entry.object->configure(Json{{"point", {point.x(), point.y(), point.z()}},
                                {"normal", {normal.x(), normal.y(), normal.z()}},
                                {"velocity", {velocity.x(), velocity.y(), velocity.z()}}});

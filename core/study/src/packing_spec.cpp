@@ -64,7 +64,7 @@ PackingSpec load_packing_spec(const std::filesystem::path& file, PluginRegistry&
 }
 
 std::vector<Sphere> generate_packing(const PackingSpec& spec, const PluginRegistry& registry) {
-  auto generator = registry.create<PackingGenerator>(PluginKind::packing, spec.model);
+  auto generator = registry.create<PackingGenerator>(spec.model);
   try {
     generator->configure(spec.params);
   } catch (const InputError& e) {

@@ -254,8 +254,7 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
       spheres = read_packing_csv(scenario.base_dir / pj["file"]["path"].get<std::string>(),
                                  "/particles/file/path", tol);
     } else {
-      auto gen = registry.create<PackingGenerator>(PluginKind::packing,
-                                                   pj["generator"]["model"].get<std::string>());
+      auto gen = registry.create<PackingGenerator>(pj["generator"]["model"].get<std::string>());
       configure_with_pointer("/particles/generator/params",
                              [&] { gen->configure(pj["generator"]["params"]); });
       spheres = gen->generate(pj.value("packing_seed", doc["seed"].get<std::uint64_t>()));
@@ -301,7 +300,7 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
   // Models and geometry.
   sim->contact_info =
       *registry.find(PluginKind::contact, doc["contact"]["model"].get<std::string>());
-  sim->contact_model = registry.create<ContactModel>(PluginKind::contact, sim->contact_info.name);
+  sim->contact_model = registry.create<ContactModel>(sim->contact_info.name);
   configure_with_pointer("/contact/params",
                          [&] { sim->contact_model->configure(doc["contact"]["params"]); });
   for (std::size_t k = 0; k < doc["geometry"].size(); ++k) {
@@ -310,7 +309,7 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
     entry.name = g["name"].get<std::string>();
     entry.info = *registry.find(PluginKind::geometry, g["model"].get<std::string>());
     entry.material = material_index(g["material"]);
-    entry.object = registry.create<Geometry>(PluginKind::geometry, entry.info.name);
+    entry.object = registry.create<Geometry>(entry.info.name);
     configure_with_pointer("/geometry/" + std::to_string(k) + "/params",
                            [&] { entry.object->configure(g["params"]); });
     sim->geometry.push_back(std::move(entry));
@@ -320,7 +319,7 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
   if (!doc["bond"].is_null()) {
     const Json& b = doc["bond"];
     sim->bond_info = *registry.find(PluginKind::bond, b["model"].get<std::string>());
-    sim->bond_model = registry.create<BondModel>(PluginKind::bond, sim->bond_info.name);
+    sim->bond_model = registry.create<BondModel>(sim->bond_info.name);
     configure_with_pointer("/bond/params", [&] { sim->bond_model->configure(b["params"]); });
     sim->bond_creation.contact_radius_multiplier = b.value("contact_radius_multiplier", 1.0);
     sim->bond_creation.target_coordination_number = b.value("target_coordination_number", 0.0);

@@ -182,7 +182,6 @@ class ParallelBond final : public BondModel {
   }
 
   void initialize(const ParticleStore& p, BondStore& bonds, std::uint64_t seed) override {
-    bonds.state_stride = kStride;
     bonds.state.assign(bonds.size() * kStride, 0.0);
     const std::vector<double> bonds_of = bonds_per_particle(p, bonds);
     double lambda_max = 0.0;

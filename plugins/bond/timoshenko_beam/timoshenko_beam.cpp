@@ -133,7 +133,6 @@ void TimoshenkoBeam::configure(const nlohmann::json& j) {
 }
 
 void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::uint64_t seed) {
-  bonds.state_stride = kColumns;
   bonds.state.assign(bonds.size() * kColumns, 0.0);
   const Columns s{bonds.state.data(), bonds.size()};
   const std::vector<double> bonds_of = bonds_per_particle(p, bonds);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Bond-model plugin interface. The kernel owns the bond list (pairs, intact
-/// flags, a per-bond state block of fixed stride, output loads, per-mode stress
+/// flags, a per-bond state block laid out by the model, output loads, per-mode stress
 /// ratios) and creates the bonds; a bond model owns the law and processes every
 /// bond in one call per step.
 #include <cstdint>
@@ -20,8 +20,7 @@ struct BondStore {
   std::vector<Index> first;          ///< particle α (lower stable id)
   std::vector<Index> second;         ///< particle β
   std::vector<std::uint8_t> intact;  ///< 0 once broken; never re-formed
-  std::size_t state_stride = 0;      ///< doubles of model state per bond
-  std::vector<double> state;         ///< size() * state_stride, owned by the model's layout
+  std::vector<double> state;         ///< the model's per-bond state, in the model's own layout
   // Loads on the particles, at their centres (written for intact bonds each step).
   std::vector<Vec3> force_on_first, torque_on_first, force_on_second, torque_on_second;
   // Stress / strength per mode (0 where a mode does not apply), for output and diagnostics.
@@ -48,8 +47,10 @@ struct BondContext {
 
 class BondModel : public PluginObject {
  public:
+  /// The plugin kind of this interface (the registry deduces it from the type).
+  static constexpr PluginKind kind = PluginKind::bond;
   virtual void configure(const nlohmann::json& params) = 0;
-  /// Sets the state stride and initialises every bond (geometry, frame, strengths).
+  /// Sizes the model's state and initialises every bond (geometry, frame, strengths).
   /// Strengths must depend on `seed` and the bond's own geometry only, so they do not
   /// change when particles are renumbered.
   virtual void initialize(const ParticleStore& particles, BondStore& bonds, std::uint64_t seed) = 0;

@@ -21,6 +21,8 @@ struct ContactContext {
 
 class ContactModel : public PluginObject {
  public:
+  /// The plugin kind of this interface (the registry deduces it from the type).
+  static constexpr PluginKind kind = PluginKind::contact;
   /// Reads the schema-validated, default-filled `params` once.
   virtual void configure(const nlohmann::json& params) = 0;
   /// Precomputes per-material-pair constants (called once before the run).

@@ -11,6 +11,8 @@ namespace pelletdem {
 
 class Geometry : public PluginObject {
  public:
+  /// The plugin kind of this interface (the registry deduces it from the type).
+  static constexpr PluginKind kind = PluginKind::geometry;
   virtual void configure(const nlohmann::json& params) = 0;
   /// Appends every particle that touches this geometry (one call per geometry per step).
   virtual void detect(const ParticleStore& particles, Index wall_index,

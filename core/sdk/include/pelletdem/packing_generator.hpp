@@ -17,6 +17,8 @@ struct Sphere {
 
 class PackingGenerator : public PluginObject {
  public:
+  /// The plugin kind of this interface (the registry deduces it from the type).
+  static constexpr PluginKind kind = PluginKind::packing;
   virtual void configure(const nlohmann::json& params) = 0;
   /// Deterministic for a given seed.
   virtual std::vector<Sphere> generate(std::uint64_t seed) = 0;

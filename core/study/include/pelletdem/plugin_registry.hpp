@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "pelletdem/plugin_api.hpp"
@@ -36,15 +37,17 @@ class PluginRegistry {
 
   /// Makes an object; throws PluginError if no plugin of that kind and name is loaded.
   template <class T>
-  PluginHandle<T> create(PluginKind kind, const std::string& name) const {
-    auto [lib, raw] = create_raw(kind, name);
+  PluginHandle<T> create(const std::string& name) const {
+    static_assert(std::is_base_of_v<PluginObject, T>, "create<T>: T is a plugin interface");
+    // The kind comes from the interface, and the registry only makes objects of entries of
+    // that kind, so the cast below is to the type the plugin made.
+    auto [lib, raw] = create_raw(T::kind, name);
     return PluginHandle<T>(std::move(lib), std::unique_ptr<T>(static_cast<T*>(raw)));
   }
 
   static std::filesystem::path builtin_directory();
 
  private:
-  struct Loaded;
   std::pair<std::shared_ptr<boost::dll::shared_library>, PluginObject*> create_raw(
       PluginKind kind, const std::string& name) const;
 
