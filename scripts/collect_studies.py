@@ -157,5 +157,28 @@ for test in tests:
                          f"{d_mean:+.{digits}f} ± {d_sd:.{digits}f} | "
                          f"{abs(d_mean) / seed_sd:.2f} |")
 lines.append("")
+# The mid-span trade-off: both tests at each strength factor, and the six-KPI misfit.
+lines += ["## Mid-span moment: the trade-off between the two tests", "",
+          "The mid-span bending moment with the three calibrated strengths scaled together; "
+          "seeds 1–3 per test. J is the mean of the six squared z-scores (the calibration "
+          "objective).", "",
+          "| strength factor | uniaxial σ_f / ε_f / E | diametrical σ_f / ε_f / E | z (uniaxial) | "
+          "z (diametrical) | J | max abs z |", "|" + "---|" * 7]
+front = {t: load(f"tmw_961_midspan_front_{t}") for t in tests}
+if any(v is None for v in front.values()):
+    lines.append("| not run yet | | | | | | |")
+else:
+    for factor in sorted({r["strength_factor"] for r in front["uniaxial"]}, key=float):
+        cells, zcells, zall = [], [], []
+        for t in tests:
+            members = [r for r in front[t] if r["strength_factor"] == factor]
+            cells.append(" / ".join(cell(column(members, k), sc, d) for k, _, sc, d, _ in KPIS))
+            zs = [z(column(members, k), t, tk, sc) for k, _, sc, _, tk in KPIS]
+            zall += zs
+            zcells.append(" / ".join(f"{v:+.2f}" for v in zs))
+        j = statistics.fmean(v * v for v in zall)
+        lines.append(f"| {factor} | " + " | ".join(cells) + " | " + " | ".join(zcells) +
+                     f" | {j:.2f} | {max(abs(v) for v in zall):.2f} |")
+lines.append("")
 (root / "docs" / "calibration_studies.md").write_text("\n".join(lines))
 print(f"wrote docs/calibration_studies.md and {len(list(docs.glob('*.csv')))} tables")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The failure-criterion and numerical-honesty studies of docs/calibration.md (sections 3 and 4):
 # six sweeps in scenarios/studies/ at the calibrated TMW 961 parameters, into out/studies/.
-# Usage: scripts/run_tmw_961_studies.sh [PELLETDEM] [JOBS]   (about 80 min on 2 cores)
+# Usage: scripts/run_tmw_961_studies.sh [PELLETDEM] [JOBS]   (about 100 min on 2 cores)
 # Runs are named by the hash of their scenario, so an identical run of an earlier sweep (the
 # default-option, dt×1 runs of seeds 1-3) is copied (--reuse) instead of run again; a rerun
 # resumes.
@@ -13,7 +13,8 @@ out=out/studies
 mkdir -p "$out"
 done_dirs=()
 for sweep in criteria_uniaxial criteria_diametrical spread_uniaxial spread_diametrical \
-             timestep_uniaxial timestep_diametrical; do
+             timestep_uniaxial timestep_diametrical midspan_front_uniaxial \
+             midspan_front_diametrical; do
   dir=$out/tmw_961_$sweep
   reuse=()
   for d in "${done_dirs[@]}"; do reuse+=(--reuse "$d"); done
