@@ -198,6 +198,45 @@ std::uint64_t state_hash(const Simulation& sim) {
 
 }  // namespace
 
+TEST_CASE("A scene above every OpenMP threshold is bit-identical for 1, 2 and 3 threads",
+          "[determinism][threads]") {
+  // 14³ = 2744 bonded spheres (> 2048: the integrator's parallel loops; > 512: the per-particle
+  // bond sums; > 512 bonds: several bond-kernel chunks) thrown inwards, so bonds break. The
+  // parallel contact loops (> 64 contacts) are compared by the next test's loose lattice.
+  Rng rng(5);
+  nlohmann::json spheres = nlohmann::json::array();
+  constexpr int kSide = 14;
+  for (int z = 0; z < kSide; ++z)
+    for (int y = 0; y < kSide; ++y)
+      for (int x = 0; x < kSide; ++x) {
+        const Vec3 pos = 0.42e-3 * Vec3(x, y, z) +
+                         1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        const Vec3 inward = -1000.0 * (pos - Vec3::Constant(0.42e-3 * (kSide - 1) / 2.0));
+        spheres.push_back(sphere(
+            pos, 0.2e-3,
+            inward + 0.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
+      }
+  const auto doc = test::bonded_scenario(spheres, 1.2, {{"breakage", true}});
+  std::vector<std::uint64_t> hashes;
+  std::size_t breaks = 0, bonds = 0, particles = 0;
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    auto sim = test::build(doc);
+    for (int n = 0; n < 1000; ++n) sim->step();
+    hashes.push_back(state_hash(*sim));
+    breaks = sim->breaks.size();
+    bonds = sim->bonds.size();
+    particles = sim->particles.size();
+  }
+  omp_set_num_threads(1);
+  INFO("particles " << particles << ", bonds " << bonds << ", breaks " << breaks);
+  CHECK(particles > 2048);
+  CHECK(bonds > 2 * 512);
+  CHECK(breaks > 100);
+  CHECK(hashes[0] == hashes[1]);
+  CHECK(hashes[0] == hashes[2]);
+}
+
 TEST_CASE("State after a breaking, colliding run is bit-identical for 1 and 2 threads",
           "[determinism][threads]") {
   Rng rng(21);

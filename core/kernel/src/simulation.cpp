@@ -46,6 +46,7 @@ void Simulation::initialize() {
   neighbors.rebuild(particles, excluded_pairs_);
   // Loads of the initial state for the first half kick; no spring increment (dt = 0).
   compute_loads(0.0);
+  remove_escaped_particles();
   check_health();
 }
 
@@ -67,7 +68,10 @@ void Simulation::step() {
   phases_.integration += seconds_since(t0);
   time_ += dt;
   ++steps_;
-  if (steps_ % 16 == 0) check_health();
+  if (steps_ % 16 == 0) {
+    remove_escaped_particles();  // debris, when the scenario asks for it (on_exit: remove)
+    check_health();
+  }
 }
 
 void Simulation::compute_loads(double history_dt) {
@@ -288,42 +292,53 @@ void Simulation::scatter() {
   }
 }
 
-void Simulation::check_health() {
+std::size_t Simulation::remove_escaped_particles() {
+  if (!remove_escaped) return 0;
   auto& p = particles;
   removed_flag_.resize(p.size(), 0);
+  std::size_t now = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (removed_flag_[i]) continue;
+    if (removed_flag_[i] || !outside_domain(i)) continue;
+    // Debris: freeze it where it left; outside the domain it meets nothing again. Its remaining
+    // bonds go with it, counted apart from the bonds that broke.
+    removed_flag_[i] = 1;
+    ++removed_;
+    ++now;
+    const bool has_bonds = i + 1 < bond_offsets_.size();  // the list exists once bonds do
+    for (std::size_t k = has_bonds ? bond_offsets_[i] : 0; has_bonds && k < bond_offsets_[i + 1];
+         ++k) {
+      const std::size_t b = bond_entries_[k] >> 1;
+      if (bonds.intact[b]) {
+        bonds.intact[b] = 0;
+        ++bonds_removed_;
+      }
+    }
+    p.inv_mass[i] = p.inv_inertia[i] = 0.0;
+    p.kinematic[i] = 1;
+    p.velocity[i].setZero();
+    p.angular_velocity[i].setZero();
+  }
+  return now;
+}
+
+bool Simulation::outside_domain(std::size_t i) const {
+  const Vec3& x = particles.position[i];
+  return (x.array() < domain_min.array()).any() || (x.array() > domain_max.array()).any();
+}
+
+void Simulation::check_health() const {
+  const auto& p = particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (is_removed(static_cast<Index>(i))) continue;
     const bool finite =
         p.position[i].allFinite() && p.velocity[i].allFinite() && p.angular_velocity[i].allFinite();
     const std::string who = "particle " + std::to_string(p.id[i]);
     if (!finite)
       throw RunError(steps_,
                      who + " has a non-finite position or velocity (numerical instability)");
-    if ((p.position[i].array() < domain_min.array()).any() ||
-        (p.position[i].array() > domain_max.array()).any()) {
-      if (remove_escaped) {
-        // Debris: freeze it where it left; outside the domain it meets nothing again. Its
-        // remaining bonds go with it, counted apart from the bonds that broke.
-        removed_flag_[i] = 1;
-        ++removed_;
-        const bool has_bonds = i + 1 < bond_offsets_.size();  // the list exists once bonds do
-        for (std::size_t k = has_bonds ? bond_offsets_[i] : 0;
-             has_bonds && k < bond_offsets_[i + 1]; ++k) {
-          const std::size_t b = bond_entries_[k] >> 1;
-          if (bonds.intact[b]) {
-            bonds.intact[b] = 0;
-            ++bonds_removed_;
-          }
-        }
-        p.inv_mass[i] = p.inv_inertia[i] = 0.0;
-        p.kinematic[i] = 1;
-        p.velocity[i].setZero();
-        p.angular_velocity[i].setZero();
-        continue;
-      }
+    if (outside_domain(i))
       throw RunError(steps_, who + " left the domain " + format_vec(domain_min) + "-" +
                                  format_vec(domain_max) + " at " + format_vec(p.position[i]));
-    }
     if (dt > 0.0 && p.velocity[i].norm() * dt > 0.5 * p.radius[i]) {
       throw RunError(steps_, who + " moves more than half its radius per step (speed " +
                                  format_number(p.velocity[i].norm()) +

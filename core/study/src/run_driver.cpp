@@ -357,6 +357,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         }
       }
     }
+    sim.remove_escaped_particles();
     sim.check_health();
     // A compression run that ended on a stop criterion before failing did not fail.
     if (status == "completed" && protocol.status() != "completed") status = protocol.status();

@@ -91,8 +91,12 @@ class Simulation {
   /// Advances one time step; throws RunError if the state becomes unstable.
   void step();
   /// Throws RunError naming the step and particle if a state is non-finite, outside the domain,
-  /// or moving more than half its radius per step.
-  void check_health();
+  /// or moving more than half its radius per step. Changes nothing.
+  void check_health() const;
+  /// With remove_escaped: freezes every particle outside the domain as debris and takes its
+  /// intact bonds with it (counted apart from breaks); returns how many it removed now.
+  /// step() calls it before each health check.
+  std::size_t remove_escaped_particles();
   std::size_t particles_removed() const { return removed_; }
 
   double time() const { return time_; }
@@ -124,6 +128,7 @@ class Simulation {
 
  private:
   bool is_removed(Index i) const { return i < removed_flag_.size() && removed_flag_[i] != 0; }
+  bool outside_domain(std::size_t i) const;
   void compute_loads(double history_dt);
   void gather_pairs();
   void gather_walls();
