@@ -7,13 +7,13 @@ JOBS       ?= $(shell nproc)
 SCENARIO   ?= scenarios/paper/tmw_961_uniaxial_crm1.2.json
 OUT        ?= out/tmw_961_uniaxial
 
-.PHONY: deps configure build run test test-asan format clean study calibrate-all
+.PHONY: deps configure build run test test-asan format format-check clean study calibrate-all
 
 deps:
 	./scripts/install-deps.sh
 
 configure: deps
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
+	cmake --preset release -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE)
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
@@ -25,12 +25,16 @@ test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS) -LE long
 
 test-asan: deps
-	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPELLETDEM_SANITIZE=ON
+	cmake --preset asan -B $(ASAN_DIR)
 	cmake --build $(ASAN_DIR) -j $(JOBS)
 	ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) -LE long
 
 format:
-	find core plugins apps tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+	find core plugins apps tests examples -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+
+# Fails naming each file that clang-format would change (.ci/run runs it).
+format-check: deps
+	find core plugins apps tests examples -name '*.cpp' -o -name '*.hpp' | xargs clang-format --dry-run -Werror
 
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR)

@@ -18,6 +18,7 @@ packages=(
   gnuplot-nox
   libnlopt-cxx-dev
   libopenmpi-dev openmpi-bin
+  clang-format
 )
 
 sudo_cmd=()

@@ -227,10 +227,21 @@ d["protocol"]["closing_speed"] = 0.0005
 d["output"] = {"vtk_frames": 0, "force_samples": 100000}
 json.dump(d, open(sys.argv[2], "w"))
 EOF
+# Waits until the run in $1 (process $2) has rows in every output (a wait on the files, not a
+# fixed sleep: a busy machine is slower), at most 120 s.
+wait_for_rows() {
+  lines() { if [[ -f $1 ]]; then wc -l <"$1"; else echo 0; fi; }
+  for _ in $(seq 1 1200); do
+    (($(lines "$1/forces.csv") >= 3 && $(lines "$1/curve.csv") >= 3 &&
+      $(lines "$1/breaks.csv") >= 2)) && return 0
+    kill -0 "$2" 2>/dev/null || return 0
+    sleep 0.1
+  done
+}
 for sig in INT TERM; do
   "$pelletdem" run "$work/slow.json" --out "$work/sig_$sig" --quiet >"$work/sig_$sig.log" 2>&1 &
   pid=$!
-  sleep 2
+  wait_for_rows "$work/sig_$sig" "$pid"
   kill -s "$sig" "$pid"
   set +e
   wait "$pid"
@@ -318,7 +329,7 @@ python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["status"]=
 # curve.csv included, and no summary that looks complete.
 "$pelletdem" run "$work/slow.json" --out "$work/killed" --quiet >/dev/null 2>&1 &
 pid=$!
-sleep 2
+wait_for_rows "$work/killed" "$pid"
 kill -s KILL "$pid"
 set +e
 wait "$pid"

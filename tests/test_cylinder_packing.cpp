@@ -63,8 +63,7 @@ nlohmann::json row_params(const Table3Row& row,
 }
 
 PluginHandle<PackingGenerator> make_generator(const nlohmann::json& params) {
-  auto gen =
-      test::builtin_registry().create<PackingGenerator>("cylinder_packing");
+  auto gen = test::builtin_registry().create<PackingGenerator>("cylinder_packing");
   gen->configure(params);
   return gen;
 }
@@ -173,8 +172,7 @@ T17Summary check_row(const Table3Row& row, const std::vector<Sphere>& spheres) {
 
 /// JSON pointer of the InputError that configure() throws, or "" if none.
 std::string rejected_pointer(const nlohmann::json& params) {
-  auto gen =
-      test::builtin_registry().create<PackingGenerator>("cylinder_packing");
+  auto gen = test::builtin_registry().create<PackingGenerator>("cylinder_packing");
   try {
     gen->configure(params);
   } catch (const InputError& e) {

@@ -14,7 +14,6 @@
 #include <pelletdem/error.hpp>
 #include <pelletdem/interruption.hpp>
 #include <pelletdem/measured_curve.hpp>
-#include "model_comparison.hpp"
 #include <pelletdem/packing_csv.hpp>
 #include <pelletdem/packing_spec.hpp>
 #include <pelletdem/run_driver.hpp>
@@ -22,6 +21,7 @@
 #include <pelletdem/scenario.hpp>
 
 #include "bench.hpp"
+#include "model_comparison.hpp"
 #include "mpi_session.hpp"
 #include "sweep_command.hpp"
 

@@ -12,7 +12,8 @@ namespace pelletdem::cylinder_packing {
 /// Relative inward margin of the projections, a few ulps, so the floating-point
 /// containment test rho + r <= R_c holds without tolerance.
 inline constexpr double kWallMargin = 8.0 * std::numeric_limits<double>::epsilon();
-/// Relative gap kept between spheres: d_ij >= (r_i + r_j)(1 + kPairMargin) (docs/theory.md §5.3 step 4).
+/// Relative gap kept between spheres: d_ij >= (r_i + r_j)(1 + kPairMargin) (docs/theory.md §5.3
+/// step 4).
 inline constexpr double kPairMargin = 1e-9;
 
 struct CylinderDomain {

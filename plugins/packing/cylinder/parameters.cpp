@@ -127,7 +127,8 @@ Parameters read_parameters(const nlohmann::json& params) {
   e.poisson_candidates = bounded_int(params, "expansion_poisson_candidates", 1, 10000);
   e.nominal_radius_iterations = bounded_int(params, "expansion_nominal_radius_iterations", 0, 100);
 
-  // Feasibility of the target solid volume with N radii in [r_min, r_max] (docs/theory.md §5.3 step 1).
+  // Feasibility of the target solid volume with N radii in [r_min, r_max] (docs/theory.md §5.3 step
+  // 1).
   const double n = static_cast<double>(p.count);
   const double v_target = p.solid_volume();
   const double v_lo = n * sphere_volume(p.min_radius);

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Plugin table of the cylinder packing generator (model "cylinder_packing", kind
 // packing): N non-overlapping spheres filling the pellet cylinder at a target
-// porosity (docs/theory.md §5), by Algorithm B (growth_relaxation, default) or A (radius_expansion).
+// porosity (docs/theory.md §5), by Algorithm B (growth_relaxation, default) or A
+// (radius_expansion).
 #include <boost/dll/alias.hpp>
 #include <cmath>
 #include <nlohmann/json.hpp>

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Poisson-disk node sets in a cylinder (Bridson 2007), for Algorithm A (docs/theory.md §5.2 step 2).
+/// Poisson-disk node sets in a cylinder (Bridson 2007), for Algorithm A (docs/theory.md §5.2 step
+/// 2).
 #include <pelletdem/random.hpp>
 #include <pelletdem/types.hpp>
 #include <vector>
