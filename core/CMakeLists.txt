@@ -88,6 +88,7 @@ pelletdem_layer(pelletdem_study_objects
   study/src/plugin_registry.cpp
   study/src/protocol.cpp
   study/src/run_driver.cpp
+  study/src/run_status.cpp
   study/src/safe_text.cpp
   study/src/scenario.cpp
   study/src/schema_validation.cpp

@@ -129,7 +129,7 @@ void CompressionProtocol::take_sample(const Simulation& sim) {
   if (c.strain > s_.min_failure_strain && c.force <= (1.0 - s_.drop_fraction) * peak_force_) {
     if (++below_ >= s_.drop_samples) {
       finished_ = true;
-      status_ = "failure";
+      status_ = RunStatus::failure;
       stop_reason_ = "force drop";
     }
   } else {
@@ -137,7 +137,7 @@ void CompressionProtocol::take_sample(const Simulation& sim) {
   }
   if (!finished_ && c.strain >= s_.max_strain) {
     finished_ = true;
-    status_ = "no_failure";
+    status_ = RunStatus::no_failure;
     stop_reason_ = "max_strain";
   }
 }

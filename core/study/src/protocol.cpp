@@ -15,7 +15,7 @@ class FreeProtocol final : public Protocol {
  public:
   void after_step(Simulation&) override {}
   bool finished() const override { return false; }
-  std::string status() const override { return "completed"; }
+  RunStatus status() const override { return RunStatus::completed; }
   std::string stop_reason() const override { return {}; }
   double planned_steps(const Simulation&) const override { return 0.0; }
   double progress(const Simulation&) const override { return 0.0; }

@@ -151,8 +151,7 @@ Json bond_summary(const Simulation& sim) {
 }
 
 Json make_summary(const Scenario& scenario, const Simulation& sim, double wall,
-                  const RunOptions& options, const std::string& status,
-                  const std::string& stop_reason) {
+                  const RunOptions& options, RunStatus status, const std::string& stop_reason) {
   Json plugins = Json::array();
   const auto add_plugin = [&](const PluginInfo& i) {
     plugins.push_back({{"kind", to_string(i.kind)},
@@ -177,7 +176,7 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall,
       {"scenario", scenario.name()},
       {"pelletdem_version", version()},
       {"pelletdem_commit", source_commit()},
-      {"status", status},
+      {"status", to_string(status)},
       {"stop_reason", stop_reason},
       {"particles", sim.particles.size()},
       {"particles_removed", sim.particles_removed()},
@@ -299,7 +298,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   const auto t0 = Clock::now();
   auto last_report = t0;
   std::uint64_t last_steps = 0;
-  std::string status = "completed";
+  RunStatus status = RunStatus::completed;
   std::string stop_reason;
   bool warned_contact_step = false;
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
@@ -319,7 +318,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
       protocol.after_step(sim);
       const std::uint64_t n = sim.steps();
       if (const int signal = interrupt_signal()) {
-        status = "interrupted";
+        status = RunStatus::interrupted;
         stop_reason = signal_name(signal);
         break;
       }
@@ -342,7 +341,8 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         const auto now = Clock::now();
         const double since = std::chrono::duration<double>(now - last_report).count();
         if (elapsed() > stop.max_wall_time) {
-          status = protocol.status() == "completed" ? "wall_time_limit" : "no_failure";
+          status = protocol.status() == RunStatus::completed ? RunStatus::wall_time_limit
+                                                             : RunStatus::no_failure;
           stop_reason = "max_wall_time";
           break;
         }
@@ -360,14 +360,15 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
     sim.remove_escaped_particles();
     sim.check_health();
     // A compression run that ended on a stop criterion before failing did not fail.
-    if (status == "completed" && protocol.status() != "completed") status = protocol.status();
+    if (status == RunStatus::completed && protocol.status() != RunStatus::completed)
+      status = protocol.status();
     forces.write(sim);
     if (break_log) break_log->write_new(sim);
     if (vtk_frames > 0 && sim.steps() % vtk_every != 0)
       vtk.write_frame(sim.time(), sim.particles, bond_frame());
     Json summary = make_summary(scenario, sim, elapsed(), options, status, stop_reason);
     summary["vtk_frames"] = vtk.frames();
-    if (status == "interrupted") {
+    if (status == RunStatus::interrupted) {
       summary["interrupted"] = {
           {"signal", stop_reason}, {"step", sim.steps()}, {"time_s", sim.time()}};
     }
@@ -386,7 +387,8 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   } catch (const IoError& e) {
     // The summary says why the run stopped, if it can still be written.
     try {
-      Json summary = make_summary(scenario, sim, elapsed(), options, "io_error", "io_error");
+      Json summary =
+          make_summary(scenario, sim, elapsed(), options, RunStatus::io_error, "io_error");
       summary["error"] = {{"step", sim.steps()}, {"cause", e.what()}};
       write_json_atomically(summary_file, summary);
       out.finalize();
@@ -396,7 +398,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   } catch (const RunError& e) {
     forces.flush();
     if (break_log) break_log->write_new(sim);
-    Json summary = make_summary(scenario, sim, elapsed(), options, "unstable", "error");
+    Json summary = make_summary(scenario, sim, elapsed(), options, RunStatus::unstable, "error");
     summary["error"] = {{"step", e.step()}, {"cause", e.cause()}};
     write_json_atomically(summary_file, summary);
     out.finalize();

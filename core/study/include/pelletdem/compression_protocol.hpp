@@ -45,7 +45,7 @@ class CompressionProtocol final : public Protocol {
                       const PluginRegistry& registry);
   void after_step(Simulation& sim) override;
   bool finished() const override { return finished_; }
-  std::string status() const override { return status_; }
+  RunStatus status() const override { return status_; }
   std::string stop_reason() const override { return stop_reason_; }
   double planned_steps(const Simulation& sim) const override;
   double progress(const Simulation& sim) const override;
@@ -71,7 +71,7 @@ class CompressionProtocol final : public Protocol {
   double peak_force_ = 0.0;
   int below_ = 0;
   bool finished_ = false;
-  std::string status_ = "no_failure";
+  RunStatus status_ = RunStatus::no_failure;
   std::string stop_reason_;
   std::vector<CompressionSample> samples_;
   std::unique_ptr<std::ofstream> curve_;

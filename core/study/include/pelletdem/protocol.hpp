@@ -10,6 +10,7 @@
 #include <string>
 
 #include "pelletdem/output_directory.hpp"
+#include "pelletdem/run_status.hpp"
 
 namespace pelletdem {
 
@@ -22,8 +23,8 @@ class Protocol {
   /// Called after every step.
   virtual void after_step(Simulation& sim) = 0;
   virtual bool finished() const = 0;
-  /// "completed" (free runs), "failure" or "no_failure" (compression).
-  virtual std::string status() const = 0;
+  /// completed (free runs), failure or no_failure (compression).
+  virtual RunStatus status() const = 0;
   virtual std::string stop_reason() const = 0;
   /// Expected number of steps (for progress and output cadence), or 0 if unknown.
   virtual double planned_steps(const Simulation& sim) const = 0;
