@@ -4,33 +4,36 @@ include(Catch)
 # Test-only plugin libraries for the loader tests (never installed).
 add_subdirectory(fixtures)
 
+# The tests mirror the tree: kernel/, study/, plugins/<name>/ and properties/ (the property
+# suite run over every bond model).
 add_executable(pelletdem_tests
   test_main.cpp
   test_support.cpp
-  test_hertz_mindlin.cpp
-  test_restitution.cpp
-  test_tangential.cpp
-  test_rolling.cpp
-  test_momentum.cpp
-  test_neighbor_list.cpp
-  test_schema_validation.cpp
-  test_plugin_loading.cpp
-  test_packing_csv.cpp
-  test_bond_elastic.cpp
-  test_bond_breakage.cpp
-  test_bond_dynamics.cpp
-  test_bond_creation.cpp
-  test_cylinder_packing.cpp
-  test_compression.cpp
-  test_parallel_bond.cpp
-  test_bond_properties.cpp
-  test_domain.cpp
-  test_spatial_order.cpp
-  test_beam_kernel.cpp
-  test_output_safety.cpp
-  test_sweep.cpp
+  kernel/test_momentum.cpp
+  kernel/test_neighbor_list.cpp
+  kernel/test_bond_creation.cpp
+  kernel/test_domain.cpp
+  kernel/test_spatial_order.cpp
+  study/test_schema_validation.cpp
+  study/test_plugin_loading.cpp
+  study/test_packing_csv.cpp
+  study/test_compression.cpp
+  study/test_output_safety.cpp
+  study/test_sweep.cpp
+  plugins/hertz_mindlin/test_hertz_mindlin.cpp
+  plugins/hertz_mindlin/test_restitution.cpp
+  plugins/hertz_mindlin/test_tangential.cpp
+  plugins/hertz_mindlin/test_rolling.cpp
+  plugins/timoshenko_beam/test_bond_elastic.cpp
+  plugins/timoshenko_beam/test_bond_breakage.cpp
+  plugins/timoshenko_beam/test_bond_dynamics.cpp
+  plugins/timoshenko_beam/test_beam_kernel.cpp
+  plugins/parallel_bond/test_parallel_bond.cpp
+  plugins/cylinder_packing/test_cylinder_packing.cpp
+  properties/test_bond_properties.cpp
   ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::internal Catch2::Catch2)
+target_include_directories(pelletdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_support.hpp
 # The bond kernel is also compiled into the tests (to call each instruction-set variant), with
 # the plugin's own flags for that file.
 target_include_directories(pelletdem_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam)

@@ -69,7 +69,7 @@ KernelIsa best_kernel_isa();
 /// flags and the loads at the particle centres. Broken bonds are left untouched.
 /// Bit-identical on every instruction set (no contraction, no approximate reciprocals,
 /// the same operations in the same order), so results depend neither on the CPU nor on
-/// the split into ranges; tests/test_beam_kernel.cpp checks this.
+/// the split into ranges; tests/plugins/timoshenko_beam/test_beam_kernel.cpp checks this.
 void update_bonds(KernelIsa isa, const KernelArgs& a, std::size_t begin, std::size_t end);
 
 }  // namespace pelletdem::timoshenko_beam
