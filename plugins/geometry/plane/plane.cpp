@@ -34,11 +34,8 @@ class Plane final : public Geometry {
     }
   }
   void advance(double dt) override { point_ += dt * velocity_; }
-  Vec3 velocity() const override { return velocity_; }
-  void set_velocity(const Vec3& v) override { velocity_ = v; }
   Vec3 anchor() const override { return point_; }
   Vec3 inward_normal() const override { return normal_; }
-  double signed_distance(const Vec3& x) const override { return (x - point_).dot(normal_); }
 
  private:
   Vec3 point_ = Vec3::Zero();

@@ -19,14 +19,10 @@ class Geometry : public PluginObject {
                       WallContactBatch& out) const = 0;
   /// Moves the geometry by its prescribed velocity over dt.
   virtual void advance(double dt) = 0;
-  virtual Vec3 velocity() const = 0;
-  virtual void set_velocity(const Vec3& v) = 0;
   /// A point on the geometry and its inward normal (into the particle side), for protocols and
   /// output.
   virtual Vec3 anchor() const = 0;
   virtual Vec3 inward_normal() const = 0;
-  /// Signed distance of a point from the surface, positive on the particle side.
-  virtual double signed_distance(const Vec3& x) const = 0;
 };
 
 }  // namespace pelletdem
