@@ -58,14 +58,14 @@ void set_scenario_value(Json& doc, const std::string& pointer, const Json& value
   doc[p] = value;
 }
 
-std::string SweepParameter::display(double value) const {
+std::string SweepParameter::display(double value, int digits) const {
   if (!choices.empty()) {
     const auto k = static_cast<std::size_t>(std::llround(value));
     if (k < choices.size())
       return choices[k].is_string() ? choices[k].get<std::string>() : choices[k].dump();
   }
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", value);
+  std::snprintf(buf, sizeof buf, "%.*g", digits, value);
   return buf;
 }
 

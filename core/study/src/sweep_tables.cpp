@@ -108,13 +108,8 @@ void write_sweep_tables(const fs::path& dir, const std::string& title,
     }
     md << "| " << key.first << " | ";
     const SweepRun& first = runs[members.front()];
-    for (std::size_t k = 0; k < first.values.size(); ++k) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.4g", first.values[k]);
-      md << (parameters[k].choices.empty() ? std::string(buf)
-                                           : parameters[k].display(first.values[k]))
-         << " | ";
-    }
+    for (std::size_t k = 0; k < first.values.size(); ++k)
+      md << parameters[k].display(first.values[k], 4) << " | ";
     const auto cell = [&](const std::vector<double>& x, int digits) {
       if (x.empty()) return std::string("–");
       const auto s = sample_statistics(x);

@@ -110,7 +110,7 @@ TEST_CASE("T7e the three bending-moment definitions of the failure check (A11 op
   for (const auto& [name, per_radian] :
        {std::pair<const char*, double>{"larger_end", std::max(std::fabs(near), std::fabs(far))},
         {"mean_of_ends", 0.5 * (std::fabs(near) + std::fabs(far))},
-        {"mid_span", 0.5 * std::fabs(near - far)}}) {
+        {"mid_span", k}}) {  // the relative-rotation moment E I Δθ/L0, independent of Φ
     INFO(name);
     auto sim = driven_pair(Vec3::Zero(), Vec3::Zero(), Vec3(0, 0, w), {{"bending_moment", name}});
     const auto expected = analytic_step(limit_moment / per_radian, w * sim->dt);
@@ -119,8 +119,6 @@ TEST_CASE("T7e the three bending-moment definitions of the failure check (A11 op
     CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
     CHECK(sim->breaks.front().event.modes == kTension);
   }
-  // mid_span is the relative-rotation moment E I Δθ/L exactly.
-  CHECK(0.5 * std::fabs(near - far) == Approx(k).epsilon(1e-12));
 }
 
 TEST_CASE("T7f shear stress V/A or the solid-circle peak 4V/(3A)", "[bond][T7f]") {

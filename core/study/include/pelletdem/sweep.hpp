@@ -31,7 +31,7 @@ struct SweepParameter {
   /// value is the option's index, and the scenario gets the option itself.
   std::vector<nlohmann::json> choices;
   /// The value as the tables show it: the option for a choice, else the number.
-  std::string display(double value) const;
+  std::string display(double value, int digits = 10) const;
   /// The value at u in [0, 1] between the bounds (linear or logarithmic).
   double from_unit(double u) const;
   /// The inverse of from_unit.
