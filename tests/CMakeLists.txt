@@ -24,6 +24,7 @@ add_executable(pelletdem_tests
   plugins/hertz_mindlin/test_restitution.cpp
   plugins/hertz_mindlin/test_tangential.cpp
   plugins/hertz_mindlin/test_rolling.cpp
+  plugins/hertz_mindlin/test_contact_timestep.cpp
   plugins/timoshenko_beam/test_bond_elastic.cpp
   plugins/timoshenko_beam/test_bond_breakage.cpp
   plugins/timoshenko_beam/test_bond_dynamics.cpp

@@ -63,7 +63,12 @@ def scenario(row, test, crm=None, cn=None):
         "bond": bond,
         "protocol": {"type": test, "plate_material": "steel", "closing_speed": 0.010,
                      "plate_speed_mode": "relative", "max_strain": 0.3},
-        "time_step": {"mode": "auto", "rayleigh_fraction": 0.25, "bond_fraction": 0.8},
+        "time_step": {
+            "mode": "auto",
+            "rayleigh_fraction": 0.25,
+            "bond_fraction": 0.8,
+            "contact_fraction": 0.5,
+        },
         "domain": {"on_exit": "remove"},
         "stop": {"max_wall_time": 14400},
         "output": {"vtk_frames": 40, "force_samples": 2000}}

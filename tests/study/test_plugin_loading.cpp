@@ -103,7 +103,7 @@ void check_writes_zero_loads(pelletdem::ContactModel& model) {
   CHECK(pairs.torque_on_second[0] == pelletdem::Vec3::Zero());
   CHECK(walls.force_on_particle[0] == pelletdem::Vec3::Zero());
   CHECK(walls.torque_on_particle[0] == pelletdem::Vec3::Zero());
-  CHECK(std::isinf(model.contact_period_bound(ctx, pairs, walls)));
+  CHECK(std::isinf(model.critical_timestep(ctx, pairs, walls)));
 }
 
 }  // namespace
@@ -238,7 +238,7 @@ TEST_CASE("plugin objects keep their library alive after the registry is gone", 
   // Moving the handle moves the library reference with it.
   pelletdem::PluginHandle<pelletdem::ContactModel> moved(std::move(model));
   REQUIRE(moved);
-  CHECK(std::isinf(moved->contact_period_bound(
+  CHECK(std::isinf(moved->critical_timestep(
       pelletdem::ContactContext{pelletdem::ParticleStore{}, pelletdem::MaterialTable{}, {}, 1e-7},
       {}, {})));
 }

@@ -30,7 +30,7 @@ std::string format_vec(const Vec3& v) {
 }  // namespace
 
 ContactContext Simulation::context(double history_dt) const {
-  return ContactContext{particles, materials, wall_material_, history_dt};
+  return ContactContext{particles, materials, wall_material_, history_dt, dt};
 }
 
 void Simulation::initialize() {
@@ -48,6 +48,8 @@ void Simulation::initialize() {
   compute_loads(0.0);
   remove_escaped_particles();
   check_health();
+  limit_timestep_by_contacts();
+  dt_initial_ = dt;
 }
 
 void Simulation::step() {
@@ -71,6 +73,7 @@ void Simulation::step() {
   if (steps_ % 16 == 0) {
     remove_escaped_particles();  // debris, when the scenario asks for it (on_exit: remove)
     check_health();
+    limit_timestep_by_contacts();
   }
 }
 
@@ -347,8 +350,26 @@ void Simulation::check_health() const {
   }
 }
 
-double Simulation::contact_period_bound() const {
-  return contact_model->contact_period_bound(context(dt), pairs_, walls_);
+double Simulation::contact_timestep_limit() const {
+  return contact_model->critical_timestep(context(dt), pairs_, walls_);
+}
+
+// Contacts stiffen as they load (S ∝ sqrt(δ)), so their bound falls during a run: an automatic
+// step follows it down (never up, so a run does not oscillate between steps); a fixed step that
+// exceeds it would diverge, so the run stops (docs/theory.md §1.3).
+void Simulation::limit_timestep_by_contacts() {
+  const double limit = contact_timestep_limit();
+  dt_contact_limit_ = std::min(dt_contact_limit_, limit);
+  if (fixed_dt) {
+    if (dt > limit) {
+      throw RunError(steps_, "time step " + format_number(dt) +
+                                 " s exceeds the contact stability limit " + format_number(limit) +
+                                 " s (contacts stiffen under load): lower /time_step/value or use "
+                                 "mode auto");
+    }
+  } else {
+    dt = std::min(dt, contact_fraction * limit);
+  }
 }
 
 double Simulation::kinetic_energy() const {

@@ -187,6 +187,8 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall,
       {"geometry_contacts", sim.wall_contacts().size()},
       {"steps", sim.steps()},
       {"dt_s", sim.dt},
+      {"dt_initial_s", sim.dt_initial()},
+      {"dt_contact_limit_s", sim.dt_contact_limit()},
       {"dt_rayleigh_s", rayleigh_timestep(sim.particles, sim.materials)},
       {"simulated_time_s", sim.time()},
       {"wall_time_s", wall},
@@ -300,7 +302,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   std::uint64_t last_steps = 0;
   RunStatus status = RunStatus::completed;
   std::string stop_reason;
-  bool warned_contact_step = false;
+  double logged_dt = sim.dt;
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   if (vtk_frames > 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
   forces.write(sim);
@@ -331,12 +333,12 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
       if (break_log) break_log->write_new(sim);
       if (n % vtk_every == 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
       if (n % 256 == 0) {
-        if (!warned_contact_step && sim.dt > 0.3 * sim.contact_period_bound()) {
-          spdlog::warn(
-              "step {}: dt = {:.4g} s exceeds 0.3 of the shortest Hertz contact period bound "
-              "{:.4g} s",
-              n, sim.dt, sim.contact_period_bound());
-          warned_contact_step = true;
+        if (sim.dt < 0.9 * logged_dt) {
+          spdlog::info(
+              "step {}: dt reduced to {:.4g} s (contacts stiffen under load; stability "
+              "bound {:.4g} s)",
+              n, sim.dt, sim.dt_contact_limit());
+          logged_dt = sim.dt;
         }
         const auto now = Clock::now();
         const double since = std::chrono::duration<double>(now - last_report).count();

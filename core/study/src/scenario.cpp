@@ -338,6 +338,7 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
   const double dt_rayleigh = rayleigh_timestep(sim->particles, sim->materials);
   sim->fixed_dt = ts["mode"] == "fixed";
   sim->bond_fraction = ts["bond_fraction"].get<double>();
+  sim->contact_fraction = ts["contact_fraction"].get<double>();
   if (sim->fixed_dt) {
     sim->dt = ts["value"].get<double>();
     if (sim->dt > dt_rayleigh) {
@@ -405,7 +406,9 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
   try {
     sim->initialize();
   } catch (const RunError& e) {
-    throw InputError("/particles", "initial state is invalid: " + e.cause());
+    const bool step = e.cause().find("contact stability limit") != std::string::npos;
+    throw InputError(step ? "/time_step/value" : "/particles",
+                     "initial state is invalid: " + e.cause());
   }
   return Run{std::move(sim), std::move(protocol)};
 }

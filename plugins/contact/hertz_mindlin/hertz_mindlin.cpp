@@ -19,7 +19,8 @@
 //
 // Rolling friction (docs/theory.md §2.4):
 //   CDT (EDEM standard, default): τ_i = −μ_r F_n R_i ŵ_i with each particle's own
-//     ω and lever arm R_i = r_i − δ_n/2, limited to |τ_i| ≤ I_i|ω_i|/Δt.
+//     ω and lever arm R_i = r_i − δ_n/2. Limit (optional): the sum over all of a
+//     particle's contacts is scaled so |Σ τ_i| ≤ I_i|ω_i|/Δt (stops, never reverses).
 //   EPSD (Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206:269–282, "type C"):
 //     k_r = 2.25 S_n μ_r² R_r²,  M_k ← proj(M_k) − k_r Δθ_r,  |M_k| ≤ μ_r R_r F_n,
 //     M_d = −η_r 2 sqrt(I_r k_r) ω_rel,t while not fully mobilised.
@@ -84,7 +85,7 @@ Loads normal_and_tangential(const Kinematics& k, const PairConstants& c, const P
   Vec3 f_d = (2.0 * kSqrt56 * c.beta * std::sqrt(s_t * k.m_eff)) * v_t;  // −c_t v_t
   const double cap = c.mu_s * std::max(f_n, 0.0);
   const double f_s_norm = f_s.norm();
-  if (f_s_norm > cap) {
+  if (f_s_norm > cap || cap == 0.0) {  // no friction (μ_s = 0 or F_n ≤ 0): no tangential load
     spring *= (f_s_norm > 0.0 ? cap / f_s_norm : 0.0);
     f_s = -s_t * spring;
     f_d.setZero();
@@ -92,14 +93,9 @@ Loads normal_and_tangential(const Kinematics& k, const PairConstants& c, const P
   return Loads{-f_n * k.n + f_s + f_d, f_n, s_n};
 }
 
-/// CDT rolling torque on one particle from its own angular velocity.
-Vec3 cdt_torque(double mu_r, double f_n, double lever, const Vec3& w, double inertia, double dt,
-                bool limit) {
-  const double w_norm = w.norm();
-  if (w_norm < 1e-12 || mu_r == 0.0) return Vec3::Zero();
-  double magnitude = mu_r * std::max(f_n, 0.0) * lever;
-  if (limit && dt > 0.0) magnitude = std::min(magnitude, inertia * w_norm / dt);
-  return (-magnitude / w_norm) * w;
+/// CDT rolling torque magnitude on one side of a contact, μ_r max(F_n, 0) R (before the limit).
+double cdt_magnitude(double mu_r, double f_n, double lever) {
+  return mu_r * std::max(f_n, 0.0) * lever;
 }
 
 /// EPSD rolling torque on the first body; updates the rolling spring.
@@ -116,6 +112,28 @@ Vec3 epsd_torque(double mu_r, double f_n, double s_n, double r_roll, double i_ro
   }
   const double c_r = eta * 2.0 * std::sqrt(i_roll * k_r);
   return moment - c_r * w_t;
+}
+
+/// Explicit-integration limit of one damped mode with lagged velocity: Δt < (2/ω)(sqrt(1+ξ²) − ξ).
+double damped_step_limit(double omega, double xi) {
+  return 2.0 / omega * (std::sqrt(1.0 + xi * xi) - xi);
+}
+
+/// Step limit of one contact (docs/theory.md §1.3): the normal mode (stiffness S_n, mass m*) and
+/// the tangential mode, whose mass 1/m_t = 1/m_i + 1/m_j + l_i²/I_i + l_j²/I_j includes the
+/// rotations the tangential force drives; both dashpots are sized with m*, so the tangential mode
+/// is the more strongly damped: ξ_t = sqrt(5/6)|β| sqrt(m*/m_t).
+double contact_step_limit(const PairConstants& c, double r_delta, double inv_m, double inv_m_t) {
+  const double sqrt_rd = std::sqrt(r_delta);
+  if (!(sqrt_rd > 0.0)) return std::numeric_limits<double>::infinity();
+  const double xi_n = -kSqrt56 * c.beta;
+  const double s_n = 2.0 * c.e_star * sqrt_rd;
+  const double s_t = 8.0 * c.g_star * sqrt_rd;
+  const double normal = damped_step_limit(std::sqrt(s_n * inv_m), xi_n);
+  if (c.mu_s == 0.0) return normal;  // frictionless: no tangential spring
+  const double tangential =
+      damped_step_limit(std::sqrt(s_t * inv_m_t), xi_n * std::sqrt(inv_m_t / inv_m));
+  return std::min(normal, tangential);
 }
 
 PairConstants pair_constants(const Material& a, const Material& b,
@@ -158,11 +176,50 @@ void HertzMindlin::evaluate(const ContactContext& ctx, PairContactBatch& pairs,
                             WallContactBatch& walls) {
   evaluate_pairs(ctx, pairs);
   evaluate_walls(ctx, walls);
+  if (params_.rolling == RollingModel::cdt) apply_cdt(ctx, pairs, walls);
 }
 
-void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b) const {
+void HertzMindlin::apply_cdt(const ContactContext& ctx, PairContactBatch& pairs,
+                             WallContactBatch& walls) {
+  const ParticleStore& p = ctx.particles;
+  // Per-particle scale: the torques of all contacts together stop a rotation at most.
+  cdt_scale_.assign(p.size(), 1.0);
+  if (params_.limit_rolling_torque && ctx.step_dt > 0.0) {
+    cdt_demand_.assign(p.size(), 0.0);  // Σ μ_r F_n R over the particle's contacts, N·m
+    for (std::size_t k = 0; k < pairs.size(); ++k) {  // serial: a fixed summation order
+      cdt_demand_[pairs.first[k]] += cdt_first_[k];
+      cdt_demand_[pairs.second[k]] += cdt_second_[k];
+    }
+    for (std::size_t k = 0; k < walls.size(); ++k) cdt_demand_[walls.particle[k]] += cdt_wall_[k];
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double stop = p.inertia[i] * p.angular_velocity[i].norm() / ctx.step_dt;
+      if (cdt_demand_[i] > stop) cdt_scale_[i] = stop / cdt_demand_[i];
+    }
+  }
+  const auto torque = [&](Index i, double magnitude) -> Vec3 {
+    const Vec3& w = p.angular_velocity[i];
+    const double w_norm = w.norm();
+    if (w_norm < 1e-12 || magnitude == 0.0) return Vec3::Zero();
+    return (-magnitude * cdt_scale_[i] / w_norm) * w;
+  };
+  const auto n_pairs = static_cast<std::ptrdiff_t>(pairs.size());
+#pragma omp parallel for schedule(static) if (n_pairs > 64)
+  for (std::ptrdiff_t kk = 0; kk < n_pairs; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
+    pairs.torque_on_first[k] += torque(pairs.first[k], cdt_first_[k]);
+    pairs.torque_on_second[k] += torque(pairs.second[k], cdt_second_[k]);
+  }
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    walls.torque_on_particle[k] += torque(walls.particle[k], cdt_wall_[k]);
+}
+
+void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b) {
   const ParticleStore& p = ctx.particles;
   b.resize_outputs();
+  if (params_.rolling == RollingModel::cdt) {
+    cdt_first_.resize(b.size());
+    cdt_second_.resize(b.size());
+  }
   const auto count = static_cast<std::ptrdiff_t>(b.size());
   // Each contact writes only its own slots: the result is independent of the thread count.
 #pragma omp parallel for schedule(static) if (count > 64)
@@ -185,10 +242,8 @@ void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b
     Vec3 t_i = (lever_i * n).cross(f_t);
     Vec3 t_j = (lever_j * n).cross(f_t);  // (x_c − x_j) × (−F_t) with x_c − x_j = −R_j n
     if (params_.rolling == RollingModel::cdt) {
-      t_i += cdt_torque(c.mu_r, loads.f_n, lever_i, p.angular_velocity[i], p.inertia[i], ctx.dt,
-                        params_.limit_rolling_torque);
-      t_j += cdt_torque(c.mu_r, loads.f_n, lever_j, p.angular_velocity[j], p.inertia[j], ctx.dt,
-                        params_.limit_rolling_torque);
+      cdt_first_[k] = cdt_magnitude(c.mu_r, loads.f_n, lever_i);
+      cdt_second_[k] = cdt_magnitude(c.mu_r, loads.f_n, lever_j);
     } else if (c.mu_r > 0.0) {
       const double r_roll = kin.r_eff;
       const double i_roll = 1.0 / (1.0 / (p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i]) +
@@ -204,9 +259,10 @@ void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b
   }
 }
 
-void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b) const {
+void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b) {
   const ParticleStore& p = ctx.particles;
   b.resize_outputs();
+  if (params_.rolling == RollingModel::cdt) cdt_wall_.resize(b.size());
   const auto count = static_cast<std::ptrdiff_t>(b.size());
 #pragma omp parallel for schedule(static) if (count > 64)
   for (std::ptrdiff_t kk = 0; kk < count; ++kk) {
@@ -223,8 +279,7 @@ void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b
     b.force_on_particle[k] = loads.force_on_first;
     Vec3 t = (lever * n).cross(f_t);
     if (params_.rolling == RollingModel::cdt) {
-      t += cdt_torque(c.mu_r, loads.f_n, lever, p.angular_velocity[i], p.inertia[i], ctx.dt,
-                      params_.limit_rolling_torque);
+      cdt_wall_[k] = cdt_magnitude(c.mu_r, loads.f_n, lever);
     } else if (c.mu_r > 0.0) {
       t += epsd_torque(c.mu_r, loads.f_n, loads.s_n, p.radius[i],
                        p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i], n,
@@ -235,23 +290,28 @@ void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b
   }
 }
 
-double HertzMindlin::contact_period_bound(const ContactContext& ctx, const PairContactBatch& pairs,
-                                          const WallContactBatch& walls) const {
+double HertzMindlin::critical_timestep(const ContactContext& ctx, const PairContactBatch& pairs,
+                                       const WallContactBatch& walls) const {
   const ParticleStore& p = ctx.particles;
   double bound = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const Index i = pairs.first[k], j = pairs.second[k];
+    const double delta = pairs.overlap[k];
+    const double l_i = p.radius[i] - 0.5 * delta, l_j = p.radius[j] - 0.5 * delta;
     const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-    const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-    const double s_n =
-        2.0 * constants(p.material[i], p.material[j]).e_star * std::sqrt(r_eff * pairs.overlap[k]);
-    bound = std::min(bound, 2.0 * std::sqrt(m_eff / s_n));
+    const double inv_m = 1.0 / p.mass[i] + 1.0 / p.mass[j];
+    const double inv_m_t = inv_m + l_i * l_i / p.inertia[i] + l_j * l_j / p.inertia[j];
+    bound = std::min(bound, contact_step_limit(constants(p.material[i], p.material[j]),
+                                               r_eff * delta, inv_m, inv_m_t));
   }
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const Index i = walls.particle[k];
-    const double s_n = 2.0 * constants(p.material[i], ctx.wall_material[walls.wall[k]]).e_star *
-                       std::sqrt(p.radius[i] * walls.overlap[k]);
-    bound = std::min(bound, 2.0 * std::sqrt(p.mass[i] / s_n));
+    const double l = p.radius[i] - 0.5 * walls.overlap[k];
+    const double inv_m = 1.0 / p.mass[i];
+    bound = std::min(
+        bound,
+        contact_step_limit(constants(p.material[i], ctx.wall_material[walls.wall[k]]),
+                           p.radius[i] * walls.overlap[k], inv_m, inv_m + l * l / p.inertia[i]));
   }
   return bound;
 }

@@ -13,7 +13,7 @@ enum class RollingModel { cdt, epsd };
 struct Parameters {
   RollingModel rolling = RollingModel::cdt;
   bool clip_attractive_normal = false;
-  bool limit_rolling_torque = true;  ///< CDT: |τ| ≤ I|w|/Δt (stop, never reverse, in one step)
+  bool limit_rolling_torque = true;  ///< CDT: |Σ τ| ≤ I|w|/Δt per particle (stop, never reverse)
   double rolling_damping_ratio = 0.3;  ///< EPSD η_r
 };
 
@@ -32,19 +32,23 @@ class HertzMindlin final : public ContactModel {
   void prepare(const MaterialTable& materials) override;
   void evaluate(const ContactContext& ctx, PairContactBatch& pairs,
                 WallContactBatch& walls) override;
-  double contact_period_bound(const ContactContext& ctx, const PairContactBatch& pairs,
-                              const WallContactBatch& walls) const override;
+  double critical_timestep(const ContactContext& ctx, const PairContactBatch& pairs,
+                           const WallContactBatch& walls) const override;
 
   const Parameters& parameters() const { return params_; }
   const PairConstants& constants(Index a, Index b) const { return table_[a * n_materials_ + b]; }
 
  private:
-  void evaluate_pairs(const ContactContext& ctx, PairContactBatch& pairs) const;
-  void evaluate_walls(const ContactContext& ctx, WallContactBatch& walls) const;
+  void evaluate_pairs(const ContactContext& ctx, PairContactBatch& pairs);
+  void evaluate_walls(const ContactContext& ctx, WallContactBatch& walls);
+  /// Adds the CDT rolling torques, limited per particle over all its contacts.
+  void apply_cdt(const ContactContext& ctx, PairContactBatch& pairs, WallContactBatch& walls);
 
   Parameters params_;
   std::size_t n_materials_ = 0;
   std::vector<PairConstants> table_;
+  // CDT scratch, reused between steps: magnitudes per contact side, per-particle sums and scales.
+  std::vector<double> cdt_first_, cdt_second_, cdt_wall_, cdt_demand_, cdt_scale_;
 };
 
 }  // namespace pelletdem::hertz_mindlin

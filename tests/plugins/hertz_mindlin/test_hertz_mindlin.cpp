@@ -15,8 +15,9 @@ double hertz(double e_star, double r_star, double delta) {
 }
 
 /// Two kinematic spheres (R = 1 mm) at rest at overlap δ: the initial loads are pure Hertz.
-std::unique_ptr<Simulation> pair_at_overlap(double delta) {
+std::unique_ptr<Simulation> pair_at_overlap(double delta, double friction = 0.5) {
   auto doc = test::minimal_scenario();
+  doc["interactions"][0]["friction"] = friction;
   doc["particles"]["inline"] = {
       sphere(Vec3::Zero(), 1e-3, Vec3::Zero(), Vec3::Zero(), true),
       sphere(Vec3(2e-3 - delta, 0, 0), 1e-3, Vec3::Zero(), Vec3::Zero(), true)};
@@ -52,10 +53,13 @@ TEST_CASE("T1 Hertz normal force between two spheres", "[hertz][T1]") {
     CHECK((sim->particles.force[0] + f_on_second).norm() == 0.0);  // Newton's third law
     CHECK(expected == Approx(c.published).epsilon(5e-5));  // docs/theory.md §8's printed digits
   }
-  // Tangent stiffness S_n = 2E*sqrt(R*δ) via the contact period bound 2·sqrt(m*/S_n).
-  auto sim = pair_at_overlap(1e-6);
+  // Tangent stiffness S_n = 2E*sqrt(R*δ) via the frictionless contact's step bound
+  // (2/ω)(sqrt(1+ξ²) − ξ), ω² = S_n/m*, ξ = sqrt(5/6)|β| (e = 0.5).
+  auto sim = pair_at_overlap(1e-6, 0.0);
   const double m_star = 0.5 * sim->particles.mass[0];
-  const double s_n = 4.0 * m_star / std::pow(sim->contact_period_bound(), 2);
+  const double l = std::log(0.5), xi = std::sqrt(5.0 / 6.0) * -l / std::sqrt(l * l + kPi * kPi);
+  const double omega = 2.0 * (std::sqrt(1.0 + xi * xi) - xi) / sim->contact_timestep_limit();
+  const double s_n = m_star * omega * omega;
   CHECK(s_n == Approx(3.5777e5).epsilon(5e-5));
   CHECK(s_n == Approx(2.0 * e_star * std::sqrt(r_star * 1e-6)).epsilon(1e-12));
 }

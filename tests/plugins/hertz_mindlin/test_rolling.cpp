@@ -94,3 +94,56 @@ TEST_CASE("T14 EPSD rolling spring: M = k_r θ, then the plateau μ_r R_r F_n",
   CHECK(worst_elastic < 1e-9);
   CHECK(worst_plateau < 1e-9);
 }
+
+TEST_CASE("T13b CDT limit: four contacts together stop a rotation, never reverse it",
+          "[hertz][rolling][T13]") {
+  // A sphere squeezed between four frictionless plates (x = ±d, z = ±d), spinning about y.
+  // Each contact's own torque μ_r F_n R would stop the rotation several times over within
+  // one step; the per-particle limit scales their sum to I|w|/Δt, so w comes to rest.
+  const double force = 1.0;
+  const double delta = static_overlap(force);
+  const double d = kR - delta;
+  const auto run = [&](double mu_r, double w0, int steps) {
+    auto doc = plate_scenario(0.0, mu_r, 0.5);
+    doc["geometry"] = nlohmann::json::array();
+    for (const auto& [axis, sign] : {std::pair{0, 1}, {0, -1}, {2, 1}, {2, -1}}) {
+      std::vector<double> point{0, 0, 0}, normal{0, 0, 0};
+      point[axis] = -sign * d;
+      normal[axis] = sign;
+      doc["geometry"].push_back({{"name", "plate" + std::to_string(doc["geometry"].size())},
+                                 {"model", "plane"},
+                                 {"material", "plate"},
+                                 {"params", {{"point", point}, {"normal", normal}}}});
+    }
+    doc["particles"]["inline"] = {sphere(Vec3::Zero(), kR, Vec3::Zero(), Vec3(0, w0, 0))};
+    doc["time_step"] = {{"mode", "fixed"}, {"value", 1e-9}};
+    auto sim = test::build(doc);
+    std::vector<double> w;
+    for (int n = 0; n < steps; ++n) {
+      sim->step();
+      w.push_back(sim->particles.angular_velocity[0].y());
+    }
+    return std::pair{w, sim->particles.inertia[0]};
+  };
+
+  SECTION("a large rolling friction stops the sphere in the first step and holds it") {
+    const double w0 = 0.01;
+    const auto [w, inertia] = run(0.5, w0, 50);
+    // Each contact alone stops the rotation within a step; limited one by one, the four
+    // would reverse it (w = −3 w0).
+    REQUIRE(0.5 * force * kR * 1e-9 / inertia > 10.0 * w0);
+    // Full-step values: w0/4 after the first step (the t = 0 loads act for half a step), then
+    // rest; never negative.
+    CHECK(w[0] == Approx(0.25 * w0).epsilon(1e-9));
+    for (std::size_t n = 1; n < w.size(); ++n) CHECK(std::abs(w[n]) <= 1e-12 * w0);
+  }
+  SECTION("below the limit the four torques add: deceleration 4 μ_r F_n R / I") {
+    // Also checks that frictionless contacts (μ_s = 0) carry no tangential dashpot load.
+    const double mu_r = 1e-4, w0 = 100.0;
+    const auto [w, inertia] = run(mu_r, w0, 1000);
+    const double lever = kR - 0.5 * delta;
+    const double rate = 4.0 * mu_r * force * lever / inertia;  // rad/s²
+    REQUIRE(rate * 1000e-9 < 0.5 * w0);                        // still spinning at the end
+    CHECK((w0 - w.back()) / 1000e-9 == Approx(rate).epsilon(0.01));
+  }
+}

@@ -75,12 +75,12 @@ class Simulation {
   std::uint64_t seed = 1;
   std::vector<Vec3> applied_force;   ///< constant external force per particle, N (empty = none)
   std::vector<Vec3> applied_torque;  ///< constant external torque per particle, N·m (empty = none)
-  double local_damping = 0.0;
-  bool fixed_dt = false;        ///< dt given by the scenario (refused, not reduced, if unstable)
-  double bond_fraction = 0.8;   ///< auto dt ≤ bond_fraction · bond stability bound          ///<
-                                ///< local non-viscous damping α_d (0 = off), docs/theory.md §3.4
-  Vec3 gravity = Vec3::Zero();  ///< m/s²
-  double dt = 0.0;              ///< s
+  double local_damping = 0.0;  ///< local non-viscous damping α_d (0 = off), docs/theory.md §3.4
+  bool fixed_dt = false;       ///< dt given by the scenario (refused, not reduced, if unstable)
+  double bond_fraction = 0.8;  ///< auto dt ≤ bond_fraction · bond stability bound
+  double contact_fraction = 0.5;  ///< auto dt ≤ contact_fraction · contact stability bound
+  Vec3 gravity = Vec3::Zero();    ///< m/s²
+  double dt = 0.0;                ///< s
   Vec3 domain_min = Vec3::Constant(-1e300);
   Vec3 domain_max = Vec3::Constant(1e300);
   bool remove_escaped =
@@ -104,8 +104,12 @@ class Simulation {
   const PairContactBatch& pair_contacts() const { return pairs_; }
   const WallContactBatch& wall_contacts() const { return walls_; }
   const PhaseTimes& phase_times() const { return phases_; }
-  /// Largest Hertz contact period bound 2·sqrt(m*/S_n) seen at the last check (s).
-  double contact_period_bound() const;
+  /// Stability bound of the current contacts (s; infinite without contacts), docs/theory.md §1.3.
+  double contact_timestep_limit() const;
+  /// Smallest contact stability bound met so far, s (checked every 16 steps).
+  double dt_contact_limit() const { return dt_contact_limit_; }
+  /// The time step the run started with, s (auto: reduced later when contacts stiffen).
+  double dt_initial() const { return dt_initial_; }
 
   bool bonds_created() const { return bonds_created_; }
   /// Bond stability bound of the network at creation (s; infinite before creation).
@@ -152,6 +156,9 @@ class Simulation {
   std::size_t bonds_removed_ = 0;
   std::vector<std::uint8_t> removed_flag_;
   double dt_bond_limit_ = std::numeric_limits<double>::infinity();
+  double dt_contact_limit_ = std::numeric_limits<double>::infinity();
+  double dt_initial_ = 0.0;
+  void limit_timestep_by_contacts();
   std::size_t bonds_initial_ = 0;
   std::vector<BreakEvent> new_breaks_;
   double time_ = 0.0;

@@ -16,7 +16,8 @@ struct ContactContext {
   const ParticleStore& particles;
   const MaterialTable& materials;
   std::span<const Index> wall_material;  ///< material of each geometry
-  double dt;                             ///< s
+  double dt;                             ///< s, advances the contact histories (0 at t = 0)
+  double step_dt = 0.0;                  ///< s, the time step these loads are integrated over
 };
 
 class ContactModel : public PluginObject {
@@ -30,10 +31,12 @@ class ContactModel : public PluginObject {
   /// Computes loads and updates history for the whole batch.
   virtual void evaluate(const ContactContext& ctx, PairContactBatch& pairs,
                         WallContactBatch& walls) = 0;
-  /// Smallest contact oscillation period bound 2·sqrt(m*/S_n) over the batch (s), for the runtime
-  /// guard.
-  virtual double contact_period_bound(const ContactContext& ctx, const PairContactBatch& pairs,
-                                      const WallContactBatch& walls) const = 0;
+  /// Largest stable time step of the current contacts, s: the smallest over the batch of each
+  /// contact's own explicit-integration limit (every load mode, damping included; infinity when
+  /// there are none). The kernel keeps an automatic dt below a fraction of it and stops a fixed dt
+  /// that exceeds it (docs/theory.md §1.3).
+  virtual double critical_timestep(const ContactContext& ctx, const PairContactBatch& pairs,
+                                   const WallContactBatch& walls) const = 0;
 };
 
 }  // namespace pelletdem
