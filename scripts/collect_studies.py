@@ -6,7 +6,7 @@ Copies each finished sweep's sweep.csv to docs/calibration/studies/<sweep>.csv a
 docs/calibration_studies.md: the failure-criterion options (one at a time, with the break-mode
 shares at the peak and the z-scores against Table 4's TMW row), the realisation spread over
 five strength seeds beside the experimental standard deviations, and the time-step
-convergence (dt/2 and dt/4 against dt, paired by seed).
+convergence (dt/2 against dt, paired by seed).
 """
 import argparse
 import csv
@@ -76,7 +76,7 @@ lines = ["# TMW on the 961 packing: failure criterion, realisation spread and ti
 # Section 3: the options.
 lines += ["## Failure-criterion and strength-draw options (section 3)", "",
           "One option changed at a time from the default (larger end moment, τ = V/A + M_t r/J, "
-          "independent draws, truncation by rejection); seeds 1–3.", ""]
+          "independent draws, truncation by rejection); seeds 1–2.", ""]
 option_columns = ["bending_moment", "shear_stress", "shared_normal_draw", "strength_truncation"]
 defaults = {"bending_moment": "larger_end", "shear_stress": "mean",
             "shared_normal_draw": "false", "strength_truncation": "reject"}
@@ -130,19 +130,22 @@ for test in tests:
                      f"{s / m:.3f} | {sd_exp:g} | {s / sd_exp:.2f} |")
 lines.append("")
 
-# Section 4: time step, paired by seed with the dt×1 runs of the spread sweep.
+# Section 4: time step, paired by seed with the dt×1 runs of the same sweep.
 lines += ["## Time-step convergence (section 4)", "",
-          "dt/2 and dt/4 (both time-step fractions scaled) against dt, seeds 1–3; Δ is the mean "
-          "of the per-seed differences from the dt run of the same seed ± their standard "
-          "deviation, and |Δ|/sd_seed compares it with the seed scatter at dt (five seeds).", "",
-          "| test | dt factor | dt (s) | n | KPI | mean ± sd | Δ vs dt (paired) | |Δ|/sd_seed |",
-          "|" + "---|" * 8]
+          "dt/2 (all three time-step fractions scaled) against the default dt, seeds 1–3; Δ is "
+          "the mean of the per-seed differences from the dt run of the same seed ± their "
+          "standard deviation, and |Δ|/sd_seed compares it with the seed scatter at dt (the "
+          "spread sweep's five seeds where it has run, else the dt runs here). The dt column is "
+          "the step at the end of the run (it shrinks as the plate contacts load).", "",
+          "| test | dt factor | final dt (s) | n | KPI | mean ± sd | Δ vs dt (paired) | "
+          "|Δ|/sd_seed |", "|" + "---|" * 8]
 for test in tests:
     rows = load(f"tmw_961_timestep_{test}")
-    base = spread_rows.get(test)
-    if rows is None or base is None:
+    if rows is None:
         lines.append(f"| {test} | not run yet | | | | | | |")
         continue
+    base = [r for r in rows if float(r["dt_factor"]) == 1.0]
+    scatter = spread_rows.get(test, base)
     by_seed = {r["seed"]: r for r in base}
     for factor in sorted({r["dt_factor"] for r in rows}, key=float, reverse=True):
         members = [r for r in rows if r["dt_factor"] == factor]
@@ -150,21 +153,20 @@ for test in tests:
             diffs = [(float(r[key]) - float(by_seed[r["seed"]][key])) * scale
                      for r in members if r["seed"] in by_seed]
             d_mean, d_sd = mean_sd(diffs)
-            _, seed_sd = mean_sd([v * scale for v in column(base, key)])
-            dt = float(members[0]["dt_s"])
+            _, seed_sd = mean_sd([v * scale for v in column(scatter, key)])
+            dt = statistics.fmean(float(r["dt_s"]) for r in members)
+            ratio = abs(d_mean) / seed_sd if seed_sd and not math.isnan(seed_sd) else math.nan
             lines.append(f"| {test} | {factor} | {dt:.3g} | {len(members)} | {label} | "
                          f"{cell(column(members, key), scale, digits)} | "
-                         f"{d_mean:+.{digits}f} ± {d_sd:.{digits}f} | "
-                         f"{abs(d_mean) / seed_sd:.2f} |")
+                         f"{d_mean:+.{digits}f} ± {d_sd:.{digits}f} | {ratio:.2f} |")
 lines.append("")
-# The mid-span trade-off: both tests at each strength factor, and the six-KPI misfit.
-lines += ["## Mid-span moment: the trade-off between the two tests", "",
-          "The mid-span bending moment with the three calibrated strengths scaled together; "
-          "seeds 1–3 per test. J is the mean of the six squared z-scores (the calibration "
-          "objective).", "",
+# The trade-off: both tests at each strength factor, and the six-KPI misfit.
+lines += ["## The trade-off between the two tests", "",
+          "The three calibrated strengths scaled together (default criterion); seeds 1–3 per "
+          "test. J is the mean of the six squared z-scores (the calibration objective).", "",
           "| strength factor | uniaxial σ_f / ε_f / E | diametrical σ_f / ε_f / E | z (uniaxial) | "
           "z (diametrical) | J | max abs z |", "|" + "---|" * 7]
-front = {t: load(f"tmw_961_midspan_front_{t}") for t in tests}
+front = {t: load(f"tmw_961_strength_front_{t}") for t in tests}
 if any(v is None for v in front.values()):
     lines.append("| not run yet | | | | | | |")
 else:

@@ -2,6 +2,7 @@
 // Packing CSV files: exact round trip, and errors that name the line and the problem.
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -13,6 +14,8 @@
 #include <pelletdem/random.hpp>
 #include <string>
 #include <vector>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -107,11 +110,13 @@ TEST_CASE("write_packing_csv then read_packing_csv is bit-exact", "[packing_csv]
 TEST_CASE("packing files: columns in any order, optional id, comments and blank lines",
           "[packing_csv]") {
   const TempDir dir;
+  std::vector<std::uint64_t> ids;
   const auto spheres = pelletdem::read_packing_csv(
       dir.file("p.csv",
                "# a comment\n\nid, r, z, y, x\n7, 1e-3, 3, 2, 1\n\n# another\n8,2e-3,6,5,4\n"),
-      kPointer);
+      kPointer, std::nullopt, &ids);
   REQUIRE(spheres.size() == 2);
+  CHECK(ids == std::vector<std::uint64_t>{7, 8});
   CHECK(spheres[0].position == Vec3(1, 2, 3));
   CHECK(spheres[0].radius == 1e-3);
   CHECK(spheres[1].position == Vec3(4, 5, 6));
@@ -120,6 +125,18 @@ TEST_CASE("packing files: columns in any order, optional id, comments and blank 
 
 TEST_CASE("packing file errors name the file, the line and the problem", "[packing_csv]") {
   const TempDir dir;
+
+  SECTION("an id that is not a non-negative integer, or repeats") {
+    for (const char* bad : {"-1", "1.5", "x", "1e3"}) {
+      const auto e = read_error(dir.file(
+          "bad_id.csv", std::string("x,y,z,r,id\n0,0,0,1e-3,0\n") + "3e-3,0,0,1e-3," + bad + "\n"));
+      CHECK(e.pointer() == kPointer);
+      CHECK_THAT(e.what(), Catch::Contains("bad_id.csv line 3: bad id"));
+    }
+    const auto e =
+        read_error(dir.file("dup_id.csv", "x,y,z,r,id\n0,0,0,1e-3,4\n3e-3,0,0,1e-3,4\n"));
+    CHECK_THAT(e.what(), Catch::Contains("dup_id.csv line 3: id 4 repeats line 2"));
+  }
 
   SECTION("bad number") {
     const auto e = read_error(dir.file("bad_number.csv", "x,y,z,r\n0,0,0,1e-3\n0,abc,0,1e-3\n"));
@@ -197,4 +214,22 @@ TEST_CASE("the overlap tolerance detects overlapping spheres", "[packing_csv]") 
         dir.file("touching.csv", "x,y,z,r\n0,0,0,1e-3\n2e-3,0,0,1e-3\n0,5e-3,0,1e-3\n");
     CHECK(pelletdem::read_packing_csv(touching, kPointer, 0.0).size() == 3);
   }
+}
+
+TEST_CASE("a packing file's id column becomes the particle ids of the run", "[packing_csv]") {
+  const TempDir dir;
+  const auto file = dir.file("ids.csv", "x,y,z,r,id\n0,0,0,1e-3,101\n3e-3,0,0,1e-3,7\n");
+  auto doc = pelletdem::test::minimal_scenario();
+  doc["particles"] = {{"material", "grain"}, {"file", {{"path", file.string()}}}};
+  const auto sim = pelletdem::test::build(doc);
+  std::vector<std::uint64_t> ids(sim->particles.id.begin(), sim->particles.id.end());
+  std::sort(ids.begin(), ids.end());
+  CHECK(ids == std::vector<std::uint64_t>{7, 101});
+  // Without the column: the 0-based row order.
+  const auto plain = dir.file("plain.csv", "x,y,z,r\n0,0,0,1e-3\n3e-3,0,0,1e-3\n");
+  doc["particles"]["file"]["path"] = plain.string();
+  const auto sim2 = pelletdem::test::build(doc);
+  std::vector<std::uint64_t> ids2(sim2->particles.id.begin(), sim2->particles.id.end());
+  std::sort(ids2.begin(), ids2.end());
+  CHECK(ids2 == std::vector<std::uint64_t>{0, 1});
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
@@ -37,7 +38,8 @@ bool parse_double(const std::string& s, double& v) {
 }  // namespace
 
 std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const std::string& pointer,
-                                     std::optional<double> overlap_tolerance) {
+                                     std::optional<double> overlap_tolerance,
+                                     std::vector<std::uint64_t>* ids) {
   const std::string name = file.filename().string();
   std::ifstream in(file);
   if (!in) throw InputError(pointer, "cannot open packing file " + file.string());
@@ -45,6 +47,7 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
   std::size_t line_no = 0;
   std::array<int, 4> col{-1, -1, -1, -1};  // x y z r
   bool seen_id = false;
+  int id_col = -1;
   std::size_t n_cols = 0;
   while (std::getline(in, line)) {
     ++line_no;
@@ -59,6 +62,7 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
         throw InputError(
             pointer, name + " line " + std::to_string(line_no) + ": duplicate column '" + h + "'");
       seen_id = seen_id || h == "id";
+      if (h == "id") id_col = static_cast<int>(c);
       if (idx >= 0)
         col[static_cast<std::size_t>(idx)] = static_cast<int>(c);
       else if (h != "id")
@@ -74,6 +78,8 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
   }
   static const char* kNames[] = {"x", "y", "z", "r"};
   std::vector<Sphere> spheres;
+  std::vector<std::uint64_t> row_ids;
+  std::unordered_map<std::uint64_t, std::size_t> id_line;  // id -> line of its first use
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
@@ -91,6 +97,19 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
     }
     if (!(v[3] > 0.0)) throw InputError(pointer, where + "radius must be > 0");
     spheres.push_back(Sphere{Vec3(v[0], v[1], v[2]), v[3]});
+    if (id_col >= 0) {
+      const std::string& cell = cells[static_cast<std::size_t>(id_col)];
+      std::uint64_t id = 0;
+      const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), id);
+      if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size())
+        throw InputError(pointer, where + "bad id '" + cell + "' (a non-negative integer)");
+      const auto [it, fresh] = id_line.emplace(id, line_no);
+      if (!fresh) {
+        throw InputError(pointer, where + "id " + cell + " repeats line " +
+                                      std::to_string(it->second) + " (ids must be unique)");
+      }
+      row_ids.push_back(id);
+    }
   }
   if (spheres.empty()) throw InputError(pointer, name + ": no spheres in file");
 
@@ -110,6 +129,7 @@ std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const st
       }
     }
   }
+  if (ids) *ids = std::move(row_ids);
   return spheres;
 }
 

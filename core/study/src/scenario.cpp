@@ -224,6 +224,7 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
   const Index default_material = material_index(pj["material"]);
   std::vector<ParticleInit> inits;
   std::vector<std::size_t> order;  // storage order of the inputs (spatial for files, generators)
+  std::vector<std::uint64_t> file_ids;  // a packing file's id column (empty: none)
   if (pj.contains("inline")) {
     const auto& list = pj["inline"];
     for (std::size_t k = 0; k < list.size(); ++k) {
@@ -252,7 +253,7 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
       if (pj["file"].contains("overlap_tolerance"))
         tol = pj["file"]["overlap_tolerance"].get<double>();
       spheres = read_packing_csv(scenario.base_dir / pj["file"]["path"].get<std::string>(),
-                                 "/particles/file/path", tol);
+                                 "/particles/file/path", tol, &file_ids);
     } else {
       auto gen = registry.create<PackingGenerator>(pj["generator"]["model"].get<std::string>());
       configure_with_pointer("/particles/generator/params",
@@ -294,7 +295,8 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
   sim->particles.reserve(inits.size());
   for (const std::size_t k : order) {
     sim->particles.add(inits[k], sim->materials[inits[k].material].density);
-    sim->particles.id.back() = k;  // the stable id is the input order
+    // The stable id: the packing file's id column if it has one, else the input order.
+    sim->particles.id.back() = file_ids.empty() ? k : file_ids[k];
   }
 
   // Models and geometry.

@@ -12,9 +12,12 @@ namespace pelletdem {
 
 /// Reads a packing; throws InputError(pointer, "<file> line N: <what>") on bad content.
 /// With `overlap_tolerance`, a pair overlapping by more than that fraction of the smaller radius is
-/// an error.
+/// an error. An optional `id` column must hold unique non-negative integers; they are returned in
+/// `ids` (one per sphere, in row order; left empty without the column) and become the particle
+/// ids of every output.
 std::vector<Sphere> read_packing_csv(const std::filesystem::path& file, const std::string& pointer,
-                                     std::optional<double> overlap_tolerance = std::nullopt);
+                                     std::optional<double> overlap_tolerance = std::nullopt,
+                                     std::vector<std::uint64_t>* ids = nullptr);
 /// Writes `x,y,z,r,id` with 17 significant digits (exact round trip).
 void write_packing_csv(const std::filesystem::path& file, const std::vector<Sphere>& spheres);
 
