@@ -334,8 +334,8 @@ void write_comparison(const std::vector<ComparisonRow>& rows, const std::filesys
     csv << csv_field(r.case_name) << ',' << csv_field(r.model) << ',' << csv_field(r.quantity)
         << ',' << r.measured << ',' << r.reference << ',' << r.error << ',' << r.tolerance << ','
         << r.verdict << '\n';
-    md << "| " << r.case_name << " | " << r.model << " | " << r.quantity << " | " << r.measured
-       << " | ";
+    md << "| " << markdown_cell(r.case_name) << " | " << markdown_cell(r.model) << " | "
+       << markdown_cell(r.quantity) << " | " << r.measured << " | ";
     if (std::isnan(r.reference))
       md << "– | – | ";
     else

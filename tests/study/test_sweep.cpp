@@ -8,6 +8,7 @@
 #include <pelletdem/calibration.hpp>
 #include <pelletdem/design.hpp>
 #include <pelletdem/error.hpp>
+#include <pelletdem/safe_text.hpp>
 #include <pelletdem/sweep.hpp>
 #include <set>
 
@@ -193,6 +194,41 @@ TEST_CASE("Choice parameters set discrete options; overrides apply to every run"
       test::builtin_registry());
   REQUIRE(listed.size() == 1);
   CHECK(listed[0].document["bond"]["params"]["bending_moment"] == "mid_span");
+}
+
+TEST_CASE("sweep.md escapes '|' in names, options and labels: every row keeps its columns",
+          "[sweep][escaping]") {
+  Json doc = block_sweep();
+  doc["parameters"] = {{{"name", "moment|choice"},
+                        {"pointer", "/bond/params/bending_moment"},
+                        {"choices", {"larger_end", "mid_span"}}}};
+  doc["design"] = {{"type", "grid"}};
+  const auto spec =
+      load_sweep_file(write_beside_fixtures(doc, "sweep.json"), test::builtin_registry());
+  auto runs = expand_sweep(spec, test::builtin_registry());
+  REQUIRE(runs.size() == 2);
+  runs[0].label = "a|b\nc";
+  const std::vector<RunOutcome> outcomes(runs.size(),
+                                         RunOutcome{"not_run", "", "", Json::object()});
+  const fs::path dir = fs::temp_directory_path() / ("pelletdem_md_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  write_sweep_tables(dir, spec.name, spec.parameters, runs, outcomes);
+  std::ifstream md(dir / "sweep.md");
+  std::string line;
+  std::size_t rows = 0;
+  const auto unescaped_pipes = [](const std::string& l) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < l.size(); ++i) n += l[i] == '|' && (i == 0 || l[i - 1] != '\\');
+    return n;
+  };
+  while (std::getline(md, line)) {
+    if (line.empty() || line[0] != '|') continue;
+    ++rows;
+    CHECK(unescaped_pipes(line) == 1 + 1 + 1 + 6);  // point, the parameter, test … unfinished
+  }
+  CHECK(rows == 2 + 2);  // header, rule, two points
+  CHECK(markdown_cell("x|y\\z\n") == "x\\|y\\\\z ");
+  fs::remove_all(dir);
 }
 
 TEST_CASE("Bad sweep files are refused naming the pointer", "[sweep][errors]") {

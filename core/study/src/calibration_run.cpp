@@ -353,7 +353,7 @@ class Calibrator {
        << "SRC of each KPI (realisation mean per point) on each parameter's unit coordinate, "
        << screening_unit_.size() << " " << spec_.screening_design
        << " points; R² of the linear fit.\n\n| test | KPI |";
-    for (const auto& p : spec_.parameters) md << ' ' << p.name << " |";
+    for (const auto& p : spec_.parameters) md << ' ' << markdown_cell(p.name) << " |";
     md << " R² |\n|---|---|";
     for (std::size_t j = 0; j <= spec_.parameters.size(); ++j) md << "---|";
     md << '\n';

@@ -22,8 +22,8 @@ std::string unsafe_name_reason(std::string_view name) {
   for (char c : name) {
     if (!allowed(c)) {
       const auto u = static_cast<unsigned char>(c);
-      const std::string shown =
-          u < 0x20 || u >= 0x7f ? "byte " + std::to_string(u) : "'" + std::string(1, c) + "'";
+      std::string shown = "byte " + std::to_string(u);
+      if (u >= 0x20 && u < 0x7f) shown = std::string{'\'', c, '\''};  // (no GCC 12 -Wrestrict)
       return "may hold only letters, digits and _ - + . = (found " + shown + ")";
     }
   }
@@ -43,6 +43,15 @@ std::string csv_field(std::string_view text) {
     out += c;
   }
   return out + '"';
+}
+
+std::string markdown_cell(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|' || c == '\\') out.push_back('\\');
+    out.push_back(static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? ' ' : c);
+  }
+  return out;
 }
 
 bool gnuplot_single_quoted(std::string_view text, std::string& out) {

@@ -84,10 +84,10 @@ void write_sweep_tables(const fs::path& dir, const std::string& title,
   std::map<std::pair<std::size_t, std::string>, std::vector<std::size_t>> groups;
   for (std::size_t i = 0; i < runs.size(); ++i) groups[{runs[i].point, runs[i].label}].push_back(i);
   std::ofstream md(dir / "sweep.md.tmp");
-  md << "# " << title << "\n\n"
+  md << "# " << markdown_cell(title) << "\n\n"
      << runs.size() << " runs; mean ± sample standard deviation over the realisations of each "
      << "point (n = finished runs).\n\n| point | ";
-  for (const auto& p : parameters) md << p.name << " | ";
+  for (const auto& p : parameters) md << markdown_cell(p.name) << " | ";
   md << "test | n | σ_f (MPa) | ε_f | E (MPa) | not finished |\n|";
   for (std::size_t k = 0; k < parameters.size() + 7; ++k) md << "---|";
   md << '\n';
@@ -109,13 +109,13 @@ void write_sweep_tables(const fs::path& dir, const std::string& title,
     md << "| " << key.first << " | ";
     const SweepRun& first = runs[members.front()];
     for (std::size_t k = 0; k < first.values.size(); ++k)
-      md << parameters[k].display(first.values[k], 4) << " | ";
+      md << markdown_cell(parameters[k].display(first.values[k], 4)) << " | ";
     const auto cell = [&](const std::vector<double>& x, int digits) {
       if (x.empty()) return std::string("–");
       const auto s = sample_statistics(x);
       return fixed(s.mean, digits) + " ± " + fixed(s.sd, digits);
     };
-    md << (key.second.empty() ? "–" : key.second) << " | " << sigma.size() << " | "
+    md << (key.second.empty() ? "–" : markdown_cell(key.second)) << " | " << sigma.size() << " | "
        << cell(sigma, 2) << " | " << cell(eps, 4) << " | " << cell(modulus, 1) << " | "
        << unfinished << " |\n";
   }

@@ -22,6 +22,11 @@ void require_safe_name(std::string_view name, const std::string& pointer);
 /// One CSV field (RFC 4180): quoted, with doubled quotes, when it holds `,` `"` or a line break.
 std::string csv_field(std::string_view text);
 
+/// Text for one Markdown table cell (or a one-line heading): `|` and `\` escaped with a
+/// backslash, line breaks and other control characters replaced by a space, so the text can
+/// neither end a cell nor start a new row.
+std::string markdown_cell(std::string_view text);
+
 /// A gnuplot single-quoted string literal: `'` doubled. Returns false (and leaves `out` alone)
 /// for text with control characters, which no gnuplot literal can carry.
 bool gnuplot_single_quoted(std::string_view text, std::string& out);
