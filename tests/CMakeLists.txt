@@ -77,7 +77,7 @@ add_test(NAME sdk_out_of_tree_plugin
 # The fast subset of the model-comparison suite (the full suite: scenarios/comparison/full.json).
 add_test(NAME comparison_fast_subset
   COMMAND $<TARGET_FILE:pelletdem> compare ${PROJECT_SOURCE_DIR}/scenarios/comparison/fast.json
-          --out ${CMAKE_CURRENT_BINARY_DIR}/comparison_fast)
+          --out ${CMAKE_CURRENT_BINARY_DIR}/comparison_fast --overwrite)
 set_tests_properties(comparison_fast_subset PROPERTIES LABELS comparison
   FAIL_REGULAR_EXPRESSION "timoshenko_beam \\| [^|]+ \\| [^|]+ \\| [^|]+ \\| [^|]+ \\| fail")
 

@@ -165,7 +165,8 @@ analyze_refused "reversing" "decreases at data row" "displacement_m,force_N\n$ro
 zeros=$(python3 -c 'print("".join(f"{k*1e-5},0\\n" for k in range(30)))')
 analyze_refused "all zero" "never positive" "displacement_m,force_N\n$zeros" --diameter 6e-3 --length 20e-3
 # A 3 mm pellet: the stress follows its own diameter (4x the 6 mm stress at the same force).
-"$pelletdem" analyze --diameter 3e-3 --length 20e-3 "$work/measured.csv" >/dev/null 2>&1 || fail "analyze 3 mm"
+"$pelletdem" analyze --diameter 3e-3 --length 20e-3 "$work/measured.csv" --overwrite >/dev/null 2>&1 ||
+  fail "analyze 3 mm"
 python3 -c 'import json,sys; k=json.load(open(sys.argv[1])); assert abs(k["peak_stress_Pa"]/60e6-1) < 1e-6, k["peak_stress_Pa"]' \
   "$work/measured_kpis.json" || fail "analyze 3 mm: peak stress not 4x"
 
@@ -362,5 +363,16 @@ python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d["stop"]={"max_wal
   "$src/scenarios/default.json" "$work/no_stop.json"
 expect_refused "validate without a stop" "/stop: needs end_time or max_steps" "$pelletdem" validate "$work/no_stop.json"
 expect_refused "run without a stop" "/stop: needs end_time or max_steps" "$pelletdem" run "$work/no_stop.json" --out "$work/no_stop"
+
+# (p) analyze and compare never replace a file unless asked.
+before=$(sha256sum "$work/measured_kpis.json")
+expect_refused "analyze over its earlier KPIs" "exists; pass --overwrite" \
+  "$pelletdem" analyze --diameter 6e-3 --length 20e-3 "$work/measured.csv"
+[[ $(sha256sum "$work/measured_kpis.json") == "$before" ]] || fail "a refused analyze changed the KPIs"
+mkdir -p "$work/mine"
+echo "my notes" >"$work/mine/comparison.md"
+expect_refused "compare into a directory of user files" "--out" \
+  "$pelletdem" compare "$src/scenarios/comparison/fast.json" --out "$work/mine" --overwrite
+[[ $(cat "$work/mine/comparison.md") == "my notes" ]] || fail "compare replaced a user's comparison.md"
 
 echo "cli_end_to_end: all checks passed"

@@ -14,6 +14,7 @@
 #include <pelletdem/error.hpp>
 #include <pelletdem/interruption.hpp>
 #include <pelletdem/measured_curve.hpp>
+#include <pelletdem/output_directory.hpp>
 #include <pelletdem/packing_csv.hpp>
 #include <pelletdem/packing_spec.hpp>
 #include <pelletdem/run_driver.hpp>
@@ -181,7 +182,7 @@ int command_pack(const std::string& file, const std::string& out, bool overwrite
 }
 
 int command_analyze(const std::string& file, const std::string& protocol, double diameter,
-                    double length) {
+                    double length, bool overwrite) {
   if (!(diameter > 0.0))
     throw InputError("--diameter", "is required: the specimen diameter in m (e.g. 6e-3)");
   if (!(length > 0.0))
@@ -201,7 +202,17 @@ int command_analyze(const std::string& file, const std::string& protocol, double
   kpis["protocol"] = protocol;
   kpis["samples"] = curve.size();
   const fs::path out = fs::path(file).replace_extension("").string() + "_kpis.json";
-  std::ofstream(out) << kpis.dump(2) << "\n";
+  if (fs::exists(fs::symlink_status(out)) && !overwrite)
+    throw InputError("--overwrite",
+                     "'" + out.string() + "' exists; pass --overwrite to replace it");
+  {
+    const fs::path tmp = out.string() + ".tmp";
+    std::ofstream f(tmp);
+    f << kpis.dump(2) << "\n";
+    f.close();
+    if (!f) throw pelletdem::IoError(tmp.string());
+    fs::rename(tmp, out);  // whole or not at all; a link at `out` is replaced, not followed
+  }
   std::printf("samples           %zu\n", curve.size());
   std::printf("peak stress       %.3f MPa\n", 1e-6 * a.peak_stress);
   std::printf("strain at peak    %.4f\n", a.strain_at_peak);
@@ -212,7 +223,7 @@ int command_analyze(const std::string& file, const std::string& protocol, double
   return 0;
 }
 
-int command_compare(const std::string& file, const std::string& out) {
+int command_compare(const std::string& file, const std::string& out, bool overwrite) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
   std::ifstream in(file);
@@ -229,9 +240,11 @@ int command_compare(const std::string& file, const std::string& out) {
   const fs::path base = fs::absolute(file).parent_path();
   for (const auto& p : suite.value("plugins", nlohmann::json::array()))
     registry.load_file(base / p.get<std::string>());
-  const auto rows = pelletdem::run_comparison(suite, registry);
   const fs::path dir = out.empty() ? fs::path("out/comparison") : fs::path(out);
-  pelletdem::write_comparison(rows, dir);
+  pelletdem::OutputDirectory out_dir(dir, overwrite);  // refused before the suite runs
+  const auto rows = pelletdem::run_comparison(suite, registry);
+  pelletdem::write_comparison(rows, out_dir);
+  out_dir.finalize();
   std::ifstream md(dir / "comparison.md");
   std::cout << md.rdbuf();
   std::size_t failed = 0;
@@ -325,10 +338,15 @@ int main(int argc, char** argv) {
   analyze->add_option("--diameter", diameter, "Specimen diameter, m (required)")
       ->check(positive_length);
   analyze->add_option("--length", length, "Specimen length, m (required)")->check(positive_length);
+  bool analyze_overwrite = false;
+  analyze->add_flag("--overwrite", analyze_overwrite, "Replace an existing <curve>_kpis.json");
   auto* compare = app.add_subcommand(
       "compare", "Run the model-comparison suite and write Markdown and CSV tables");
   compare->add_option("suite", file, "Suite JSON file")->required();
   compare->add_option("--out", out, "Output directory (default out/comparison)");
+  bool compare_overwrite = false;
+  compare->add_flag("--overwrite", compare_overwrite,
+                    "Replace the tables of an earlier comparison in --out (never other files)");
   auto* bench = app.add_subcommand(
       "bench", "Benchmark the fixed workloads (a: 7965 bonded, b: 961 bonded, c: 7965 unbonded)");
   pelletdem::cli::BenchOptions bench_options;
@@ -387,9 +405,9 @@ int main(int argc, char** argv) {
     if (*run) return command_run(file, out, threads, quiet, overwrite);
     if (*validate) return command_validate(file);
     if (*pack) return command_pack(file, out, pack_overwrite);
-    if (*compare) return command_compare(file, out);
+    if (*compare) return command_compare(file, out, compare_overwrite);
     if (*bench) return pelletdem::cli::run_bench(bench_options);
-    if (*analyze) return command_analyze(file, protocol, diameter, length);
+    if (*analyze) return command_analyze(file, protocol, diameter, length, analyze_overwrite);
     if (*plugins) return command_plugins(schema_name, plugins->count("--schema") > 0);
     if (*sweep) return pelletdem::cli::run_sweep(sweep_options);
     if (*calibrate) return pelletdem::cli::run_calibrate(sweep_options);

@@ -321,12 +321,11 @@ std::vector<ComparisonRow> run_comparison(const Json& suite, const PluginRegistr
   return out;
 }
 
-void write_comparison(const std::vector<ComparisonRow>& rows, const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
-  std::ofstream csv(dir / "comparison.csv");
+void write_comparison(const std::vector<ComparisonRow>& rows, OutputDirectory& out) {
+  std::ofstream csv(out.file("comparison.csv"));
   csv.precision(10);
   csv << "case,model,quantity,measured,reference,error,tolerance,verdict\n";
-  std::ofstream md(dir / "comparison.md");
+  std::ofstream md(out.file("comparison.md"));
   md.precision(5);
   md << "| case | model | quantity | measured | reference | error | verdict "
         "|\n|---|---|---|---|---|---|---|\n";

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pelletdem/output_directory.hpp"
 #include "pelletdem/plugin_registry.hpp"
 
 namespace pelletdem {
@@ -29,7 +30,9 @@ std::vector<ComparisonRow> run_comparison(const nlohmann::json& suite,
                                           const PluginRegistry& registry);
 
 /// Writes comparison.md and comparison.csv into `dir`.
-void write_comparison(const std::vector<ComparisonRow>& rows, const std::filesystem::path& dir);
+/// Writes comparison.csv and comparison.md into a claimed output directory (each file listed in
+/// its manifest first, so a rerun with --overwrite removes exactly these).
+void write_comparison(const std::vector<ComparisonRow>& rows, OutputDirectory& out);
 
 /// Every case name the suite knows.
 const std::vector<std::string>& comparison_cases();
