@@ -17,6 +17,7 @@ add_executable(pelletdem_tests
   study/test_schema_validation.cpp
   study/test_plugin_loading.cpp
   study/test_packing_csv.cpp
+  study/test_run_limits.cpp
   study/test_compression.cpp
   study/test_output_safety.cpp
   study/test_sweep.cpp

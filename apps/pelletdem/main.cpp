@@ -105,9 +105,11 @@ int command_validate(const std::string& file) {
   const auto scenario = pelletdem::load_scenario_file(file, registry);
   auto run = pelletdem::build_run(scenario, registry);
   auto& sim = run.simulation;
-  const double steps = pelletdem::planned_run_steps(scenario, run);  // as `run` checks it
+  const auto plan = pelletdem::check_run_plan(scenario, run);  // as `run` checks it
   std::cout << file << ": valid (" << sim->particles.size() << " particles, dt = " << sim->dt
-            << " s, at most " << steps << " steps)\n";
+            << " s, at most " << plan.steps << " steps, " << plan.vtk_frames
+            << " VTK frames, about " << std::ceil(plan.memory_bytes / 1048576.0)
+            << " MiB memory and " << std::ceil(plan.output_bytes / 1048576.0) << " MiB output)\n";
   return 0;
 }
 

@@ -13,6 +13,7 @@
 
 #include "pelletdem/build_info.hpp"
 #include "pelletdem/error.hpp"
+#include "pelletdem/format.hpp"
 #include "pelletdem/interruption.hpp"
 #include "pelletdem/output_directory.hpp"
 #include "pelletdem/safe_text.hpp"
@@ -246,6 +247,53 @@ double planned_run_steps(const Scenario& scenario, const Run& run) {
   return planned;
 }
 
+RunPlan check_run_plan(const Scenario& scenario, const Run& run) {
+  const Simulation& sim = *run.simulation;
+  const Json& doc = scenario.document;
+  const Json& limits = doc["limits"];
+  RunPlan plan;
+  plan.steps = planned_run_steps(scenario, run);
+  const auto n = static_cast<double>(sim.particles.size());
+  const auto bonds = static_cast<double>(sim.bonds.size());
+  // Per-item sizes measured on the stores: about 0.4 kB per particle (state, loads, neighbour
+  // slots), 0.5 kB per bond (12x12 state, loads, limits) and 6 contacts of 0.2 kB per particle.
+  plan.memory_bytes = n * (400.0 + 6.0 * 200.0) + bonds * 500.0;
+  plan.vtk_frames = std::min<std::uint64_t>(doc["output"]["vtk_frames"].get<std::uint64_t>(),
+                                            static_cast<std::uint64_t>(std::min(plan.steps, 1e18)));
+  const auto frames = static_cast<double>(plan.vtk_frames);
+  const auto rows = std::min(plan.steps, doc["output"]["force_samples"].get<double>());
+  // ASCII VTK: about 0.25 kB per particle and 0.1 kB per bond in each frame; 0.2 kB per force
+  // row and geometry; 0.15 kB per break record (every bond at most once).
+  plan.output_bytes =
+      frames * (n * 250.0 + bonds * 100.0) +
+      rows * 200.0 * static_cast<double>(std::max<std::size_t>(1, sim.geometry.size())) +
+      bonds * 150.0;
+  // "the run plans <value> <what>, more than the limit <limit> (…)"
+  const auto refuse = [](const char* key, const std::string& what, double value, double limit) {
+    throw InputError(std::string("/limits/") + key, "the run plans " + format_number(value) + " " +
+                                                        what + ", more than the limit " +
+                                                        format_number(limit) + " (raise /limits/" +
+                                                        key + " if this is intended)");
+  };
+  // 2^63 keeps every step counter and output spacing exact in an unsigned 64-bit integer.
+  const double step_limit = std::min(limits["max_steps"].get<double>(), 9.2e18);
+  if (plan.steps > step_limit) {
+    refuse(
+        "max_steps",
+        "time steps (dt " + format_number(sim.dt) + " s; from /stop or the protocol's max_strain)",
+        plan.steps, step_limit);
+  }
+  if (n > limits["max_particles"].get<double>())
+    refuse("max_particles", "particles", n, limits["max_particles"].get<double>());
+  if (plan.memory_bytes > limits["max_memory"].get<double>())
+    refuse("max_memory", "bytes of memory (estimate)", plan.memory_bytes,
+           limits["max_memory"].get<double>());
+  if (plan.output_bytes > limits["max_output"].get<double>())
+    refuse("max_output", "bytes of output (estimate, from /output)", plan.output_bytes,
+           limits["max_output"].get<double>());
+  return plan;
+}
+
 void write_json_atomically(const fs::path& file, const Json& value) {
   const fs::path tmp = file.string() + ".tmp";
   {
@@ -266,7 +314,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   Protocol& protocol = *run.protocol;
   const Json& doc = scenario.document;
   const StopCriteria stop = stop_criteria(doc);
-  const double planned_steps = planned_run_steps(scenario, run);
+  const double planned_steps = check_run_plan(scenario, run).steps;
   omp_set_num_threads(options.threads);  // results do not depend on it (no parallel reductions)
 
   OutputDirectory out(options.out_dir, options.overwrite);

@@ -27,6 +27,19 @@ nlohmann::json run_simulation(const Scenario& scenario, Run& run, const RunOptio
 /// max_strain). Throws InputError("/stop", …) when nothing would stop the run.
 double planned_run_steps(const Scenario& scenario, const Run& run);
 
+/// What a run plans to do, estimated before it starts.
+struct RunPlan {
+  double steps = 0.0;
+  std::uint64_t vtk_frames = 0;  ///< particle frames (plus one bond frame each with bonds)
+  double memory_bytes = 0.0;     ///< estimate: particles, bonds, contacts and their histories
+  double output_bytes = 0.0;     ///< estimate: VTK frames, force rows, break records
+};
+
+/// The plan of `run`, checked against the scenario's `/limits` (and the steps an unsigned
+/// 64-bit counter can hold): throws InputError("/limits/<key>", …) naming the estimate and the
+/// limit when one is exceeded. `run` and `validate` both call it.
+RunPlan check_run_plan(const Scenario& scenario, const Run& run);
+
 /// Writes JSON through `<file>.tmp` and an atomic rename.
 void write_json_atomically(const std::filesystem::path& file, const nlohmann::json& value);
 
