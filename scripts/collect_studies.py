@@ -182,5 +182,32 @@ else:
         lines.append(f"| {factor} | " + " | ".join(cells) + " | " + " | ".join(zcells) +
                      f" | {j:.2f} | {max(abs(v) for v in zall):.2f} |")
 lines.append("")
+# Calibration probes: named points around the calibrated parameters, both tests.
+lines += ["## Calibration probes at the converged step", "",
+          "Single points around the calibrated parameters (the factor multiplies the calibrated "
+          "value); seeds 1–3 per test; J as above.", "",
+          "| probe | uniaxial σ_f / ε_f / E | diametrical σ_f / ε_f / E | z (uniaxial) | "
+          "z (diametrical) | J | max abs z |", "|" + "---|" * 7]
+probes = {t: load(f"tmw_961_probes_{t}") for t in tests}
+if any(v is None for v in probes.values()):
+    lines.append("| not run yet | | | | | | |")
+else:
+    fixed = {"index", "point", "run", "label", "seed", "packing_seed", "status", "stop_reason"}
+    first_kpi = list(probes["uniaxial"][0].keys()).index("peak_stress_Pa")
+    names = [c for c in list(probes["uniaxial"][0].keys())[:first_kpi] if c not in fixed]
+    for point in sorted({r["point"] for r in probes["uniaxial"]}, key=int):
+        label = ", ".join(f"{n} × {next(r for r in probes['uniaxial'] if r['point'] == point)[n]}"
+                          for n in names)
+        cells, zcells, zall = [], [], []
+        for t in tests:
+            members = [r for r in probes[t] if r["point"] == point]
+            cells.append(" / ".join(cell(column(members, k), sc, d) for k, _, sc, d, _ in KPIS))
+            zs = [z(column(members, k), t, tk, sc) for k, _, sc, _, tk in KPIS]
+            zall += zs
+            zcells.append(" / ".join(f"{v:+.2f}" for v in zs))
+        j = statistics.fmean(v * v for v in zall)
+        lines.append(f"| {label} | " + " | ".join(cells) + " | " + " | ".join(zcells) +
+                     f" | {j:.2f} | {max(abs(v) for v in zall):.2f} |")
+lines.append("")
 (root / "docs" / "calibration_studies.md").write_text("\n".join(lines))
 print(f"wrote docs/calibration_studies.md and {len(list(docs.glob('*.csv')))} tables")
