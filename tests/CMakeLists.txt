@@ -33,6 +33,7 @@ add_executable(pelletdem_tests
   plugins/parallel_bond/test_parallel_bond.cpp
   plugins/cylinder_packing/test_cylinder_packing.cpp
   properties/test_bond_properties.cpp
+  properties/test_golden_loads.cpp
   ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::internal Catch2::Catch2)
 target_include_directories(pelletdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_support.hpp
