@@ -83,6 +83,9 @@ install(TARGETS pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pellet
                 pelletdem_timoshenko_beam pelletdem_parallel_bond
   LIBRARY DESTINATION ${PELLETDEM_PLUGIN_INSTALL_DIR})
 install(DIRECTORY schemas/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pelletdem/schemas)
+# The built-in plugins' schemas live beside their sources; installed together for readers.
+file(GLOB PELLETDEM_PLUGIN_SCHEMAS ${PROJECT_SOURCE_DIR}/plugins/*/*/*.schema.json)
+install(FILES ${PELLETDEM_PLUGIN_SCHEMAS} DESTINATION ${CMAKE_INSTALL_DATADIR}/pelletdem/schemas/plugins)
 install(EXPORT pelletdemTargets NAMESPACE pelletdem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pelletdem)
 configure_package_config_file(cmake/pelletdemConfig.cmake.in ${CMAKE_BINARY_DIR}/pelletdemConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pelletdem PATH_VARS PELLETDEM_PLUGIN_INSTALL_DIR)
