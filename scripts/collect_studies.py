@@ -196,7 +196,9 @@ else:
     first_kpi = list(probes["uniaxial"][0].keys()).index("peak_stress_Pa")
     names = [c for c in list(probes["uniaxial"][0].keys())[:first_kpi] if c not in fixed]
     for point in sorted({r["point"] for r in probes["uniaxial"]}, key=int):
-        label = ", ".join(f"{n} × {next(r for r in probes['uniaxial'] if r['point'] == point)[n]}"
+        row = next(r for r in probes["uniaxial"] if r["point"] == point)
+        label = ", ".join(f"{n} = {row[n]}" if row[n] in ("true", "false") or not
+                          row[n].replace(".", "", 1).isdigit() else f"{n} × {row[n]}"
                           for n in names)
         cells, zcells, zall = [], [], []
         for t in tests:
