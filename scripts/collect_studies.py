@@ -215,5 +215,12 @@ if probes is not None:
         lines.append(both_tests_row(label, {t: [r for r in probes[t] if r["point"] == point]
                                             for t in tests}))
 lines.append("")
+best = both_tests_table(
+    "The best compromise with five realisations",
+    "Point 2 of the probes (shared normal draw, calibrated strengths × 0.57, bond E × 0.92) "
+    "with strength seeds 1–5 per test.", "point", "tmw_961_best")
+if best is not None:
+    lines.append(both_tests_row("shared draw, strengths × 0.57, bond E × 0.92", best))
+lines.append("")
 (root / "docs" / "calibration_studies.md").write_text("\n".join(lines))
 print(f"wrote docs/calibration_studies.md and {len(list(docs.glob('*.csv')))} tables")

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The failure-criterion and numerical-honesty studies of docs/calibration.md (sections 3 and 4):
-# ten sweeps in scenarios/studies/ at the calibrated TMW 961 parameters, into out/studies/.
+# twelve sweeps in scenarios/studies/ at the calibrated TMW 961 parameters, into out/studies/.
 # Usage: scripts/run_tmw_961_studies.sh [PELLETDEM] [JOBS]
 # (about 2.5 h on 2 cores at the contact-limited time step)
 # Runs are named by the hash of their scenario, so an identical run of an earlier sweep (the
@@ -15,7 +15,8 @@ mkdir -p "$out"
 done_dirs=()
 for sweep in timestep_uniaxial timestep_diametrical strength_front_uniaxial \
              strength_front_diametrical probes_uniaxial probes_diametrical criteria_uniaxial \
-             criteria_diametrical spread_uniaxial spread_diametrical; do
+             criteria_diametrical best_uniaxial best_diametrical spread_uniaxial \
+             spread_diametrical; do
   dir=$out/tmw_961_$sweep
   reuse=()
   for d in "${done_dirs[@]}"; do reuse+=(--reuse "$d"); done
