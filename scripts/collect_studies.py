@@ -175,35 +175,27 @@ for test in tests:
                          f"{d_mean:+.{digits}f} ± {d_sd:.{digits}f} | {ratio:.2f} |")
 lines.append("")
 # The trade-off: both tests at each strength factor, and the six-KPI misfit.
-def both_tests_table(title, intro, first_column, sweep):
-    """Heading and header of a both-tests table; the sweep's rows per test (None: not run)."""
+def both_tests_table(title, intro, first_column, sweep, rows_of):
+    """A both-tests table: heading, header, and the rows `rows_of` makes from the sweep's rows
+    per test ("not run yet" when a test has not run)."""
     lines.extend([f"## {title}", "", intro, "",
                   f"| {first_column} | uniaxial σ_f / ε_f / E | diametrical σ_f / ε_f / E | "
                   "z (uniaxial) | z (diametrical) | J | max abs z |", "|" + "---|" * 7])
     rows = {t: load(f"{sweep}_{t}") for t in tests}
     if any(v is None for v in rows.values()):
         lines.append("| not run yet | | | | | | |")
-        return None
-    return rows
+    else:
+        lines.extend(rows_of(rows))
+    lines.append("")
 
 
-front = both_tests_table(
-    "The trade-off between the two tests",
-    "The three calibrated strengths scaled together (default criterion); seeds 1–3 per test. "
-    "J is the mean of the six squared z-scores (the calibration objective).",
-    "strength factor", "tmw_961_strength_front")
-if front is not None:
+def front_rows(front):
     for factor in sorted({r["strength_factor"] for r in front["uniaxial"]}, key=float):
-        lines.append(both_tests_row(factor, {t: [r for r in front[t]
-                                                 if r["strength_factor"] == factor]
-                                             for t in tests}))
-lines.append("")
-# Calibration probes: named points around the calibrated parameters, both tests.
-probes = both_tests_table(
-    "Calibration probes at the converged step",
-    "Single points around the calibrated parameters (the factor multiplies the calibrated "
-    "value); seeds 1–3 per test; J as above.", "probe", "tmw_961_probes")
-if probes is not None:
+        yield both_tests_row(factor, {t: [r for r in front[t] if r["strength_factor"] == factor]
+                                      for t in tests})
+
+
+def probe_rows(probes):
     fixed = {"index", "point", "run", "label", "seed", "packing_seed", "status", "stop_reason"}
     first_kpi = list(probes["uniaxial"][0].keys()).index("peak_stress_Pa")
     names = [c for c in list(probes["uniaxial"][0].keys())[:first_kpi] if c not in fixed]
@@ -212,15 +204,23 @@ if probes is not None:
         label = ", ".join(f"{n} = {row[n]}" if row[n] in ("true", "false") or not
                           row[n].replace(".", "", 1).isdigit() else f"{n} × {row[n]}"
                           for n in names)
-        lines.append(both_tests_row(label, {t: [r for r in probes[t] if r["point"] == point]
-                                            for t in tests}))
-lines.append("")
-best = both_tests_table(
+        yield both_tests_row(label, {t: [r for r in probes[t] if r["point"] == point]
+                                     for t in tests})
+
+
+both_tests_table(
+    "The trade-off between the two tests",
+    "The three calibrated strengths scaled together (default criterion); seeds 1–3 per test. "
+    "J is the mean of the six squared z-scores (the calibration objective).",
+    "strength factor", "tmw_961_strength_front", front_rows)
+both_tests_table(
+    "Calibration probes at the converged step",
+    "Single points around the calibrated parameters (the factor multiplies the calibrated "
+    "value); seeds 1–3 per test; J as above.", "probe", "tmw_961_probes", probe_rows)
+both_tests_table(
     "The best compromise with five realisations",
     "Point 2 of the probes (shared normal draw, calibrated strengths × 0.57, bond E × 0.92) "
-    "with strength seeds 1–5 per test.", "point", "tmw_961_best")
-if best is not None:
-    lines.append(both_tests_row("shared draw, strengths × 0.57, bond E × 0.92", best))
-lines.append("")
+    "with strength seeds 1–5 per test.", "point", "tmw_961_best",
+    lambda best: [both_tests_row("shared draw, strengths × 0.57, bond E × 0.92", best)])
 (root / "docs" / "calibration_studies.md").write_text("\n".join(lines))
 print(f"wrote docs/calibration_studies.md and {len(list(docs.glob('*.csv')))} tables")
