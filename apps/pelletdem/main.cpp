@@ -207,14 +207,7 @@ int command_analyze(const std::string& file, const std::string& protocol, double
   if (fs::exists(fs::symlink_status(out)) && !overwrite)
     throw InputError("--overwrite",
                      "'" + out.string() + "' exists; pass --overwrite to replace it");
-  {
-    const fs::path tmp = out.string() + ".tmp";
-    std::ofstream f(tmp);
-    f << kpis.dump(2) << "\n";
-    f.close();
-    if (!f) throw pelletdem::IoError(tmp.string());
-    fs::rename(tmp, out);  // whole or not at all; a link at `out` is replaced, not followed
-  }
+  pelletdem::write_json_atomically(out, kpis);  // a link at `out` is replaced, not followed
   std::printf("samples           %zu\n", curve.size());
   std::printf("peak stress       %.3f MPa\n", 1e-6 * a.peak_stress);
   std::printf("strain at peak    %.4f\n", a.strain_at_peak);

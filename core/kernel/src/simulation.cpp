@@ -47,8 +47,8 @@ void Simulation::initialize() {
   // Loads of the initial state for the first half kick; no spring increment (dt = 0).
   compute_loads(0.0);
   remove_escaped_particles();
+  limit_timestep_by_contacts();  // first: a step that fails it is the only cause of its error
   check_health();
-  limit_timestep_by_contacts();
   dt_initial_ = dt;
 }
 

@@ -408,7 +408,9 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
   try {
     sim->initialize();
   } catch (const RunError& e) {
-    const bool step = e.cause().find("contact stability limit") != std::string::npos;
+    // The initial loads are in place when the checks run: a fixed step above the contacts' bound
+    // is the time step's fault, anything else the particles'.
+    const bool step = sim->fixed_dt && sim->dt > sim->contact_timestep_limit();
     throw InputError(step ? "/time_step/value" : "/particles",
                      "initial state is invalid: " + e.cause());
   }

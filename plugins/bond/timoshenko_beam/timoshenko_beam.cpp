@@ -193,8 +193,7 @@ void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::u
 
 double TimoshenkoBeam::critical_timestep(const ParticleStore&, const BondStore&) const {
   if (!(omega_max_ > 0.0)) return std::numeric_limits<double>::infinity();
-  const double xi = params_.stiffness_damping ? params_.damping_ratio : 0.0;
-  return 2.0 / omega_max_ * (std::sqrt(1.0 + xi * xi) - xi);
+  return damped_step_limit(omega_max_, params_.stiffness_damping ? params_.damping_ratio : 0.0);
 }
 
 void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,

@@ -32,6 +32,7 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <pelletdem/bond_stability.hpp>
 
 namespace pelletdem::hertz_mindlin {
 namespace {
@@ -112,11 +113,6 @@ Vec3 epsd_torque(double mu_r, double f_n, double s_n, double r_roll, double i_ro
   }
   const double c_r = eta * 2.0 * std::sqrt(i_roll * k_r);
   return moment - c_r * w_t;
-}
-
-/// Explicit-integration limit of one damped mode with lagged velocity: Δt < (2/ω)(sqrt(1+ξ²) − ξ).
-double damped_step_limit(double omega, double xi) {
-  return 2.0 / omega * (std::sqrt(1.0 + xi * xi) - xi);
 }
 
 /// Step limit of one contact (docs/theory.md §1.3): the normal mode (stiffness S_n, mass m*) and

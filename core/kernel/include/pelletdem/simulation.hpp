@@ -139,6 +139,7 @@ class Simulation {
   void scatter();
   void compute_bonds(double history_dt);
   void apply_local_damping();
+  void limit_timestep_by_contacts();
   ContactContext context(double history_dt) const;
 
   PairContactBatch pairs_;
@@ -158,7 +159,6 @@ class Simulation {
   double dt_bond_limit_ = std::numeric_limits<double>::infinity();
   double dt_contact_limit_ = std::numeric_limits<double>::infinity();
   double dt_initial_ = 0.0;
-  void limit_timestep_by_contacts();
   std::size_t bonds_initial_ = 0;
   std::vector<BreakEvent> new_breaks_;
   double time_ = 0.0;
