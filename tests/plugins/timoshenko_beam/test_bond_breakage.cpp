@@ -43,6 +43,16 @@ std::uint64_t analytic_step(double limit, double per_step) {
   return static_cast<std::uint64_t>(std::ceil(limit / per_step));
 }
 
+/// Runs to the first break and checks it comes within one step of `expected` (the analytic step
+/// of the limit; ±1 for where the limit falls inside a step) with exactly the `modes` flags.
+void check_break_at(Simulation& sim, std::uint64_t expected, std::uint8_t modes,
+                    std::uint64_t margin = 100) {
+  const auto step = run_to_break(sim, expected + margin);
+  REQUIRE(step > 0);
+  CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
+  CHECK(sim.breaks.front().event.modes == modes);
+}
+
 }  // namespace
 
 TEST_CASE("T7 tensile break at the analytic elongation, tension flag only", "[bond][T7]") {
@@ -63,10 +73,7 @@ TEST_CASE("T7b compressive break, compression flag only", "[bond][T7b]") {
   const double v = 1e-3;
   auto sim = driven_pair(Vec3(-v, 0, 0), Vec3::Zero(), Vec3::Zero());
   const auto expected = analytic_step(70e6 * Chain::length / Chain::youngs, v * sim->dt);
-  const auto step = run_to_break(*sim, expected + 100);
-  REQUIRE(step > 0);
-  CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
-  CHECK(sim->breaks.front().event.modes == kCompression);
+  check_break_at(*sim, expected, kCompression);
   CHECK(sim->breaks.front().event.sigma_c * Chain::area() == Approx(8.796).epsilon(2e-3));
 }
 
@@ -78,10 +85,7 @@ TEST_CASE("T7c shear-mode break under torsion, shear flag only", "[bond][T7c]") 
   const double torsion_stiffness = Chain::shear_modulus() * Chain::polar() / Chain::length;
   CHECK(torsion_stiffness == Approx(1.3291e-3).epsilon(1e-4));
   const auto expected = analytic_step(moment / torsion_stiffness, w * sim->dt);
-  const auto step = run_to_break(*sim, expected + 100);
-  REQUIRE(step > 0);
-  CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
-  CHECK(sim->breaks.front().event.modes == kShear);
+  check_break_at(*sim, expected, kShear);
 }
 
 TEST_CASE("T7d bending break by opposite end rotations, tension flag only", "[bond][T7d]") {
@@ -91,10 +95,7 @@ TEST_CASE("T7d bending break by opposite end rotations, tension flag only", "[bo
   CHECK(moment == Approx(2.199e-4).epsilon(2e-4));
   const double k = Chain::youngs * Chain::inertia() / Chain::length;  // end moment = k Δθ
   const auto expected = analytic_step(moment / k, 2.0 * w * sim->dt);
-  const auto step = run_to_break(*sim, expected + 100);
-  REQUIRE(step > 0);
-  CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
-  CHECK(sim->breaks.front().event.modes == kTension);
+  check_break_at(*sim, expected, kTension);
 }
 
 TEST_CASE("T7e the three bending-moment definitions of the failure check (A11 options)",
@@ -114,10 +115,7 @@ TEST_CASE("T7e the three bending-moment definitions of the failure check (A11 op
     INFO(name);
     auto sim = driven_pair(Vec3::Zero(), Vec3::Zero(), Vec3(0, 0, w), {{"bending_moment", name}});
     const auto expected = analytic_step(limit_moment / per_radian, w * sim->dt);
-    const auto step = run_to_break(*sim, expected + 1000);
-    REQUIRE(step > 0);
-    CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
-    CHECK(sim->breaks.front().event.modes == kTension);
+    check_break_at(*sim, expected, kTension, 1000);
   }
 }
 
