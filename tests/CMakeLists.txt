@@ -14,6 +14,7 @@ add_executable(pelletdem_tests
   kernel/test_bond_creation.cpp
   kernel/test_domain.cpp
   kernel/test_spatial_order.cpp
+  kernel/test_bond_loop.cpp
   study/test_schema_validation.cpp
   study/test_plugin_loading.cpp
   study/test_packing_csv.cpp

@@ -57,9 +57,12 @@ void print_results(const nlohmann::json& s) {
       const auto& m = s.at("bonds_broken_by_mode");
       std::printf("bonds             %zu initial, CN %.3f\n", s["bonds_initial"].get<std::size_t>(),
                   s["coordination_number"].get<double>());
-      std::printf("bonds broken      %zu (tension %zu, compression %zu, shear %zu)\n",
-                  s["bonds_broken"].get<std::size_t>(), m["tension"].get<std::size_t>(),
-                  m["compression"].get<std::size_t>(), m["shear"].get<std::size_t>());
+      std::string by_mode;
+      for (const auto& [mode, count] : m.items())
+        by_mode +=
+            (by_mode.empty() ? "" : ", ") + mode + " " + std::to_string(count.get<std::size_t>());
+      std::printf("bonds broken      %zu (%s)\n", s["bonds_broken"].get<std::size_t>(),
+                  by_mode.c_str());
     }
   }
   for (const auto& g : s["geometry"]) {

@@ -247,12 +247,11 @@ void compression(const Model& m, const Json& settings, const PluginRegistry& reg
       row("compression", m, "broken bonds at end / initial",
           static_cast<double>(sim->breaks.size()) / static_cast<double>(sim->bonds_initial()), kNaN,
           0));
-  out.push_back(row("compression", m, "fraction of breaks in tension",
-                    static_cast<double>(modes[0]) / total, kNaN, 0));
-  out.push_back(row("compression", m, "fraction of breaks in compression",
-                    static_cast<double>(modes[1]) / total, kNaN, 0));
-  out.push_back(row("compression", m, "fraction of breaks in shear",
-                    static_cast<double>(modes[2]) / total, kNaN, 0));
+  // Every model's own modes (parallel_bond has no compressive failure).
+  for (std::size_t k = 0; k < modes.size(); ++k) {
+    out.push_back(row("compression", m, "fraction of breaks in " + sim->failure_modes()[k].name,
+                      static_cast<double>(modes[k]) / total, kNaN, 0));
+  }
 }
 
 }  // namespace

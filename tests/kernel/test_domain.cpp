@@ -85,6 +85,6 @@ TEST_CASE("Bonds go with removed debris: counted as removed, not broken", "[doma
   CHECK(sim->particles_removed() == 2);
   CHECK(sim->bonds_removed() == 1);
   CHECK(sim->bonds_intact() == 0);
-  CHECK(sim->bonds.intact[0] == 0);
+  CHECK(sim->bonds.intact()[0] == 0);
   CHECK(sim->breaks.empty());
 }

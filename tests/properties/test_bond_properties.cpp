@@ -114,8 +114,8 @@ TEST_CASE("Every bond plugin: break records agree with the limits and broken bon
     for (int n = 0; n < 3000; ++n) {
       sim->step();
       for (std::size_t b = 0; b < sim->bonds.size(); ++b) {
-        REQUIRE((!was_broken[b] || !sim->bonds.intact[b]));  // never re-formed
-        was_broken[b] = !sim->bonds.intact[b];
+        REQUIRE((!was_broken[b] || !sim->bonds.intact()[b]));  // never re-formed
+        was_broken[b] = !sim->bonds.intact()[b];
       }
     }
     REQUIRE(sim->breaks.size() > 3);
@@ -125,12 +125,15 @@ TEST_CASE("Every bond plugin: break records agree with the limits and broken bon
     for (const auto& r : sim->breaks) {
       const auto& e = r.event;
       CHECK(e.modes != 0);
-      CHECK(!sim->bonds.intact[e.bond]);
-      if (e.modes & kTension) CHECK(e.sigma_t >= e.limit_t);
-      if (e.modes & kCompression) CHECK(e.sigma_c >= e.limit_c);
-      if (e.modes & kShear) CHECK(e.tau >= e.limit_s);
-      if (!(e.modes & kTension)) CHECK(e.sigma_t < e.limit_t);
-      if (!(e.modes & kShear)) CHECK(e.tau < e.limit_s);
+      CHECK(!sim->bonds.intact()[e.bond]);
+      // Each declared mode is flagged exactly when its measure reached its limit.
+      for (std::size_t m = 0; m < sim->failure_modes().size(); ++m) {
+        INFO("mode " << sim->failure_modes()[m].name);
+        if (e.modes & mode_flag(m))
+          CHECK(e.measure[m] >= e.limit[m]);
+        else
+          CHECK(e.measure[m] < e.limit[m]);
+      }
     }
   }
 }

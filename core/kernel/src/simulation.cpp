@@ -27,6 +27,29 @@ std::string format_vec(const Vec3& v) {
   return s.str();
 }
 
+/// The model's failure modes, refused unless 1 to kMaxFailureModes unique identifiers.
+std::vector<FailureMode> checked_failure_modes(const BondModel& model, const std::string& name) {
+  std::vector<FailureMode> modes = model.failure_modes();
+  const auto refuse = [&](const std::string& why) {
+    throw PluginError("bond model '" + name + "' declares " + why);
+  };
+  if (modes.empty() || modes.size() > kMaxFailureModes)
+    refuse(std::to_string(modes.size()) + " failure modes (1 to " +
+           std::to_string(kMaxFailureModes) + " expected)");
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    const std::string& n = modes[m].name;
+    const bool identifier =
+        !n.empty() && n.size() <= 32 && std::all_of(n.begin(), n.end(), [](char c) {
+          return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+        });
+    if (!identifier) refuse("a failure mode named '" + n + "' (a lower-case identifier expected)");
+    if (modes[m].unit.empty()) refuse("failure mode '" + n + "' without a unit");
+    for (std::size_t k = 0; k < m; ++k)
+      if (modes[k].name == n) refuse("failure mode '" + n + "' twice");
+  }
+  return modes;
+}
+
 }  // namespace
 
 ContactContext Simulation::context(double history_dt) const {
@@ -42,6 +65,7 @@ void Simulation::initialize() {
     g.touched.assign(particles.size(), 0);
   }
   contact_model->prepare(materials);
+  if (bond_model) failure_modes_ = checked_failure_modes(*bond_model, bond_info.name);
   if (bond_model && bond_creation.time <= 0.0) create_bonds();
   neighbors.rebuild(particles, excluded_pairs_);
   // Loads of the initial state for the first half kick; no spring increment (dt = 0).
@@ -118,6 +142,8 @@ void Simulation::create_bonds() {
     else
       bonds.add(j, i);
   }
+  failure_modes_ = checked_failure_modes(*bond_model, bond_info.name);
+  bonds.set_failure_modes(failure_modes_.size());
   bond_model->initialize(particles, bonds, seed);
   excluded_pairs_.clear();
   for (std::size_t b = 0; b < bonds.size() && !bond_creation.contact_while_bonded; ++b) {
@@ -152,7 +178,18 @@ void Simulation::create_bonds() {
 
 void Simulation::compute_bonds(double history_dt) {
   new_breaks_.clear();
-  bond_model->evaluate(BondContext{particles, history_dt}, bonds, new_breaks_);
+  bond_model->evaluate(BondContext{particles, history_dt, time_ + history_dt, &materials}, bonds,
+                       new_breaks_);
+  // Only the kernel marks breaks: each reported bond must be intact, once, with a declared mode.
+  const std::uint8_t declared = static_cast<std::uint8_t>((1u << failure_modes_.size()) - 1u);
+  for (const BreakEvent& e : new_breaks_) {
+    if (e.bond >= bonds.size() || e.modes == 0 || (e.modes & ~declared) != 0 ||
+        !bonds.mark_broken(e.bond)) {
+      throw RunError(steps_ + (history_dt > 0.0 ? 1 : 0),
+                     "bond model '" + bond_info.name + "' reported an invalid break (bond " +
+                         std::to_string(e.bond) + ", modes " + std::to_string(e.modes) + ")");
+    }
+  }
   auto& f = particles.force;
   auto& t = particles.torque;
   const auto n = static_cast<std::ptrdiff_t>(particles.size());
@@ -165,7 +202,7 @@ void Simulation::compute_bonds(double history_dt) {
     Vec3 fi = f[i], ti = t[i];  // in registers: the sums do not round-trip through memory
     for (std::size_t k = bond_offsets_[i]; k < bond_offsets_[i + 1]; ++k) {
       const std::size_t b = bond_entries_[k] >> 1, end = bond_entries_[k] & 1;
-      if (!bonds.intact[b]) continue;
+      if (!bonds.intact()[b]) continue;
       fi += force_of[end][b];  // indexed by the end, not branched on it (unpredictable)
       ti += torque_of[end][b];
     }
@@ -204,17 +241,16 @@ void Simulation::apply_local_damping() {
 std::size_t Simulation::particles_without_bonds() const {
   std::vector<std::uint8_t> bonded(particles.size(), 0);
   for (std::size_t b = 0; b < bonds.size(); ++b) {
-    if (bonds.intact[b]) bonded[bonds.first[b]] = bonded[bonds.second[b]] = 1;
+    if (bonds.intact()[b]) bonded[bonds.first[b]] = bonded[bonds.second[b]] = 1;
   }
   return static_cast<std::size_t>(std::count(bonded.begin(), bonded.end(), std::uint8_t{0}));
 }
 
-std::array<std::size_t, 3> Simulation::breaks_by_mode() const {
-  std::array<std::size_t, 3> n{0, 0, 0};
+std::vector<std::size_t> Simulation::breaks_by_mode() const {
+  std::vector<std::size_t> n(failure_modes_.size(), 0);
   for (const auto& r : breaks) {
-    if (r.event.modes & kTension) ++n[0];
-    if (r.event.modes & kCompression) ++n[1];
-    if (r.event.modes & kShear) ++n[2];
+    for (std::size_t m = 0; m < n.size(); ++m)
+      if (r.event.modes & mode_flag(m)) ++n[m];
   }
   return n;
 }
@@ -311,10 +347,7 @@ std::size_t Simulation::remove_escaped_particles() {
     for (std::size_t k = has_bonds ? bond_offsets_[i] : 0; has_bonds && k < bond_offsets_[i + 1];
          ++k) {
       const std::size_t b = bond_entries_[k] >> 1;
-      if (bonds.intact[b]) {
-        bonds.intact[b] = 0;
-        ++bonds_removed_;
-      }
+      if (bonds.mark_broken(b)) ++bonds_removed_;
     }
     p.inv_mass[i] = p.inv_inertia[i] = 0.0;
     p.kinematic[i] = 1;

@@ -6,14 +6,23 @@ namespace pelletdem {
 void BondStore::add(Index a, Index b) {
   first.push_back(a);
   second.push_back(b);
-  intact.push_back(1);
+  intact_.push_back(1);
   force_on_first.emplace_back(Vec3::Zero());
   torque_on_first.emplace_back(Vec3::Zero());
   force_on_second.emplace_back(Vec3::Zero());
   torque_on_second.emplace_back(Vec3::Zero());
-  ratio_tension.push_back(0.0);
-  ratio_compression.push_back(0.0);
-  ratio_shear.push_back(0.0);
+  ratios_.assign(modes_ * size(), 0.0);
+}
+
+void BondStore::set_failure_modes(std::size_t modes) {
+  modes_ = modes;
+  ratios_.assign(modes_ * size(), 0.0);
+}
+
+bool BondStore::mark_broken(std::size_t b) {
+  if (!intact_[b]) return false;
+  intact_[b] = 0;
+  return true;
 }
 
 }  // namespace pelletdem

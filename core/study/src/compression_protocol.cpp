@@ -81,16 +81,20 @@ void CompressionProtocol::after_step(Simulation& sim) {
 
 namespace {
 
-constexpr const char* kCurveHeader =
-    "time_s,plate_gap_m,force_top_N,force_bottom_N,force_N,length_m,strain,stress_Pa,"
-    "brazilian_stress_Pa,bonds_broken,broken_tension,broken_compression,broken_shear,"
-    "kinetic_energy_J,bond_energy_J\n";
+/// curve.csv header: one broken_<mode> column per declared failure mode.
+void write_curve_header(std::ostream& out, const std::vector<std::string>& modes) {
+  out << "time_s,plate_gap_m,force_top_N,force_bottom_N,force_N,length_m,strain,stress_Pa,"
+         "brazilian_stress_Pa,bonds_broken";
+  for (const std::string& m : modes) out << ",broken_" << m;
+  out << ",kinetic_energy_J,bond_energy_J\n";
+}
 
 void write_curve_row(std::ostream& out, const CompressionSample& c) {
   out << c.time << ',' << c.gap << ',' << c.force_top << ',' << c.force_bottom << ',' << c.force
       << ',' << c.length << ',' << c.strain << ',' << c.stress << ',' << c.brazilian_stress << ','
-      << c.broken << ',' << c.broken_tension << ',' << c.broken_compression << ',' << c.broken_shear
-      << ',' << c.kinetic_energy << ',' << c.bond_energy << '\n';
+      << c.broken;
+  for (std::size_t n : c.broken_by_mode) out << ',' << n;
+  out << ',' << c.kinetic_energy << ',' << c.bond_energy << '\n';
 }
 
 }  // namespace
@@ -109,11 +113,8 @@ void CompressionProtocol::take_sample(const Simulation& sim) {
   c.stress = stress_of(c.force);
   const double r = 0.5 * s_.pellet_diameter;
   c.brazilian_stress = c.force / (kPi * r * s_.pellet_length);
-  const auto modes = sim.breaks_by_mode();
   c.broken = sim.breaks.size();
-  c.broken_tension = modes[0];
-  c.broken_compression = modes[1];
-  c.broken_shear = modes[2];
+  c.broken_by_mode = sim.breaks_by_mode();
   c.kinetic_energy = sim.kinetic_energy();
   c.bond_energy = sim.bond_energy();
   samples_.push_back(c);
@@ -150,18 +151,20 @@ double CompressionProtocol::progress(const Simulation&) const {
   return samples_.empty() ? 0.0 : samples_.back().strain / s_.max_strain;
 }
 
-void CompressionProtocol::open_outputs(OutputDirectory& out) {
+void CompressionProtocol::open_outputs(OutputDirectory& out, const Simulation& sim) {
+  mode_names_.clear();
+  for (const FailureMode& m : sim.failure_modes()) mode_names_.push_back(m.name);
   curve_file_ = out.file("curve.csv").string();
   curve_ = std::make_unique<std::ofstream>(curve_file_);
   curve_->precision(12);
-  *curve_ << kCurveHeader;
+  write_curve_header(*curve_, mode_names_);
   for (const auto& c : samples_) write_curve_row(*curve_, c);
   curve_->flush();
   if (!*curve_) throw IoError(curve_file_);
 }
 
 Json CompressionProtocol::finish(OutputDirectory& out_dir, const Simulation& sim) {
-  if (!curve_) open_outputs(out_dir);  // a caller that did not stream gets the whole curve now
+  if (!curve_) open_outputs(out_dir, sim);  // a caller that did not stream gets the whole curve now
   curve_->close();
   const fs::path curve = curve_file_;
   std::vector<CurvePoint> points;
@@ -178,11 +181,11 @@ Json CompressionProtocol::finish(OutputDirectory& out_dir, const Simulation& sim
     if (loading && samples_[k].bond_energy > 0.0)
       ke_ratio = std::max(ke_ratio, samples_[k].kinetic_energy / samples_[k].bond_energy);
   }
-  const auto broken_json = [](const CompressionSample& c) {
-    return Json{{"total", c.broken},
-                {"tension", c.broken_tension},
-                {"compression", c.broken_compression},
-                {"shear", c.broken_shear}};
+  const auto broken_json = [this](const CompressionSample& c) {
+    Json j{{"total", c.broken}};
+    for (std::size_t m = 0; m < mode_names_.size() && m < c.broken_by_mode.size(); ++m)
+      j[mode_names_[m]] = c.broken_by_mode[m];
+    return j;
   };
   Json out = {{"protocol", s_.diametrical ? "diametrical" : "uniaxial"},
               {"closing_speed_m_per_s", closing_rate_},

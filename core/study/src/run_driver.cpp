@@ -86,11 +86,13 @@ class ForceSeries {
 /// breaks.csv: one row per broken bond, appended as bonds break.
 class BreakLog {
  public:
-  explicit BreakLog(const fs::path& file) : file_(file.string()), out_(file) {
+  BreakLog(const fs::path& file, const std::vector<FailureMode>& modes)
+      : file_(file.string()), out_(file), modes_(modes) {
     out_.precision(12);
-    out_ << "time_s,step,particle_a,particle_b,midpoint_x_m,midpoint_y_m,midpoint_z_m,modes,sigma_"
-            "t_Pa,sigma_c_Pa,"
-            "tau_Pa,limit_t_Pa,limit_c_Pa,limit_s_Pa,released_energy_J\n";
+    out_ << "time_s,step,particle_a,particle_b,midpoint_x_m,midpoint_y_m,midpoint_z_m,modes";
+    for (const FailureMode& m : modes_) out_ << ',' << m.name << '_' << m.unit;
+    for (const FailureMode& m : modes_) out_ << ',' << m.name << "_limit_" << m.unit;
+    out_ << ",released_energy_J\n";
   }
   void write_new(const Simulation& sim) {
     if (written_ == sim.breaks.size()) return;
@@ -98,13 +100,15 @@ class BreakLog {
       const BreakRecord& r = sim.breaks[written_];
       const BreakEvent& e = r.event;
       std::string modes;
-      if (e.modes & kTension) modes += "tension";
-      if (e.modes & kCompression) modes += std::string(modes.empty() ? "" : "|") + "compression";
-      if (e.modes & kShear) modes += std::string(modes.empty() ? "" : "|") + "shear";
+      for (std::size_t m = 0; m < modes_.size(); ++m) {
+        if (!(e.modes & mode_flag(m))) continue;
+        modes += (modes.empty() ? "" : "|") + modes_[m].name;
+      }
       out_ << r.time << ',' << r.step << ',' << r.id_first << ',' << r.id_second << ','
-           << r.midpoint.x() << ',' << r.midpoint.y() << ',' << r.midpoint.z() << ',' << modes
-           << ',' << e.sigma_t << ',' << e.sigma_c << ',' << e.tau << ',' << e.limit_t << ','
-           << e.limit_c << ',' << e.limit_s << ',' << e.released_energy << '\n';
+           << r.midpoint.x() << ',' << r.midpoint.y() << ',' << r.midpoint.z() << ',' << modes;
+      for (std::size_t m = 0; m < modes_.size(); ++m) out_ << ',' << e.measure[m];
+      for (std::size_t m = 0; m < modes_.size(); ++m) out_ << ',' << e.limit[m];
+      out_ << ',' << e.released_energy << '\n';
     }
     flush();
   }
@@ -116,6 +120,7 @@ class BreakLog {
  private:
   std::string file_;
   std::ofstream out_;
+  std::vector<FailureMode> modes_;
   std::size_t written_ = 0;
 };
 
@@ -128,6 +133,8 @@ double solid_volume(const ParticleStore& p) {
 Json bond_summary(const Simulation& sim) {
   if (!sim.bond_model) return nullptr;
   const auto modes = sim.breaks_by_mode();
+  Json by_mode = Json::object();
+  for (std::size_t m = 0; m < modes.size(); ++m) by_mode[sim.failure_modes()[m].name] = modes[m];
   const double n = static_cast<double>(sim.particles.size());
   const double cn = sim.bonds_created() ? static_cast<double>(sim.bonds_initial()) / n : 0.0;
   return Json{
@@ -145,8 +152,7 @@ Json bond_summary(const Simulation& sim) {
       {"bonds_intact", sim.bonds_created() ? sim.bonds_intact() : 0},
       {"bonds_broken", sim.breaks.size()},
       {"bonds_removed_with_debris", sim.bonds_removed()},
-      {"bonds_broken_by_mode",
-       {{"tension", modes[0]}, {"compression", modes[1]}, {"shear", modes[2]}}},
+      {"bonds_broken_by_mode", by_mode},
       {"bond_energy_J", sim.bond_energy()},
       {"dt_bond_limit_s", sim.dt_bond_limit()}};
 }
@@ -322,10 +328,10 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   const fs::path summary_file = out.file("summary.json");
   out.file("summary.json.tmp");
   ForceSeries forces(out.file("forces.csv"), sim);
-  VtkSeries vtk(out);
+  VtkSeries vtk(out, sim.failure_modes());
   std::optional<BreakLog> break_log;
-  if (sim.bond_model) break_log.emplace(out.file("breaks.csv"));
-  protocol.open_outputs(out);
+  if (sim.bond_model) break_log.emplace(out.file("breaks.csv"), sim.failure_modes());
+  protocol.open_outputs(out, sim);
   const auto bond_frame = [&]() -> const BondStore* {
     return sim.bonds_created() ? &sim.bonds : nullptr;
   };

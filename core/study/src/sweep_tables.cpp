@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -51,6 +52,25 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
+/// Failure modes other than the built-in three that any run reported at its peak, sorted:
+/// one broken_at_peak_<mode> column each.
+std::vector<std::string> extra_modes(const std::vector<RunOutcome>& outcomes) {
+  std::vector<std::string> names;
+  const Json::json_pointer at_peak("/bonds_broken_at_peak");
+  for (const RunOutcome& o : outcomes) {
+    if (!o.summary.is_object() || !o.summary.contains(at_peak) || !o.summary[at_peak].is_object())
+      continue;
+    for (const auto& [name, count] : o.summary[at_peak].items()) {
+      (void)count;
+      if (name == "total" || name == "tension" || name == "compression" || name == "shear")
+        continue;
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 }  // namespace
 
 void write_sweep_tables(const fs::path& dir, const std::string& title,
@@ -63,6 +83,8 @@ void write_sweep_tables(const fs::path& dir, const std::string& title,
     for (const auto& p : parameters) csv << ',' << csv_field(p.name);
     csv << ",seed,packing_seed,status,stop_reason";
     for (const auto& k : kKpiColumns) csv << ',' << k.column;
+    const std::vector<std::string> extra = extra_modes(outcomes);
+    for (const auto& m : extra) csv << ",broken_at_peak_" << csv_field(m);
     csv << ",error\n";
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const SweepRun& r = runs[i];
@@ -73,6 +95,8 @@ void write_sweep_tables(const fs::path& dir, const std::string& title,
       csv << ',' << r.seed << ',' << (r.packing_seed ? std::to_string(*r.packing_seed) : "") << ','
           << o.status << ',' << csv_field(o.stop_reason);
       for (const auto& k : kKpiColumns) csv << ',' << number_or_empty(o.summary, k.pointer);
+      for (const auto& m : extra)
+        csv << ',' << number_or_empty(o.summary, ("/bonds_broken_at_peak/" + m).c_str());
       csv << ',' << csv_field(o.error) << '\n';
     }
     csv.flush();

@@ -57,7 +57,7 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
 }
 
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
-                     const BondStore& bonds) {
+                     const BondStore& bonds, const std::vector<FailureMode>& modes) {
   std::ofstream out(file);
   out.precision(9);
   const std::size_t n = bonds.size();
@@ -72,16 +72,15 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
       << "      <CellData Scalars=\"state\">\n"
       << "        <DataArray type=\"Int32\" Name=\"state\" format=\"ascii\">\n";
   for (std::size_t b = 0; b < n; ++b)
-    out << "          " << static_cast<int>(bonds.intact[b]) << '\n';
+    out << "          " << static_cast<int>(bonds.intact()[b]) << '\n';
   out << "        </DataArray>\n";
-  const auto scalar = [&](const char* name, const std::vector<double>& v) {
-    out << "        <DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
-    for (double x : v) out << "          " << x << '\n';
+  for (std::size_t m = 0; m < modes.size() && m < bonds.failure_modes(); ++m) {
+    out << "        <DataArray type=\"Float64\" Name=\"ratio_" << modes[m].name
+        << "\" format=\"ascii\">\n";
+    const double* ratio = bonds.ratio(m);
+    for (std::size_t b = 0; b < n; ++b) out << "          " << ratio[b] << '\n';
     out << "        </DataArray>\n";
-  };
-  scalar("ratio_tension", bonds.ratio_tension);
-  scalar("ratio_compression", bonds.ratio_compression);
-  scalar("ratio_shear", bonds.ratio_shear);
+  }
   out << "      </CellData>\n"
       << "      <Lines>\n"
       << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
@@ -124,7 +123,7 @@ void VtkSeries::write_frame(double time, const ParticleStore& particles, const B
   write_pvd(dir_.file("particles.pvd"), entries_);
   if (bonds != nullptr) {
     std::snprintf(name, sizeof name, "bonds_%06zu.vtp", bond_entries_.size());
-    write_bonds_vtp(dir_.file(name), particles, *bonds);
+    write_bonds_vtp(dir_.file(name), particles, *bonds, modes_);
     bond_entries_.emplace_back(time, name);
     write_pvd(dir_.file("bonds.pvd"), bond_entries_);
   }

@@ -18,11 +18,8 @@
 // flag); no compressive failure (PC2004). Strengths per bond from Eqs. 17–19 style draws.
 #include <boost/dll/alias.hpp>
 #include <cmath>
-#include <limits>
 #include <nlohmann/json.hpp>
-#include <pelletdem/bond_model.hpp>
-#include <pelletdem/bond_stability.hpp>
-#include <pelletdem/bond_strength.hpp>
+#include <pelletdem/bond_loop.hpp>
 #include <pelletdem/error.hpp>
 
 extern const char pelletdem_schema_parallel_bond[];
@@ -74,12 +71,8 @@ Section section(double r) {
 }
 
 /// Loads on A and B (force, moment) of one bond; updates its state from the step's kinematics.
-struct Loads {
-  Vec3 fa, ma, fb, mb;
-};
-
-Loads advance(double* s, const Vec3& xa, double ra, const Vec3& va, const Vec3& wa, const Vec3& xb,
-              double rb, const Vec3& vb, const Vec3& wb, double dt) {
+BondLoads advance(double* s, const Vec3& xa, double ra, const Vec3& va, const Vec3& wa,
+                  const Vec3& xb, double rb, const Vec3& vb, const Vec3& wb, double dt) {
   const Vec3 d = xb - xa;
   const double length = d.norm();
   const Vec3 n = d / length;
@@ -116,7 +109,7 @@ Loads advance(double* s, const Vec3& xa, double ra, const Vec3& va, const Vec3& 
     s[kFs + a] = fs[a];
     s[kMb + a] = mb[a];
   }
-  Loads l;
+  BondLoads l;
   l.fb = -s[kN] * n + fs;
   l.fa = -l.fb;
   const Vec3 moment = s[kMt] * n + mb;
@@ -145,9 +138,12 @@ double stored_energy(const double* s) {
                 s[kMt] * s[kMt] / (s[kKs] * sec.polar) + mb.squaredNorm() / (s[kKn] * sec.inertia));
 }
 
-class ParallelBond final : public BondModel {
+/// The parallel-bond law of one bond (the loop is pelletdem/bond_loop.hpp).
+class ParallelBondLaw {
  public:
-  void configure(const nlohmann::json& j) override {
+  static constexpr std::size_t state_size = kStride;
+
+  void configure(const nlohmann::json& j) {
     const bool given = j.contains("normal_stiffness") || j.contains("shear_stiffness");
     const bool beam = j.contains("youngs_modulus") || j.contains("poisson_ratio");
     if (given == beam) {
@@ -181,106 +177,42 @@ class ParallelBond final : public BondModel {
     p_.breakage = j.at("breakage").get<bool>();
   }
 
-  void initialize(const ParticleStore& p, BondStore& bonds, std::uint64_t seed) override {
-    bonds.state.assign(bonds.size() * kStride, 0.0);
-    const std::vector<double> bonds_of = bonds_per_particle(p, bonds);
-    double lambda_max = 0.0;
-    for (std::size_t b = 0; b < bonds.size(); ++b) {
-      double* s = &bonds.state[b * kStride];
-      const Index i = bonds.first[b], j = bonds.second[b];
-      const Vec3 d = p.position[j] - p.position[i];
-      const double length = d.norm();
-      for (int a = 0; a < 3; ++a) s[kNormal + a] = d[a] / length;
-      s[kRadius] = p_.radius_multiplier * std::min(p.radius[i], p.radius[j]);
-      s[kKn] = p_.beam_equivalent ? p_.youngs / length : p_.kn;
-      s[kKs] = p_.beam_equivalent ? p_.youngs / (2.0 * (1.0 + p_.poisson)) / length : p_.ks;
-      KeyedRng rng(bond_stream_seed(seed, p.position[i], p.radius[i], p.position[j], p.radius[j]));
-      s[kLimitT] = draw_strength(rng, p_.tensile, p_.tensile_cov, p_.truncation);
-      s[kLimitS] = draw_strength(rng, p_.shear, p_.shear_cov, p_.truncation);
+  /// Tension: σ = N/A + |M_b| R̄/I; shear: τ = |F_s|/A + |M_t| R̄/J (no compressive failure).
+  std::vector<FailureMode> failure_modes() const { return {{"tension", "Pa"}, {"shear", "Pa"}}; }
+  bool breakage() const { return p_.breakage; }
 
-      // Stiffness matrix by unit increments through the law itself, then the element bound
-      // with lumped mass shares (docs/theory.md §1.3).
-      Eigen::Matrix<double, 12, 12> k;
-      for (int c = 0; c < 12; ++c) {
-        double probe[kStride];
-        std::copy(s, s + kStride, probe);
-        Vec3 u[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-        u[c / 3][c % 3] = 1e-12;  // small, so the geometry does not change
-        const Loads l = advance(probe, p.position[i] + u[0], p.radius[i], u[0], u[1],
-                                p.position[j] + u[2], p.radius[j], u[2], u[3], 1.0);
-        Eigen::Matrix<double, 12, 1> col;
-        col << l.fa, l.ma, l.fb, l.mb;
-        k.col(c) = -col / 1e-12;
-      }
-      lambda_max = std::max(lambda_max, bond_eigenvalue_bound(k, p, i, j, bonds_of));
-    }
-    omega_max_ = std::sqrt(lambda_max);
+  void init(const BondEnds& e, KeyedRng& rng, double* s) const {
+    const Vec3 d = e.b.x - e.a.x;
+    const double length = d.norm();
+    for (int a = 0; a < 3; ++a) s[kNormal + a] = d[a] / length;
+    s[kRadius] = p_.radius_multiplier * std::min(e.a.radius, e.b.radius);
+    s[kKn] = p_.beam_equivalent ? p_.youngs / length : p_.kn;
+    s[kKs] = p_.beam_equivalent ? p_.youngs / (2.0 * (1.0 + p_.poisson)) / length : p_.ks;
+    s[kLimitT] = draw_strength(rng, p_.tensile, p_.tensile_cov, p_.truncation);
+    s[kLimitS] = draw_strength(rng, p_.shear, p_.shear_cov, p_.truncation);
   }
 
-  void evaluate(const BondContext& ctx, BondStore& bonds,
-                std::vector<BreakEvent>& breaks) override {
-    const ParticleStore& p = ctx.particles;
-    broke_now_.assign(bonds.size(), 0);
-    const auto count = static_cast<std::ptrdiff_t>(bonds.size());
-#pragma omp parallel for schedule(static) if (count > 64)
-    for (std::ptrdiff_t bb = 0; bb < count; ++bb) {
-      const auto b = static_cast<std::size_t>(bb);
-      if (!bonds.intact[b]) continue;
-      double* s = &bonds.state[b * kStride];
-      const Index i = bonds.first[b], j = bonds.second[b];
-      const Loads l =
-          advance(s, p.position[i], p.radius[i], p.velocity[i], p.angular_velocity[i],
-                  p.position[j], p.radius[j], p.velocity[j], p.angular_velocity[j], ctx.dt);
-      const Stress st = stresses(s);
-      bonds.ratio_tension[b] = st.sigma / s[kLimitT];
-      bonds.ratio_compression[b] = 0.0;
-      bonds.ratio_shear[b] = st.tau / s[kLimitS];
-      if (p_.breakage) {
-        std::uint8_t modes = 0;
-        if (st.sigma >= s[kLimitT]) modes |= kTension;
-        if (st.tau >= s[kLimitS]) modes |= kShear;
-        if (modes != 0) {
-          bonds.intact[b] = 0;
-          broke_now_[b] = modes;
-          continue;
-        }
-      }
-      bonds.force_on_first[b] = l.fa;
-      bonds.torque_on_first[b] = l.ma;
-      bonds.force_on_second[b] = l.fb;
-      bonds.torque_on_second[b] = l.mb;
-    }
-    for (std::size_t b = 0; b < bonds.size(); ++b) {
-      if (!broke_now_[b]) continue;
-      const double* s = &bonds.state[b * kStride];
-      const Stress st = stresses(s);
-      const double sigma_c = st.sigma - 2.0 * s[kN] / section(s[kRadius]).area;  // −N/A + |M_b| R̄/I
-      breaks.push_back(BreakEvent{b, broke_now_[b], st.sigma, sigma_c, st.tau, s[kLimitT],
-                                  std::numeric_limits<double>::infinity(), s[kLimitS],
-                                  stored_energy(s)});
-    }
+  BondLoads advance(const BondEnds& e, double dt, double* s) const {
+    return pelletdem::parallel_bond::advance(s, e.a.x, e.a.radius, e.a.v, e.a.w, e.b.x, e.b.radius,
+                                             e.b.v, e.b.w, dt);
   }
 
-  double critical_timestep(const ParticleStore&, const BondStore&) const override {
-    return omega_max_ > 0.0 ? 2.0 / omega_max_ : std::numeric_limits<double>::infinity();
+  void measure(const double* s, BondMeasure& m) const {
+    const Stress st = stresses(s);
+    m.value[0] = st.sigma;
+    m.limit[0] = s[kLimitT];
+    m.value[1] = st.tau;
+    m.limit[1] = s[kLimitS];
   }
 
-  double strain_energy(const BondStore& bonds) const override {
-    double e = 0.0;
-    for (std::size_t b = 0; b < bonds.size(); ++b) {
-      if (bonds.intact[b]) e += stored_energy(&bonds.state[b * kStride]);
-    }
-    return e;
-  }
+  double energy(const double* s) const { return stored_energy(s); }
 
  private:
   Parameters p_;
-  double omega_max_ = 0.0;
-  std::vector<std::uint8_t> broke_now_;
 };
 
 PluginObject* make_parallel_bond() {
-  return new ParallelBond();
+  return new BondLoop<ParallelBondLaw>();
 }
 
 }  // namespace

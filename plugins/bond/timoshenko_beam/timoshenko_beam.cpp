@@ -191,6 +191,10 @@ void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::u
                                 : 0.0;
 }
 
+std::vector<FailureMode> TimoshenkoBeam::failure_modes() const {
+  return {{"tension", "Pa"}, {"compression", "Pa"}, {"shear", "Pa"}};
+}
+
 double TimoshenkoBeam::critical_timestep(const ParticleStore&, const BondStore&) const {
   if (!(omega_max_ > 0.0)) return std::numeric_limits<double>::infinity();
   return damped_step_limit(omega_max_, params_.stiffness_damping ? params_.damping_ratio : 0.0);
@@ -202,7 +206,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   broke_now_.resize(bonds.size());
   live_mask_.resize(bonds.size());
   for (std::size_t b = 0; b < bonds.size(); ++b)
-    live_mask_[b] = std::uint64_t{0} - std::uint64_t{bonds.intact[b] != 0};
+    live_mask_[b] = std::uint64_t{0} - std::uint64_t{bonds.intact()[b] != 0};
   const KernelArgs args{bonds.first.data(),
                         bonds.second.data(),
                         live_mask_.data(),
@@ -215,9 +219,9 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
                         bonds.torque_on_first.data()->data(),
                         bonds.force_on_second.data()->data(),
                         bonds.torque_on_second.data()->data(),
-                        bonds.ratio_tension.data(),
-                        bonds.ratio_compression.data(),
-                        bonds.ratio_shear.data(),
+                        bonds.ratio(0),
+                        bonds.ratio(1),
+                        bonds.ratio(2),
                         broke_now_.data(),
                         ctx.dt,
                         ctx.dt > 0.0 ? stiffness_damping_beta_ / ctx.dt : 0.0,
@@ -240,14 +244,17 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   const Columns s{bonds.state.data(), bonds.size()};
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (!broke_now_[b]) continue;
-    bonds.intact[b] = 0;
     const Vec12 f = column_block(s, kF, b);
     const BeamStresses st =
         beam_stresses(f.data(), s(kRb, b), params_.moment, params_.shear_stress_factor);
     const Vec12 u = column_block(s, kU, b);
-    breaks.push_back(BreakEvent{b, static_cast<std::uint8_t>(broke_now_[b]), st.sigma_t, st.sigma_c,
-                                st.tau, s(kLimitT, b), s(kLimitC, b), s(kLimitS, b),
-                                0.5 * u.dot(apply_stiffness(load_stiffness(s, b), u))});
+    BreakEvent e;
+    e.bond = b;
+    e.modes = static_cast<std::uint8_t>(broke_now_[b]);
+    e.measure = {st.sigma_t, st.sigma_c, st.tau};
+    e.limit = {s(kLimitT, b), s(kLimitC, b), s(kLimitS, b)};
+    e.released_energy = 0.5 * u.dot(apply_stiffness(load_stiffness(s, b), u));
+    breaks.push_back(e);
   }
 }
 
@@ -255,7 +262,7 @@ double TimoshenkoBeam::strain_energy(const BondStore& bonds) const {
   const Columns s{const_cast<double*>(bonds.state.data()), bonds.size()};
   double energy = 0.0;
   for (std::size_t b = 0; b < bonds.size(); ++b) {
-    if (!bonds.intact[b]) continue;
+    if (!bonds.intact()[b]) continue;
     const Vec12 u = column_block(s, kU, b);
     energy += 0.5 * u.dot(apply_stiffness(load_stiffness(s, b), u));
   }

@@ -36,6 +36,8 @@ Eigen::Matrix<double, 12, 12> stiffness_matrix(const BeamStiffness& k);
 class TimoshenkoBeam final : public BondModel {
  public:
   void configure(const nlohmann::json& params) override;
+  /// Tension σ_t, compression σ_c and shear τ (docs/theory.md §3.5), in this flag order.
+  std::vector<FailureMode> failure_modes() const override;
   void initialize(const ParticleStore& particles, BondStore& bonds, std::uint64_t seed) override;
   void evaluate(const BondContext& ctx, BondStore& bonds, std::vector<BreakEvent>& breaks) override;
   double critical_timestep(const ParticleStore& particles, const BondStore& bonds) const override;

@@ -95,7 +95,10 @@ TEST_CASE("Parallel bond: tensile and shear break at the analytic load", "[paral
     REQUIRE(!sim->breaks.empty());
     CHECK(std::llabs(static_cast<long long>(sim->breaks[0].step) -
                      static_cast<long long>(expected)) <= 1);
-    CHECK(sim->breaks[0].event.modes == kShear);
+    // parallel_bond declares tension and shear only: shear is its second mode.
+    REQUIRE(sim->failure_modes().size() == 2);
+    CHECK(sim->failure_modes()[1].name == "shear");
+    CHECK(sim->breaks[0].event.modes == mode_flag(1));
   }
   SECTION("compression never breaks a parallel bond") {
     auto sim = driven_pair(Vec3(-1e-3, 0, 0), Vec3::Zero(), Vec3::Zero(), exact);

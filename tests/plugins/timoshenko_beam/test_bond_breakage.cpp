@@ -66,7 +66,7 @@ TEST_CASE("T7 tensile break at the analytic elongation, tension flag only", "[bo
   CHECK(std::llabs(static_cast<long long>(step) - static_cast<long long>(expected)) <= 1);
   const auto& e = sim->breaks.front().event;
   CHECK(e.modes == kTension);
-  CHECK(e.sigma_t * Chain::area() == Approx(4.398).epsilon(2e-3));
+  CHECK(e.measure[0] * Chain::area() == Approx(4.398).epsilon(2e-3));
 }
 
 TEST_CASE("T7b compressive break, compression flag only", "[bond][T7b]") {
@@ -74,7 +74,7 @@ TEST_CASE("T7b compressive break, compression flag only", "[bond][T7b]") {
   auto sim = driven_pair(Vec3(-v, 0, 0), Vec3::Zero(), Vec3::Zero());
   const auto expected = analytic_step(70e6 * Chain::length / Chain::youngs, v * sim->dt);
   check_break_at(*sim, expected, kCompression);
-  CHECK(sim->breaks.front().event.sigma_c * Chain::area() == Approx(8.796).epsilon(2e-3));
+  CHECK(sim->breaks.front().event.measure[1] * Chain::area() == Approx(8.796).epsilon(2e-3));
 }
 
 TEST_CASE("T7c shear-mode break under torsion, shear flag only", "[bond][T7c]") {

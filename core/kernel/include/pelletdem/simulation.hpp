@@ -118,8 +118,10 @@ class Simulation {
   std::size_t bonds_intact() const { return bonds_initial_ - breaks.size() - bonds_removed_; }
   /// Bonds taken out with removed debris (not breaks).
   std::size_t bonds_removed() const { return bonds_removed_; }
-  /// Breaks by mode {tension, compression, shear}; a multi-mode break counts in each.
-  std::array<std::size_t, 3> breaks_by_mode() const;
+  /// The bond model's declared failure modes (empty without one), checked by initialize().
+  const std::vector<FailureMode>& failure_modes() const { return failure_modes_; }
+  /// Breaks per declared failure mode, in their order; a multi-mode break counts in each.
+  std::vector<std::size_t> breaks_by_mode() const;
   /// Particles with no intact bond (loose grains, kept as Hertz–Mindlin particles).
   std::size_t particles_without_bonds() const;
   /// Creates the bonds now (normally called by step()/initialize() at the creation time).
@@ -161,6 +163,7 @@ class Simulation {
   double dt_initial_ = 0.0;
   std::size_t bonds_initial_ = 0;
   std::vector<BreakEvent> new_breaks_;
+  std::vector<FailureMode> failure_modes_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
   PhaseTimes phases_;

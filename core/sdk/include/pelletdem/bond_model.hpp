@@ -2,47 +2,87 @@
 #pragma once
 /// Bond-model plugin interface. The kernel owns the bond list (pairs, intact
 /// flags, a per-bond state block laid out by the model, output loads, per-mode stress
-/// ratios) and creates the bonds; a bond model owns the law and processes every
-/// bond in one call per step.
+/// ratios), creates the bonds and marks the breaks; a bond model owns the law, declares its
+/// failure modes and processes every bond in one call per step. Most laws need not write the
+/// loop: pelletdem/bond_loop.hpp turns a small per-bond law into a BondModel.
+#include <array>
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 #include <vector>
 
+#include "pelletdem/materials.hpp"
 #include "pelletdem/particle_store.hpp"
 #include "pelletdem/plugin_api.hpp"
 
 namespace pelletdem {
 
-/// Failure-mode flags; one bond may break in several modes in the same step.
+class Simulation;
+
+/// Most failure modes a bond model may declare (one bit each in BreakEvent::modes).
+inline constexpr std::size_t kMaxFailureModes = 8;
+
+/// One way a bond can fail, as its model declares it: the name (a lower-case identifier; it
+/// names the outputs `ratio_<name>`, `broken_<name>`, the breaks.csv columns `<name>_<unit>` and
+/// `<name>_limit_<unit>`) and the unit of the measure compared with the bond's limit ("Pa" for a
+/// stress, "N" for a force).
+struct FailureMode {
+  std::string name;
+  std::string unit;
+};
+
+/// The flag of declared mode m in BreakEvent::modes.
+constexpr std::uint8_t mode_flag(std::size_t m) {
+  return static_cast<std::uint8_t>(1u << m);
+}
+
+/// Flags of the modes of the built-in laws, which declare tension, compression, shear in this
+/// order (parallel_bond declares tension and shear only: its shear flag is mode_flag(1)).
 enum BreakMode : std::uint8_t { kTension = 1, kCompression = 2, kShear = 4 };
 
-struct BondStore {
-  std::vector<Index> first;          ///< particle α (lower stable id)
-  std::vector<Index> second;         ///< particle β
-  std::vector<std::uint8_t> intact;  ///< 0 once broken; never re-formed
-  std::vector<double> state;         ///< the model's per-bond state, in the model's own layout
+class BondStore {
+ public:
+  std::vector<Index> first;   ///< particle α (lower stable id)
+  std::vector<Index> second;  ///< particle β
+  std::vector<double> state;  ///< the model's per-bond state, in the model's own layout
   // Loads on the particles, at their centres (written for intact bonds each step).
   std::vector<Vec3> force_on_first, torque_on_first, force_on_second, torque_on_second;
-  // Stress / strength per mode (0 where a mode does not apply), for output and diagnostics.
-  std::vector<double> ratio_tension, ratio_compression, ratio_shear;
+
   std::size_t size() const { return first.size(); }
   void add(Index a, Index b);
+  /// 0 once broken; never re-formed. Only the kernel marks breaks.
+  const std::vector<std::uint8_t>& intact() const { return intact_; }
+  /// Number of declared failure modes (the ratio columns).
+  std::size_t failure_modes() const { return modes_; }
+  /// Stress / limit of declared mode m per bond (0 where the mode does not apply), for output.
+  double* ratio(std::size_t m) { return ratios_.data() + m * size(); }
+  const double* ratio(std::size_t m) const { return ratios_.data() + m * size(); }
+
+ private:
+  friend class Simulation;
+  void set_failure_modes(std::size_t modes);
+  /// Returns false if the bond was already broken.
+  bool mark_broken(std::size_t b);
+
+  std::vector<std::uint8_t> intact_;
+  std::vector<double> ratios_;  ///< mode-major: ratios_[m · size() + b]
+  std::size_t modes_ = 0;
 };
 
 /// A bond that broke in this step, as the model measured it.
 struct BreakEvent {
   std::size_t bond = 0;
-  std::uint8_t modes = 0;                              ///< BreakMode flags met in the breaking step
-  double sigma_t = 0.0;                                ///< largest tensile normal stress, Pa
-  double sigma_c = 0.0;                                ///< largest compressive normal stress, Pa
-  double tau = 0.0;                                    ///< largest shear stress, Pa
-  double limit_t = 0.0, limit_c = 0.0, limit_s = 0.0;  ///< the bond's strengths, Pa
-  double released_energy = 0.0;                        ///< elastic energy stored in the bond, J
+  std::uint8_t modes = 0;  ///< mode_flag(m) for every declared mode m met in the breaking step
+  std::array<double, kMaxFailureModes> measure{};  ///< stress (or force) per mode, in its unit
+  std::array<double, kMaxFailureModes> limit{};    ///< the bond's limit per mode, same unit
+  double released_energy = 0.0;                    ///< elastic energy stored in the bond, J
 };
 
 struct BondContext {
   const ParticleStore& particles;  ///< positions at n+1, velocities at n+½
-  double dt;  ///< s; increments are dt·v½ and dt·w½ (0 for the initial evaluation)
+  double dt;          ///< s; increments are dt·v½ and dt·w½ (0 for the initial evaluation)
+  double time = 0.0;  ///< s, at the end of this step
+  const MaterialTable* materials = nullptr;  ///< the scenario's materials (particles' `material`)
 };
 
 class BondModel : public PluginObject {
@@ -50,11 +90,14 @@ class BondModel : public PluginObject {
   /// The plugin kind of this interface (the registry deduces it from the type).
   static constexpr PluginKind kind = PluginKind::bond;
   virtual void configure(const nlohmann::json& params) = 0;
+  /// The modes this law can fail in, in flag order (1 to kMaxFailureModes, names unique).
+  virtual std::vector<FailureMode> failure_modes() const = 0;
   /// Sizes the model's state and initialises every bond (geometry, frame, strengths).
   /// Strengths must depend on `seed` and the bond's own geometry only, so they do not
   /// change when particles are renumbered.
   virtual void initialize(const ParticleStore& particles, BondStore& bonds, std::uint64_t seed) = 0;
-  /// Loads of every intact bond; bonds that fail are marked broken (no load applied) and reported.
+  /// Loads and mode ratios of every intact bond; a bond that fails is reported in `breaks`
+  /// (in bond order, each once) and the kernel marks it broken and applies no load of it.
   virtual void evaluate(const BondContext& ctx, BondStore& bonds,
                         std::vector<BreakEvent>& breaks) = 0;
   /// Stable time-step bound of the bond network (s).

@@ -35,7 +35,8 @@ struct CompressionSettings {
 
 struct CompressionSample {
   double time, gap, force_top, force_bottom, force, length, strain, stress, brazilian_stress;
-  std::size_t broken, broken_tension, broken_compression, broken_shear;
+  std::size_t broken;
+  std::vector<std::size_t> broken_by_mode;  ///< per declared failure mode
   double kinetic_energy, bond_energy;
 };
 
@@ -50,7 +51,7 @@ class CompressionProtocol final : public Protocol {
   double planned_steps(const Simulation& sim) const override;
   double progress(const Simulation& sim) const override;
   /// curve.csv, one row per sample, each written whole and flushed as it is taken.
-  void open_outputs(OutputDirectory& out) override;
+  void open_outputs(OutputDirectory& out, const Simulation& sim) override;
   nlohmann::json finish(OutputDirectory& out, const Simulation& sim) override;
 
   const std::vector<CompressionSample>& samples() const { return samples_; }
@@ -74,6 +75,7 @@ class CompressionProtocol final : public Protocol {
   RunStatus status_ = RunStatus::no_failure;
   std::string stop_reason_;
   std::vector<CompressionSample> samples_;
+  std::vector<std::string> mode_names_;  // the bond model's failure modes (curve columns)
   std::unique_ptr<std::ofstream> curve_;
   std::string curve_file_;
 };

@@ -31,7 +31,10 @@ class Protocol {
   /// Fraction done by the protocol's own measure (0 if it has none).
   virtual double progress(const Simulation& sim) const = 0;
   /// Opens the outputs the protocol writes as the run goes (called once, before the first step).
-  virtual void open_outputs(OutputDirectory& out) { (void)out; }
+  virtual void open_outputs(OutputDirectory& out, const Simulation& sim) {
+    (void)out;
+    (void)sim;
+  }
   /// Writes the protocol's outputs (curve, plot) and returns what goes into summary.json.
   virtual nlohmann::json finish(OutputDirectory& out, const Simulation& sim) = 0;
 };

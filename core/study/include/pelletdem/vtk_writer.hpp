@@ -16,13 +16,16 @@ namespace pelletdem {
 void write_particles_vtp(const std::filesystem::path& file, const ParticleStore& particles);
 
 /// Writes the bond network: one line per bond between the current centres; cell data
-/// state (1 intact, 0 broken) and the stress/strength ratios per mode.
+/// state (1 intact, 0 broken) and the measure/limit ratio of each declared failure mode
+/// (`ratio_<mode>`).
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& particles,
-                     const BondStore& bonds);
+                     const BondStore& bonds, const std::vector<FailureMode>& modes);
 
 class VtkSeries {
  public:
-  explicit VtkSeries(OutputDirectory& directory) : dir_(directory) {}
+  /// `modes`: the bond model's failure modes (Simulation::failure_modes()), for the bond frames.
+  explicit VtkSeries(OutputDirectory& directory, std::vector<FailureMode> modes = {})
+      : dir_(directory), modes_(std::move(modes)) {}
   /// Writes particles_<frame>.vtp (and bonds_<frame>.vtp if bonds are given) and rewrites the
   /// .pvd series files listing every frame so far.
   void write_frame(double time, const ParticleStore& particles, const BondStore* bonds = nullptr);
@@ -30,6 +33,7 @@ class VtkSeries {
 
  private:
   OutputDirectory& dir_;
+  std::vector<FailureMode> modes_;
   std::vector<std::pair<double, std::string>> entries_;
   std::vector<std::pair<double, std::string>> bond_entries_;
 };
