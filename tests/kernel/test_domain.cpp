@@ -62,7 +62,7 @@ TEST_CASE("Removed debris meets nothing again, not even an infinite plane sweepi
     } else {
       REQUIRE(sim->wall_contacts().size() == 0);  // the plane trails the moving sphere
     }
-    swept_past = sim->geometry[0].object->anchor().x() > sim->particles.position[0].x() + 1e-3;
+    swept_past = sim->geometry[0].anchor().x() > sim->particles.position[0].x() + 1e-3;
   }
   CHECK(removed);
   CHECK(swept_past);

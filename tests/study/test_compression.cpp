@@ -202,3 +202,38 @@ TEST_CASE("Halving the time step changes the peak stress by less than 1 %",
   INFO("peak stress at dt " << peaks[0] << " Pa, at dt/2 " << peaks[1] << " Pa");
   CHECK(peaks[1] == Approx(peaks[0]).epsilon(0.01));
 }
+
+TEST_CASE(
+    "Compression plates are kernel-owned: no plane plugin needed, they close at the set speed",
+    "[compression]") {
+  // A registry with the contact and bond plugins only: the protocol adds its plates to the
+  // kernel (Simulation::add_plate), not through the registry.
+  PluginRegistry registry;
+  const auto dir = PluginRegistry::builtin_directory();
+  registry.load_file(dir / "libpelletdem_hertz_mindlin.so");
+  registry.load_file(dir / "libpelletdem_timoshenko_beam.so");
+  REQUIRE(registry.find(PluginKind::geometry, "plane") == nullptr);
+  auto doc = cubic_block(3, 6, false);
+  doc["stop"] = {{"max_steps", 2000}};
+  auto scenario = load_scenario(doc, ".", registry);
+  auto run = build_run(scenario, registry);
+  Simulation& sim = *run.simulation;
+  REQUIRE(sim.geometry.size() == 2);
+  for (const GeometryEntry& g : sim.geometry) {
+    CHECK(g.plate.has_value());
+    CHECK(!g.object);
+    CHECK(g.info.name == "plate");
+  }
+  // The plates close at half the closing speed each, along their normals.
+  const Plane bottom = *sim.geometry[0].plate, top = *sim.geometry[1].plate;
+  CHECK(bottom.normal == Vec3::UnitZ());
+  CHECK(top.normal == -Vec3::UnitZ());
+  const double gap0 = (top.point - bottom.point).z();
+  for (int n = 0; n < 100; ++n) {
+    sim.step();
+    run.protocol->after_step(sim);
+  }
+  const double closed = gap0 - (sim.geometry[1].plate->point - sim.geometry[0].plate->point).z();
+  CHECK(closed == Approx(sim.time() * (top.velocity - bottom.velocity).norm()).epsilon(1e-9));
+  CHECK((top.velocity - bottom.velocity).norm() == Approx(0.01));
+}

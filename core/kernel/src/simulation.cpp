@@ -56,6 +56,21 @@ ContactContext Simulation::context(double history_dt) const {
   return ContactContext{particles, materials, wall_material_, history_dt, dt};
 }
 
+std::size_t Simulation::add_plate(std::string name, Index material, const Plane& plane) {
+  GeometryEntry entry;
+  entry.name = std::move(name);
+  entry.info = PluginInfo{PluginKind::geometry,
+                          "plate",
+                          "kernel",
+                          "Kernel-owned rigid one-sided plate with prescribed velocity",
+                          "",
+                          {}};
+  entry.material = material;
+  entry.plate = plane;
+  geometry.push_back(std::move(entry));
+  return geometry.size() - 1;
+}
+
 void Simulation::initialize() {
   wall_material_.clear();
   for (auto& g : geometry) {
@@ -79,7 +94,12 @@ void Simulation::initialize() {
 void Simulation::step() {
   auto t0 = Clock::now();
   kick_drift(particles, dt);
-  for (auto& g : geometry) g.object->advance(dt);
+  for (auto& g : geometry) {
+    if (g.plate)
+      g.plate->advance(dt);
+    else
+      g.object->advance(dt);
+  }
   phases_.integration += seconds_since(t0);
 
   if (bond_model && !bonds_created_ && time_ + dt >= bond_creation.time) create_bonds();
@@ -282,7 +302,11 @@ void Simulation::gather_pairs() {
 void Simulation::gather_walls() {
   walls_.clear();
   for (std::size_t w = 0; w < geometry.size(); ++w) {
-    geometry[w].object->detect(particles, static_cast<Index>(w), walls_);
+    const GeometryEntry& g = geometry[w];
+    if (g.plate)
+      g.plate->detect(particles, static_cast<Index>(w), walls_);
+    else
+      g.object->detect(particles, static_cast<Index>(w), walls_);
   }
   // Removed debris meets nothing again, not even an infinite plane sweeping past it.
   if (removed_ > 0) walls_.drop_particles(removed_flag_);

@@ -7,7 +7,6 @@
 #include <limits>
 
 #include "pelletdem/error.hpp"
-#include "pelletdem/plugin_registry.hpp"
 #include "pelletdem/safe_text.hpp"
 #include "pelletdem/simulation.hpp"
 
@@ -17,29 +16,9 @@ namespace {
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
-/// Adds a kinematic plane plate to the simulation; returns its index.
-std::size_t add_plate(Simulation& sim, const PluginRegistry& registry, const std::string& name,
-                      const Vec3& point, const Vec3& normal, const Vec3& velocity, Index material) {
-  GeometryEntry entry;
-  entry.name = name;
-  const PluginInfo* info = registry.find(PluginKind::geometry, "plane");
-  if (!info)
-    throw PluginError(
-        "compression protocols need the 'plane' geometry plugin, which is not loaded");
-  entry.info = *info;
-  entry.material = material;
-  entry.object = registry.create<Geometry>("plane");
-  entry.object->configure(Json{{"point", {point.x(), point.y(), point.z()}},
-                               {"normal", {normal.x(), normal.y(), normal.z()}},
-                               {"velocity", {velocity.x(), velocity.y(), velocity.z()}}});
-  sim.geometry.push_back(std::move(entry));
-  return sim.geometry.size() - 1;
-}
-
 }  // namespace
 
-CompressionProtocol::CompressionProtocol(CompressionSettings settings, Simulation& sim,
-                                         const PluginRegistry& registry)
+CompressionProtocol::CompressionProtocol(CompressionSettings settings, Simulation& sim)
     : s_(std::move(settings)) {
   axis_ = s_.diametrical ? Vec3::UnitX() : Vec3::UnitZ();
   const auto& p = sim.particles;
@@ -55,8 +34,8 @@ CompressionProtocol::CompressionProtocol(CompressionSettings settings, Simulatio
   const Index material = *sim.materials.find(s_.plate_material);
   const std::string low_name = s_.diametrical ? "left" : "bottom";
   const std::string high_name = s_.diametrical ? "right" : "top";
-  bottom_ = add_plate(sim, registry, low_name, lo * axis_, axis_, plate_speed * axis_, material);
-  top_ = add_plate(sim, registry, high_name, hi * axis_, -axis_, -plate_speed * axis_, material);
+  bottom_ = sim.add_plate(low_name, material, Plane{lo * axis_, axis_, plate_speed * axis_});
+  top_ = sim.add_plate(high_name, material, Plane{hi * axis_, -axis_, -plate_speed * axis_});
   next_sample_ = s_.sample_every_closing;
 }
 
@@ -65,14 +44,14 @@ double CompressionProtocol::stress_of(double force) const {
   return s_.diametrical ? force / (r * s_.pellet_length) : force / (kPi * r * r);
 }
 
-void CompressionProtocol::after_step(Simulation& sim) {
+void CompressionProtocol::after_step(const Simulation& sim) {
   const GeometryEntry& bottom = sim.geometry[bottom_];
   const GeometryEntry& top = sim.geometry[top_];
   // Compression-positive loading-axis force the particles exert on each plate.
-  sum_bottom_ += -bottom.reaction_force.dot(bottom.object->inward_normal());
-  sum_top_ += -top.reaction_force.dot(top.object->inward_normal());
+  sum_bottom_ += -bottom.reaction_force.dot(bottom.plate->normal);
+  sum_top_ += -top.reaction_force.dot(top.plate->normal);
   ++accumulated_;
-  const double gap = (top.object->anchor() - bottom.object->anchor()).dot(axis_);
+  const double gap = (top.plate->point - bottom.plate->point).dot(axis_);
   if (l0_ - gap >= next_sample_) {
     take_sample(sim);
     next_sample_ += s_.sample_every_closing;
@@ -104,7 +83,7 @@ void CompressionProtocol::take_sample(const Simulation& sim) {
   const GeometryEntry& top = sim.geometry[top_];
   CompressionSample c{};
   c.time = sim.time();
-  c.gap = (top.object->anchor() - bottom.object->anchor()).dot(axis_);
+  c.gap = (top.plate->point - bottom.plate->point).dot(axis_);
   c.force_top = sum_top_ / static_cast<double>(accumulated_);
   c.force_bottom = sum_bottom_ / static_cast<double>(accumulated_);
   c.force = 0.5 * (c.force_top + c.force_bottom);
@@ -243,8 +222,7 @@ bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const Cu
   return rc == 0 && fs::exists(png);
 }
 
-std::unique_ptr<Protocol> make_compression(const Json& j, Simulation& sim,
-                                           const PluginRegistry& registry) {
+std::unique_ptr<Protocol> make_compression(const Json& j, Simulation& sim) {
   CompressionSettings s;
   s.diametrical = j.at("type") == "diametrical";
   s.closing_speed = j.at("closing_speed").get<double>();
@@ -257,7 +235,7 @@ std::unique_ptr<Protocol> make_compression(const Json& j, Simulation& sim,
   s.max_strain = j.at("max_strain").get<double>();
   s.pellet_diameter = j.at("pellet_diameter").get<double>();
   s.pellet_length = j.at("pellet_length").get<double>();
-  return std::make_unique<CompressionProtocol>(s, sim, registry);
+  return std::make_unique<CompressionProtocol>(s, sim);
 }
 
 }  // namespace pelletdem

@@ -5,15 +5,14 @@
 
 namespace pelletdem {
 
-std::unique_ptr<Protocol> make_compression(const nlohmann::json& j, Simulation& sim,
-                                           const PluginRegistry& registry);
+std::unique_ptr<Protocol> make_compression(const nlohmann::json& j, Simulation& sim);
 
 namespace {
 
 /// Runs to the stop criteria; geometry moves with its prescribed velocities.
 class FreeProtocol final : public Protocol {
  public:
-  void after_step(Simulation&) override {}
+  void after_step(const Simulation&) override {}
   bool finished() const override { return false; }
   RunStatus status() const override { return RunStatus::completed; }
   std::string stop_reason() const override { return {}; }
@@ -26,10 +25,9 @@ class FreeProtocol final : public Protocol {
 
 }  // namespace
 
-std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim,
-                                        const PluginRegistry& registry) {
+std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim) {
   if (protocol.at("type") == "free") return std::make_unique<FreeProtocol>();
-  return make_compression(protocol, sim, registry);
+  return make_compression(protocol, sim);
 }
 
 }  // namespace pelletdem

@@ -65,7 +65,7 @@ class ForceSeries {
   void write(const Simulation& sim) {
     out_ << sim.time() << ',' << sim.steps();
     for (const auto& g : sim.geometry) {
-      const Vec3 a = g.object->anchor();
+      const Vec3 a = g.anchor();
       out_ << ',' << g.reaction_force.x() << ',' << g.reaction_force.y() << ','
            << g.reaction_force.z() << ',' << g.max_overlap << ',' << a.x() << ',' << a.y() << ','
            << a.z() << ',' << g.contacts;
@@ -170,10 +170,10 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall,
   if (sim.bond_model) add_plugin(sim.bond_info);
   Json geometry = Json::array();
   for (const auto& g : sim.geometry) {
-    add_plugin(g.info);
+    if (!g.plate) add_plugin(g.info);  // a kernel plate is not a plugin
     geometry.push_back({{"name", g.name},
                         {"model", g.info.name},
-                        {"anchor_position_m", vec_json(g.object->anchor())},
+                        {"anchor_position_m", vec_json(g.anchor())},
                         {"reaction_force_N", vec_json(g.reaction_force)},
                         {"max_overlap_m", g.max_overlap},
                         {"contacts", g.contacts}});

@@ -329,7 +329,7 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
     sim->bond_creation.contact_while_bonded = b["contact_while_bonded"].get<bool>();
   }
 
-  auto protocol = make_protocol(doc["protocol"], *sim, registry);  // may add plates
+  auto protocol = make_protocol(doc["protocol"], *sim);  // may add plates
   sim->gravity = to_vec3(doc["gravity"]);
   double r_min = sim->particles.radius[0];
   for (double r : sim->particles.radius) r_min = std::min(r_min, r);
@@ -376,8 +376,8 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
       r_max = std::max(r_max, sim->particles.radius[i]);
     }
     for (const auto& g : sim->geometry) {
-      lo = lo.cwiseMin(g.object->anchor());
-      hi = hi.cwiseMax(g.object->anchor());
+      lo = lo.cwiseMin(g.anchor());
+      hi = hi.cwiseMax(g.anchor());
     }
     const double size = std::max((hi - lo).maxCoeff(), 10.0 * r_max);
     sim->domain_min = lo - Vec3::Constant(size);

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,18 +19,23 @@
 
 namespace pelletdem {
 
-/// One geometry with the kernel-owned per-step accumulators and its contact history.
+/// One geometry with the kernel-owned per-step accumulators and its contact history: a plate
+/// the kernel owns (added by a protocol) or a plugin geometry the scenario declares.
 struct GeometryEntry {
   std::string name;
   PluginInfo info;
   Index material = 0;
-  PluginHandle<Geometry> object;
+  std::optional<Plane> plate;          ///< a kernel-owned plate (then `object` is empty)
+  PluginHandle<Geometry> object;       ///< a plugin geometry (then `plate` is empty)
   Vec3 reaction_force = Vec3::Zero();  ///< force the particles exert on it this step, N
   double max_overlap = 0.0;            ///< deepest particle overlap this step, m
   Index contacts = 0;
   std::vector<Vec3> spring;            ///< tangential history per particle
   std::vector<Vec3> rolling;           ///< rolling history per particle
   std::vector<std::uint64_t> touched;  ///< evaluation counter of the last contact per particle
+
+  /// The reference point (m): the plate's point, or the plugin's anchor.
+  Vec3 anchor() const { return plate ? plate->point : object->anchor(); }
 };
 
 /// Wall-clock seconds spent per phase of the step.
@@ -85,6 +91,9 @@ class Simulation {
   Vec3 domain_max = Vec3::Constant(1e300);
   bool remove_escaped =
       false;  ///< particles leaving the domain are frozen and counted (debris), not an error
+
+  /// Adds a kernel-owned kinematic plate (before initialize()); returns its geometry index.
+  std::size_t add_plate(std::string name, Index material, const Plane& plane);
 
   /// Builds the neighbour list and computes the loads of the initial state (no history increment).
   void initialize();

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Geometry plugin interface: rigid, kinematic boundaries (plates, walls).
+/// Geometry: rigid, kinematic boundaries. `Plane` is the one-sided moving plane (a plate) as a
+/// value type: the kernel owns the plates a protocol adds (Simulation::add_plate) and the
+/// `plane` plugin wraps the same type for scenario-declared walls. `Geometry` is the plugin
+/// interface for any other shape.
 #include <nlohmann/json_fwd.hpp>
 
 #include "pelletdem/contact_batch.hpp"
@@ -8,6 +11,25 @@
 #include "pelletdem/plugin_api.hpp"
 
 namespace pelletdem {
+
+/// A rigid one-sided plane through `point` with unit `normal` pointing into the particle side,
+/// moving at `velocity` (docs/theory.md §2.5): h = (x_i − p)·n, δ_n = r_i − h > 0, contact
+/// normal (particle → wall) −n.
+struct Plane {
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();
+  Vec3 velocity = Vec3::Zero();
+
+  /// Appends every particle that overlaps the plane, in particle order.
+  void detect(const ParticleStore& p, Index wall_index, WallContactBatch& out) const {
+    const Vec3 n = -normal;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double delta = p.radius[i] - (p.position[i] - point).dot(normal);
+      if (delta > 0.0) out.push(static_cast<Index>(i), wall_index, n, delta, velocity);
+    }
+  }
+  void advance(double dt) { point += dt * velocity; }
+};
 
 class Geometry : public PluginObject {
  public:
@@ -19,10 +41,8 @@ class Geometry : public PluginObject {
                       WallContactBatch& out) const = 0;
   /// Moves the geometry by its prescribed velocity over dt.
   virtual void advance(double dt) = 0;
-  /// A point on the geometry and its inward normal (into the particle side), for protocols and
-  /// output.
+  /// The geometry's reference point, moving with it (m): for output and the automatic domain.
   virtual Vec3 anchor() const = 0;
-  virtual Vec3 inward_normal() const = 0;
 };
 
 }  // namespace pelletdem

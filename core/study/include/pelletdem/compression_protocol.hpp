@@ -42,9 +42,9 @@ struct CompressionSample {
 
 class CompressionProtocol final : public Protocol {
  public:
-  CompressionProtocol(CompressionSettings settings, Simulation& sim,
-                      const PluginRegistry& registry);
-  void after_step(Simulation& sim) override;
+  /// Adds the two plates to `sim` (before initialize()).
+  CompressionProtocol(CompressionSettings settings, Simulation& sim);
+  void after_step(const Simulation& sim) override;
   bool finished() const override { return finished_; }
   RunStatus status() const override { return status_; }
   std::string stop_reason() const override { return stop_reason_; }

@@ -15,13 +15,13 @@
 namespace pelletdem {
 
 class Simulation;
-class PluginRegistry;
 
 class Protocol {
  public:
   virtual ~Protocol() = default;
-  /// Called after every step.
-  virtual void after_step(Simulation& sim) = 0;
+  /// Called after every step, with a read-only view of the kernel (plate reactions and
+  /// positions, particles, bonds, energies): a protocol observes, it does not change the state.
+  virtual void after_step(const Simulation& sim) = 0;
   virtual bool finished() const = 0;
   /// completed (free runs), failure or no_failure (compression).
   virtual RunStatus status() const = 0;
@@ -39,9 +39,8 @@ class Protocol {
   virtual nlohmann::json finish(OutputDirectory& out, const Simulation& sim) = 0;
 };
 
-/// Makes the scenario's protocol; compression protocols add their plates to `sim` (before
-/// initialize()).
-std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim,
-                                        const PluginRegistry& registry);
+/// Makes the scenario's protocol; compression protocols add their kernel-owned plates to `sim`
+/// (Simulation::add_plate, before initialize()).
+std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim);
 
 }  // namespace pelletdem
