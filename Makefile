@@ -7,7 +7,7 @@ JOBS       ?= $(shell nproc)
 SCENARIO   ?= scenarios/paper/tmw_961_uniaxial_crm1.2.json
 OUT        ?= out/tmw_961_uniaxial
 
-.PHONY: deps configure build run test test-asan format format-check clean study calibrate-all
+.PHONY: deps configure build run test test-asan tidy format format-check clean study calibrate-all
 
 deps:
 	./scripts/install-deps.sh
@@ -28,6 +28,13 @@ test-asan: deps
 	cmake --preset asan -B $(ASAN_DIR)
 	cmake --build $(ASAN_DIR) -j $(JOBS)
 	ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) -LE long
+
+# clang-tidy with the curated checks of .clang-tidy over our own sources (installs clang-tidy
+# from Debian if missing; about 30 s per file on this 2-core machine, so not part of .ci/run).
+tidy: build
+	./scripts/install-deps.sh clang-tidy
+	find core plugins apps -name '*.cpp' | xargs clang-tidy -p $(BUILD_DIR) --quiet \
+	  --extra-arg=-Wno-unknown-warning-option --warnings-as-errors='*'
 
 format:
 	find core plugins apps tests examples -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i

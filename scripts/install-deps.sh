@@ -20,6 +20,8 @@ packages=(
   libopenmpi-dev openmpi-bin
   clang-format
 )
+# Optional extras named on the command line (e.g. `install-deps.sh clang-tidy` for make tidy).
+packages+=("$@")
 
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
