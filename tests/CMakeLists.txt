@@ -35,6 +35,7 @@ add_executable(pelletdem_tests
   plugins/cylinder_packing/test_cylinder_packing.cpp
   properties/test_bond_properties.cpp
   properties/test_golden_loads.cpp
+  properties/test_contact_properties.cpp
   ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::internal Catch2::Catch2)
 target_include_directories(pelletdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_support.hpp
