@@ -10,6 +10,14 @@ PluginRegistry& builtin_registry() {
   return registry;
 }
 
+std::vector<std::string> plugin_names(PluginKind kind) {
+  std::vector<std::string> names;
+  for (const auto& info : builtin_registry().plugins()) {
+    if (info.kind == kind) names.push_back(info.name);
+  }
+  return names;
+}
+
 nlohmann::json sphere(const Vec3& x, double r, const Vec3& v, const Vec3& w, bool kinematic) {
   return {{"position", {x.x(), x.y(), x.z()}},
           {"radius", r},

@@ -11,6 +11,9 @@ namespace pelletdem::test {
 /// Registry holding the built-in plugins of this build tree (loaded once).
 PluginRegistry& builtin_registry();
 
+/// Names of every plugin of `kind` in builtin_registry(), for tests run over each plugin.
+std::vector<std::string> plugin_names(PluginKind kind);
+
 /// A small valid scenario: two spheres (r = 1 mm, E = 15 GPa, ν = 0.25, ρ = 2500),
 /// Hertz–Mindlin, a plate material "plate" (E = 7.6 GPa, ν = 0.3), no geometry, 10 steps.
 nlohmann::json minimal_scenario();

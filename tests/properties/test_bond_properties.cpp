@@ -13,11 +13,7 @@ using Chain = test::TouchingChain;
 namespace {
 
 std::vector<std::string> bond_plugins() {
-  std::vector<std::string> names;
-  for (const auto& info : test::builtin_registry().plugins()) {
-    if (info.kind == PluginKind::bond) names.push_back(info.name);
-  }
-  return names;
+  return test::plugin_names(PluginKind::bond);
 }
 
 /// Beam-equivalent elastic parameters, accepted by every built-in bond model.

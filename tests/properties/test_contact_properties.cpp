@@ -19,11 +19,7 @@ using test::sphere;
 namespace {
 
 std::vector<std::string> contact_plugins() {
-  std::vector<std::string> names;
-  for (const auto& info : test::builtin_registry().plugins()) {
-    if (info.kind == PluginKind::contact) names.push_back(info.name);
-  }
-  return names;
+  return test::plugin_names(PluginKind::contact);
 }
 
 /// Two unequal spheres approaching obliquely with spin, about to touch; sliding friction on,
