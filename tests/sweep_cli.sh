@@ -125,6 +125,8 @@ eb = c["parameters"]["/bond/params/youngs_modulus"]
 exact = 4 * 300e6 * 5 / (6 * math.pi)
 print(f"calibrated E_b = {eb:.6g} Pa, analytic {exact:.6g} Pa, error {100 * abs(eb / exact - 1):.3f} %")
 assert abs(eb / exact - 1) < 0.003, eb  # measured 0.05 %; the block's own E is exact to 0.06 %
+# The overrides the runs were made with are part of the result, so it applies to the bases as is.
+assert c["parameters"]["/bond/params/shared_normal_draw"] is True, c["parameters"]
 assert c["every_kpi_within_1_sigma"] is True
 assert abs(c["kpis"]["uniaxial"]["youngs_modulus"]["mean"] / 300e6 - 1) < 0.002
 history = list(csv.DictReader(open(os.path.join(d, "history.csv"))))

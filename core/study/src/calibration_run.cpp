@@ -297,6 +297,11 @@ class Calibrator {
   Json calibration_json(double wall) const {
     const Evaluation& e = history_[best()];
     Json params = Json::object(), factors = Json::object();
+    // The overrides every run was made with first, so that `parameters` applied to the base
+    // scenarios as they are gives the calibrated runs; the free parameters then on top.
+    if (spec_.document.contains("overrides"))
+      for (const auto& [pointer, value] : spec_.document["overrides"].items())
+        params[pointer] = value;
     for (std::size_t j = 0; j < spec_.parameters.size(); ++j) {
       const SweepParameter& p = spec_.parameters[j];
       if (!p.pointer.empty()) params[p.pointer] = e.values[j];
