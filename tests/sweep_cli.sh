@@ -134,4 +134,26 @@ assert len(history) == c["evaluations"] and history[0]["phase"] == "screening"
 assert c["sensitivity"][0]["src"]["bond_E_Pa"] > 0.9  # E rises with E_b
 assert os.path.getsize(os.path.join(d, "sensitivity.md")) > 100
 EOF
+# (f) Ctrl-C during a calibration stops it (exit 130) without a calibration.json that looks
+# complete; run again with the same --out, it finishes from the reused runs.
+"$pelletdem" calibrate "$fixtures/block_calibration.json" --out "$work/cal_int" --jobs 1 >"$work/cal_int.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do
+  [[ $(ls -d "$work"/cal_int/runs/*/ 2>/dev/null | wc -l) -ge 2 ]] && break
+  sleep 0.1
+done
+kill -INT $pid
+set +e
+wait $pid
+rc=$?
+set -e
+[[ $rc -eq 130 ]] || fail "interrupted calibrate: exit $rc, expected 130: $(tail -5 "$work/cal_int.log")"
+[[ ! -e $work/cal_int/calibration.json ]] || fail "interrupted calibrate wrote calibration.json"
+grep -q "calibration interrupted by SIGINT" "$work/cal_int.log" || fail "no interruption message: $(tail -3 "$work/cal_int.log")"
+"$pelletdem" calibrate "$fixtures/block_calibration.json" --out "$work/cal_int" --jobs 2 >"$work/cal_int2.log" 2>&1 ||
+  fail "resumed calibrate exited with $?: $(tail -5 "$work/cal_int2.log")"
+cmp <(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['parameters'])" "$work/cal/calibration.json") \
+    <(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['parameters'])" "$work/cal_int/calibration.json") ||
+  fail "the resumed calibration differs from the uninterrupted one"
+
 echo "sweep_cli: all checks passed"

@@ -146,6 +146,14 @@ int run_sweep(const SweepOptions& o) {
   return 0;
 }
 
+namespace {
+/// Thrown out of the optimiser when SIGINT/SIGTERM arrived during an evaluation's runs: the
+/// calibration stops there (no calibration.json) instead of scoring unfinished runs.
+struct CalibrationInterrupted {
+  int signal;
+};
+}  // namespace
+
 int run_calibrate(const SweepOptions& o) {
   PluginRegistry registry;
   registry.load_default_locations();
@@ -163,9 +171,20 @@ int run_calibrate(const SweepOptions& o) {
   context.write_outputs = mpi().rank() == 0;
   context.quiet = o.quiet;
   context.execute = [&](const std::vector<SweepRun>& runs) {
-    return execute_everywhere(runs, batch, reuse);
+    auto outcomes = execute_everywhere(runs, batch, reuse);
+    if (const int signal = interrupt_signal()) throw CalibrationInterrupted{signal};
+    return outcomes;
   };
-  const CalibrationResult result = run_calibration(spec, registry, context);
+  CalibrationResult result;
+  try {
+    result = run_calibration(spec, registry, context);
+  } catch (const CalibrationInterrupted& e) {
+    spdlog::warn(
+        "calibration interrupted by {}: no calibration.json; run it again with the same --out to "
+        "continue (finished runs are reused)",
+        signal_name(e.signal));
+    return 128 + e.signal;
+  }
   if (mpi().rank() != 0) return 0;
   const auto& c = result.calibration;
   std::cout << "calibration       " << spec.name << "\n"

@@ -1,0 +1,72 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Writes scenarios/calibration/<pellet>_961.json for the six Table 4 pellets other than TMW.
+
+Each starts from the calibrated TMW point (docs/calibration/tmw_961.json: its `parameters`, the
+absolute bond values and options, become the file's `overrides`) with the same three free
+factors as tmw_961: bond Young's modulus, the three strengths together, their three CoVs
+together. The start factors scale the TMW point by the pellet's mean (uniaxial and diametrical)
+experimental E and sigma_f over TMW's; each pellet keeps its own density through the pellet mass.
+"""
+import json
+import pathlib
+
+root = pathlib.Path(__file__).resolve().parent.parent
+tmw = json.loads((root / "docs" / "calibration" / "tmw_961.json").read_text())
+tables = json.loads((root / "data" / "paper_tables.json").read_text())
+experiments = {e["code"]: e for e in tables["table4_experiments"]}
+# The pellet mass of a 6 x 20 mm cylinder at the pellet's density (TMW: 0.737 g at 1304 kg/m3).
+tmw_mass, tmw_density = 0.000737, experiments["TMW"]["density_kg_m3"][0]
+
+
+def mean_of_tests(e, key):
+    return 0.5 * (e["uniaxial"][key][0] + e["diametrical"][key][0])
+
+
+def clamp(v, lo, hi):
+    return min(max(v, lo), hi)
+
+
+overrides = {k: v for k, v in tmw["parameters"].items() if not k.startswith("/particles/")}
+for code, e in experiments.items():
+    if code == "TMW":
+        continue
+    name = f"{code.lower()}_961"
+    e_factor = mean_of_tests(e, "E_MPa") / mean_of_tests(experiments["TMW"], "E_MPa")
+    s_factor = mean_of_tests(e, "stress_MPa") / mean_of_tests(experiments["TMW"], "stress_MPa")
+    doc = {
+        "name": name,
+        "description": (
+            f"{code} pellet (Table 4) on the 961-sphere Table 3 packing at CRM 1.2, at the converged "
+            "time step: the same free factors as tmw_961.json (bond E, the three strengths, their "
+            "CoVs) around the calibrated TMW point (its parameters are the overrides), started from "
+            f"E x{e_factor:.3f} and strengths x{s_factor:.3f} (the pellet's mean experimental E and "
+            f"sigma_f over TMW's), its density {e['density_kg_m3'][0]} kg/m3 through the pellet mass. "
+            "Written by scripts/make_pellet_calibrations.py."),
+        "tests": {"uniaxial": "../paper/tmw_961_uniaxial_crm1.2.json",
+                  "diametrical": "../paper/tmw_961_diametrical_crm1.2.json"},
+        "overrides": {**overrides, "/particles/target_mass":
+                      round(tmw_mass * e["density_kg_m3"][0] / tmw_density, 9)},
+        "targets": {"file": "../../data/paper_tables.json", "pellet": code},
+        "kpis": ["peak_stress", "strain_at_peak", "youngs_modulus"],
+        "parameters": [
+            {"name": "bond_E_factor", "multiply": ["/bond/params/youngs_modulus"],
+             "min": 0.2, "max": 3.0, "start": round(clamp(e_factor, 0.2, 3.0), 3)},
+            {"name": "strength_factor",
+             "multiply": ["/bond/params/tensile_strength", "/bond/params/compressive_strength",
+                          "/bond/params/shear_strength"],
+             "min": 0.3, "max": 3.0, "start": round(clamp(s_factor, 0.3, 3.0), 3)},
+            {"name": "cov_factor",
+             "multiply": ["/bond/params/tensile_cov", "/bond/params/compressive_cov",
+                          "/bond/params/shear_cov"],
+             "min": 0.5, "max": 1.0 / max(tmw["parameters"].get("/bond/params/tensile_cov", 0.8),
+                                          1e-9), "start": 1.0},
+        ],
+        "realisations": {"seeds": [1, 2, 3]},
+        "screening": {"points": 0},
+        "optimizer": {"algorithm": "bobyqa", "max_evaluations": 12, "initial_step": 0.15,
+                      "xtol": 0.02, "stop_objective": 0.1},
+    }
+    path = root / "scenarios" / "calibration" / f"{name}.json"
+    path.write_text(json.dumps(doc, indent=2) + "\n")
+    print(f"wrote {path.relative_to(root)}")
