@@ -96,7 +96,7 @@ for spec_file in sorted((root / "scenarios" / "calibration").glob("*.json")):
     if h.exists():
         trade_offs += trade_off(spec_file.stem, h)
 
-header = ("| calibration | test | parameters (factors on the paper's Table 2 values) | "
+header = ("| calibration | test | parameters (factors on the calibration file's base values: its overrides, else the base scenario) | "
           + " | ".join(f"{label}: simulated vs experiment" for _, label, _, _ in KPIS)
           + " | every KPI within ±1σ | evaluations / runs / run time (sum of the runs' wall times) |\n|" + "---|" * 8)
 text = ("# Calibration results\n\n"
