@@ -83,7 +83,7 @@ add_test(NAME comparison_fast_subset
   COMMAND $<TARGET_FILE:pelletdem> compare ${PROJECT_SOURCE_DIR}/scenarios/comparison/fast.json
           --out ${CMAKE_CURRENT_BINARY_DIR}/comparison_fast --overwrite)
 set_tests_properties(comparison_fast_subset PROPERTIES LABELS comparison
-  FAIL_REGULAR_EXPRESSION "timoshenko_beam \\| [^|]+ \\| [^|]+ \\| [^|]+ \\| [^|]+ \\| fail")
+  FAIL_REGULAR_EXPRESSION "\\| fail")  # every row of the fast subset passes, for both models
 
 # Smoke run of the benchmark (no timing asserts; the figures live in docs/performance.md).
 add_test(NAME bench_smoke

@@ -257,7 +257,7 @@ int command_compare(const std::string& file, const std::string& out, bool overwr
   // A row that failed its tolerance or could not run fails the command; "no break" and "info"
   // rows record what a model cannot do, as the suite intends.
   std::size_t broken = 0;
-  for (const auto& r : rows) broken += r.verdict == "fail" || r.verdict == "error";
+  for (const auto& r : rows) broken += r.verdict.rfind("fail", 0) == 0 || r.verdict == "error";
   if (broken > 0)
     std::cerr << "error: " << broken << " rows failed their tolerance or did not run\n";
   return broken > 0 ? kExitUnstable : 0;

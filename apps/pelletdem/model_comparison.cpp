@@ -142,7 +142,7 @@ void torsion(const Model& m, const Reference& ref, const PluginRegistry& reg,
 
 /// Drives a pair until its bond breaks; returns the measured quantity of the last loaded step.
 void break_case(const std::string& name, const Model& m, const Vec3& v, const Vec3& wa,
-                const Vec3& wb, std::uint8_t expected_mode, double reference,
+                const Vec3& wb, const std::string& expected_mode, double reference,
                 const std::string& quantity, double (*measure)(const Simulation&),
                 const PluginRegistry& reg, std::vector<ComparisonRow>& out) {
   auto run = build(
@@ -167,8 +167,12 @@ void break_case(const std::string& name, const Model& m, const Vec3& v, const Ve
     return;
   }
   ComparisonRow r = row(name, m, quantity, last, reference, 2e-3);
+  // Exactly the expected mode, by the name the model declares (flags follow its own order).
   const std::uint8_t modes = sim->breaks.front().event.modes;
-  if (modes != expected_mode) r.verdict = "fail (mode flags " + std::to_string(modes) + ")";
+  std::string met;
+  for (std::size_t k = 0; k < sim->failure_modes().size(); ++k)
+    if (modes & mode_flag(k)) met += (met.empty() ? "" : "|") + sim->failure_modes()[k].name;
+  if (met != expected_mode) r.verdict = "fail (broke in " + met + ")";
   out.push_back(r);
 }
 
@@ -291,15 +295,15 @@ std::vector<ComparisonRow> run_comparison(const Json& suite, const PluginRegistr
         else if (c == "torsion")
           torsion(m, ref, registry, out);
         else if (c == "break_tension")
-          break_case(c, m, Vec3(1e-2, 0, 0), Vec3::Zero(), Vec3::Zero(), kTension,
+          break_case(c, m, Vec3(1e-2, 0, 0), Vec3::Zero(), Vec3::Zero(), "tension",
                      ref.tensile * ref.area(), "axial force at break (N)", &axial_force, registry,
                      out);
         else if (c == "break_compression")
-          break_case(c, m, Vec3(-1e-2, 0, 0), Vec3::Zero(), Vec3::Zero(), kCompression,
+          break_case(c, m, Vec3(-1e-2, 0, 0), Vec3::Zero(), Vec3::Zero(), "compression",
                      ref.compressive * ref.area(), "axial force at break (N)", &axial_force,
                      registry, out);
         else if (c == "break_shear")
-          break_case(c, m, Vec3::Zero(), Vec3::Zero(), Vec3(100.0, 0, 0), kShear,
+          break_case(c, m, Vec3::Zero(), Vec3::Zero(), Vec3(100.0, 0, 0), "shear",
                      ref.shear * ref.polar() / kR, "twisting moment at break (N m)",
                      &twisting_moment, registry, out);
         else if (c == "objectivity")
