@@ -94,12 +94,7 @@ void Simulation::initialize() {
 void Simulation::step() {
   auto t0 = Clock::now();
   kick_drift(particles, dt);
-  for (auto& g : geometry) {
-    if (g.plate)
-      g.plate->advance(dt);
-    else
-      g.object->advance(dt);
-  }
+  for (auto& g : geometry) g.advance(dt);
   phases_.integration += seconds_since(t0);
 
   if (bond_model && !bonds_created_ && time_ + dt >= bond_creation.time) create_bonds();
@@ -302,11 +297,7 @@ void Simulation::gather_pairs() {
 void Simulation::gather_walls() {
   walls_.clear();
   for (std::size_t w = 0; w < geometry.size(); ++w) {
-    const GeometryEntry& g = geometry[w];
-    if (g.plate)
-      g.plate->detect(particles, static_cast<Index>(w), walls_);
-    else
-      g.object->detect(particles, static_cast<Index>(w), walls_);
+    geometry[w].detect(particles, static_cast<Index>(w), walls_);
   }
   // Removed debris meets nothing again, not even an infinite plane sweeping past it.
   if (removed_ > 0) walls_.drop_particles(removed_flag_);

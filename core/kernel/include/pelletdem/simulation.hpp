@@ -36,6 +36,20 @@ struct GeometryEntry {
 
   /// The reference point (m): the plate's point, or the plugin's anchor.
   Vec3 anchor() const { return plate ? plate->point : object->anchor(); }
+  /// Appends the particles touching this geometry (a kernel plate or the plugin's detection).
+  void detect(const ParticleStore& p, Index wall_index, WallContactBatch& out) const {
+    if (plate)
+      plate->detect(p, wall_index, out);
+    else
+      object->detect(p, wall_index, out);
+  }
+  /// Moves it by its prescribed velocity over dt.
+  void advance(double dt) {
+    if (plate)
+      plate->advance(dt);
+    else
+      object->advance(dt);
+  }
 };
 
 /// Wall-clock seconds spent per phase of the step.
