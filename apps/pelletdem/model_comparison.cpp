@@ -168,10 +168,7 @@ void break_case(const std::string& name, const Model& m, const Vec3& v, const Ve
   }
   ComparisonRow r = row(name, m, quantity, last, reference, 2e-3);
   // Exactly the expected mode, by the name the model declares (flags follow its own order).
-  const std::uint8_t modes = sim->breaks.front().event.modes;
-  std::string met;
-  for (std::size_t k = 0; k < sim->failure_modes().size(); ++k)
-    if (modes & mode_flag(k)) met += (met.empty() ? "" : "|") + sim->failure_modes()[k].name;
+  const std::string met = mode_names(sim->failure_modes(), sim->breaks.front().event.modes);
   if (met != expected_mode) r.verdict = "fail (broke in " + met + ")";
   out.push_back(r);
 }

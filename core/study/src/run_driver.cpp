@@ -99,11 +99,7 @@ class BreakLog {
     for (; written_ < sim.breaks.size(); ++written_) {
       const BreakRecord& r = sim.breaks[written_];
       const BreakEvent& e = r.event;
-      std::string modes;
-      for (std::size_t m = 0; m < modes_.size(); ++m) {
-        if (!(e.modes & mode_flag(m))) continue;
-        modes += (modes.empty() ? "" : "|") + modes_[m].name;
-      }
+      const std::string modes = mode_names(modes_, e.modes);
       out_ << r.time << ',' << r.step << ',' << r.id_first << ',' << r.id_second << ','
            << r.midpoint.x() << ',' << r.midpoint.y() << ',' << r.midpoint.z() << ',' << modes;
       for (std::size_t m = 0; m < modes_.size(); ++m) out_ << ',' << e.measure[m];

@@ -36,6 +36,14 @@ constexpr std::uint8_t mode_flag(std::size_t m) {
   return static_cast<std::uint8_t>(1u << m);
 }
 
+/// The names of the modes set in `flags`, joined by '|' (e.g. "tension|shear").
+inline std::string mode_names(const std::vector<FailureMode>& modes, std::uint8_t flags) {
+  std::string names;
+  for (std::size_t m = 0; m < modes.size(); ++m)
+    if (flags & mode_flag(m)) names += (names.empty() ? "" : "|") + modes[m].name;
+  return names;
+}
+
 /// Flags of the modes of the built-in laws, which declare tension, compression, shear in this
 /// order (parallel_bond declares tension and shear only: its shear flag is mode_flag(1)).
 enum BreakMode : std::uint8_t { kTension = 1, kCompression = 2, kShear = 4 };
