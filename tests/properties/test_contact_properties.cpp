@@ -39,10 +39,6 @@ nlohmann::json oblique_pair(const std::string& model, const Eigen::Matrix3d& rot
   return doc;
 }
 
-double kinetic_energy(const Simulation& sim) {
-  return sim.kinetic_energy();
-}
-
 }  // namespace
 
 TEST_CASE("Every contact plugin: no load between separated spheres or a plate out of reach",
@@ -74,7 +70,7 @@ TEST_CASE(
       INFO("contact model " << model << ", rolling friction " << mu_r);
       auto sim = test::build(oblique_pair(model, Eigen::Matrix3d::Identity(), mu_r));
       const Vec3 p0 = sim->linear_momentum(), l0 = sim->angular_momentum();
-      const double e0 = kinetic_energy(*sim);
+      const double e0 = sim->kinetic_energy();
       double p_scale = 0.0, l_scale = 0.0;
       for (std::size_t i = 0; i < sim->particles.size(); ++i) {
         const auto& q = sim->particles;
@@ -91,11 +87,11 @@ TEST_CASE(
           bound = std::min(bound, sim->contact_timestep_limit());
         }
         // Never more energy than at the start (the law may be elastic or dissipative).
-        REQUIRE(kinetic_energy(*sim) <= e0 * (1.0 + 1e-3));
+        REQUIRE(sim->kinetic_energy() <= e0 * (1.0 + 1e-3));
       }
-      REQUIRE(contact_steps > 20);                       // a real collision, resolved in steps
-      CHECK(sim->pair_contacts().size() == 0);           // and over
-      CHECK(kinetic_energy(*sim) <= e0 * (1.0 + 1e-9));  // after it: no energy created
+      REQUIRE(contact_steps > 20);                        // a real collision, resolved in steps
+      CHECK(sim->pair_contacts().size() == 0);            // and over
+      CHECK(sim->kinetic_energy() <= e0 * (1.0 + 1e-9));  // after it: no energy created
       CHECK((sim->linear_momentum() - p0).norm() / p_scale < 1e-12);
       if (mu_r == 0.0) CHECK((sim->angular_momentum() - l0).norm() / l_scale < 1e-10);
       CHECK(std::isfinite(bound));
