@@ -91,6 +91,8 @@ pelletdem_layer(pelletdem_study_objects
   study/src/run_status.cpp
   study/src/safe_text.cpp
   study/src/scenario.cpp
+  study/src/scenario_build.cpp
+  study/src/scenario_definition.cpp
   study/src/schema_validation.cpp
   study/src/sweep_execution.cpp
   study/src/sweep_spec.cpp

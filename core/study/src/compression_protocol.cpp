@@ -222,20 +222,4 @@ bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const Cu
   return rc == 0 && fs::exists(png);
 }
 
-std::unique_ptr<Protocol> make_compression(const Json& j, Simulation& sim) {
-  CompressionSettings s;
-  s.diametrical = j.at("type") == "diametrical";
-  s.closing_speed = j.at("closing_speed").get<double>();
-  s.each_plate = j.at("plate_speed_mode") == "each";
-  s.plate_material = j.at("plate_material").get<std::string>();
-  s.sample_every_closing = j.at("sample_every_closing").get<double>();
-  s.drop_fraction = j.at("drop_fraction").get<double>();
-  s.drop_samples = j.at("drop_samples").get<int>();
-  s.min_failure_strain = j.at("min_failure_strain").get<double>();
-  s.max_strain = j.at("max_strain").get<double>();
-  s.pellet_diameter = j.at("pellet_diameter").get<double>();
-  s.pellet_length = j.at("pellet_length").get<double>();
-  return std::make_unique<CompressionProtocol>(s, sim);
-}
-
 }  // namespace pelletdem

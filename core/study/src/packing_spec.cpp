@@ -32,14 +32,14 @@ PackingSpec load_packing_spec(const std::filesystem::path& file, PluginRegistry&
   if (doc.contains("particles")) {  // a scenario
     const Scenario scenario =
         load_scenario(doc, std::filesystem::absolute(file).parent_path(), registry);
-    const Json& p = scenario.document["particles"];
-    if (!p.contains("generator"))
+    const ParticlesDefinition& p = scenario.definition.particles;
+    if (!p.generator())
       throw InputError("/particles/generator", "is required to pack from a scenario");
     spec.name = scenario.name();
-    spec.model = p["generator"]["model"].get<std::string>();
-    spec.params = p["generator"]["params"];
-    spec.seed = p.value("packing_seed", scenario.document["seed"].get<std::uint64_t>());
-    if (p.contains("target_mass")) spec.target_mass = p["target_mass"].get<double>();
+    spec.model = p.generator()->model;
+    spec.params = p.generator()->params;
+    spec.seed = p.packing_seed;
+    spec.target_mass = p.target_mass;
   } else {
     static const Json schema = parse_schema_text(pelletdem_schema_packing_spec, "packing_spec");
     validate_against_schema(schema, doc);

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/protocol.hpp"
 
+#include "pelletdem/compression_protocol.hpp"
 #include "pelletdem/simulation.hpp"
 
 namespace pelletdem {
-
-std::unique_ptr<Protocol> make_compression(const nlohmann::json& j, Simulation& sim);
 
 namespace {
 
@@ -25,9 +24,9 @@ class FreeProtocol final : public Protocol {
 
 }  // namespace
 
-std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim) {
-  if (protocol.at("type") == "free") return std::make_unique<FreeProtocol>();
-  return make_compression(protocol, sim);
+std::unique_ptr<Protocol> make_protocol(const ProtocolDefinition& protocol, Simulation& sim) {
+  if (!protocol.compression) return std::make_unique<FreeProtocol>();
+  return std::make_unique<CompressionProtocol>(*protocol.compression, sim);
 }
 
 }  // namespace pelletdem

@@ -31,22 +31,9 @@ Json vec_json(const Vec3& v) {
   return Json::array({v.x(), v.y(), v.z()});
 }
 
-struct StopCriteria {
-  double end_time = std::numeric_limits<double>::infinity();
-  double max_steps = std::numeric_limits<double>::infinity();
-  double max_wall_time = std::numeric_limits<double>::infinity();
-  double fraction(const Simulation& s) const {
-    return std::max(s.time() / end_time, static_cast<double>(s.steps()) / max_steps);
-  }
-};
-
-StopCriteria stop_criteria(const Json& doc) {
-  StopCriteria stop;
-  const Json& s = doc["stop"];
-  if (s.contains("end_time")) stop.end_time = s["end_time"].get<double>();
-  if (s.contains("max_steps")) stop.max_steps = s["max_steps"].get<double>();
-  if (s.contains("max_wall_time")) stop.max_wall_time = s["max_wall_time"].get<double>();
-  return stop;
+/// The fraction of the run's stop criteria reached.
+double stop_fraction(const StopDefinition& stop, const Simulation& s) {
+  return std::max(s.time() / stop.end_time, static_cast<double>(s.steps()) / stop.max_steps);
 }
 
 class ForceSeries {
@@ -207,7 +194,7 @@ Json make_summary(const Scenario& scenario, const Simulation& sim, double wall,
       {"linear_momentum_kg_m_per_s", vec_json(sim.linear_momentum())},
       {"plugins", plugins},
       {"geometry", geometry},
-      {"seed", scenario.document["seed"]},
+      {"seed", scenario.definition.seed},
       {"bonds", bond_summary(sim)}};
   if (sim.bond_model) {  // the bond KPIs also at the top level, as the compression study reads them
     for (const char* key :
@@ -240,7 +227,7 @@ void write_resolved_scenario(const Scenario& scenario, OutputDirectory& out) {
 
 double planned_run_steps(const Scenario& scenario, const Run& run) {
   const Simulation& sim = *run.simulation;
-  const StopCriteria stop = stop_criteria(scenario.document);
+  const StopDefinition& stop = scenario.definition.stop;
   double planned = std::min(stop.max_steps, std::ceil(stop.end_time / sim.dt));
   if (run.protocol->planned_steps(sim) > 0.0)
     planned = std::min(planned, run.protocol->planned_steps(sim));
@@ -251,8 +238,8 @@ double planned_run_steps(const Scenario& scenario, const Run& run) {
 
 RunPlan check_run_plan(const Scenario& scenario, const Run& run) {
   const Simulation& sim = *run.simulation;
-  const Json& doc = scenario.document;
-  const Json& limits = doc["limits"];
+  const LimitsDefinition& limits = scenario.definition.limits;
+  const OutputDefinition& output = scenario.definition.output;
   RunPlan plan;
   plan.steps = planned_run_steps(scenario, run);
   const auto n = static_cast<double>(sim.particles.size());
@@ -260,10 +247,10 @@ RunPlan check_run_plan(const Scenario& scenario, const Run& run) {
   // Per-item sizes measured on the stores: about 0.4 kB per particle (state, loads, neighbour
   // slots), 0.5 kB per bond (12x12 state, loads, limits) and 6 contacts of 0.2 kB per particle.
   plan.memory_bytes = n * (400.0 + 6.0 * 200.0) + bonds * 500.0;
-  plan.vtk_frames = std::min<std::uint64_t>(doc["output"]["vtk_frames"].get<std::uint64_t>(),
+  plan.vtk_frames = std::min<std::uint64_t>(output.vtk_frames,
                                             static_cast<std::uint64_t>(std::min(plan.steps, 1e18)));
   const auto frames = static_cast<double>(plan.vtk_frames);
-  const auto rows = std::min(plan.steps, doc["output"]["force_samples"].get<double>());
+  const auto rows = std::min(plan.steps, static_cast<double>(output.force_samples));
   // ASCII VTK: about 0.25 kB per particle and 0.1 kB per bond in each frame; 0.2 kB per force
   // row and geometry; 0.15 kB per break record (every bond at most once).
   plan.output_bytes =
@@ -278,21 +265,19 @@ RunPlan check_run_plan(const Scenario& scenario, const Run& run) {
                                                         key + " if this is intended)");
   };
   // 2^63 keeps every step counter and output spacing exact in an unsigned 64-bit integer.
-  const double step_limit = std::min(limits["max_steps"].get<double>(), 9.2e18);
+  const double step_limit = std::min(limits.max_steps, 9.2e18);
   if (plan.steps > step_limit) {
     refuse(
         "max_steps",
         "time steps (dt " + format_number(sim.dt) + " s; from /stop or the protocol's max_strain)",
         plan.steps, step_limit);
   }
-  if (n > limits["max_particles"].get<double>())
-    refuse("max_particles", "particles", n, limits["max_particles"].get<double>());
-  if (plan.memory_bytes > limits["max_memory"].get<double>())
-    refuse("max_memory", "bytes of memory (estimate)", plan.memory_bytes,
-           limits["max_memory"].get<double>());
-  if (plan.output_bytes > limits["max_output"].get<double>())
+  if (n > limits.max_particles) refuse("max_particles", "particles", n, limits.max_particles);
+  if (plan.memory_bytes > limits.max_memory)
+    refuse("max_memory", "bytes of memory (estimate)", plan.memory_bytes, limits.max_memory);
+  if (plan.output_bytes > limits.max_output)
     refuse("max_output", "bytes of output (estimate, from /output)", plan.output_bytes,
-           limits["max_output"].get<double>());
+           limits.max_output);
   return plan;
 }
 
@@ -314,8 +299,7 @@ void write_json_atomically(const fs::path& file, const Json& value) {
 Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& options) {
   Simulation& sim = *run.simulation;
   Protocol& protocol = *run.protocol;
-  const Json& doc = scenario.document;
-  const StopCriteria stop = stop_criteria(doc);
+  const StopDefinition& stop = scenario.definition.stop;
   const double planned_steps = check_run_plan(scenario, run).steps;
   omp_set_num_threads(options.threads);  // results do not depend on it (no parallel reductions)
 
@@ -331,8 +315,8 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   const auto bond_frame = [&]() -> const BondStore* {
     return sim.bonds_created() ? &sim.bonds : nullptr;
   };
-  const auto vtk_frames = doc["output"]["vtk_frames"].get<std::uint64_t>();
-  const auto force_rows = doc["output"]["force_samples"].get<std::uint64_t>();
+  const std::uint64_t vtk_frames = scenario.definition.output.vtk_frames;
+  const std::uint64_t force_rows = scenario.definition.output.force_samples;
   const auto every = [&](std::uint64_t count) {
     return count == 0
                ? std::numeric_limits<std::uint64_t>::max()
@@ -400,7 +384,8 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         }
         if (!options.quiet && since >= options.progress_interval_s) {
           const double rate = static_cast<double>(n - last_steps) / since;
-          const double frac = std::min(1.0, std::max(stop.fraction(sim), protocol.progress(sim)));
+          const double frac =
+              std::min(1.0, std::max(stop_fraction(stop, sim), protocol.progress(sim)));
           const double eta = rate > 0 ? (planned_steps - static_cast<double>(n)) / rate : 0.0;
           spdlog::info("{:5.1f} % | step {} | t = {:.4g} s | {:.0f} steps/s | ETA {:.0f} s",
                        100.0 * frac, n, sim.time(), rate, eta);

@@ -14,24 +14,11 @@
 #include <vector>
 
 #include "pelletdem/compression_analysis.hpp"
+#include "pelletdem/compression_settings.hpp"
 #include "pelletdem/protocol.hpp"
 #include "pelletdem/types.hpp"
 
 namespace pelletdem {
-
-struct CompressionSettings {
-  bool diametrical = false;
-  double closing_speed = 0.01;  ///< m/s, relative (or per plate with each_plate)
-  bool each_plate = false;      ///< closing_speed applies to each plate (docs/theory.md §10 (A16))
-  std::string plate_material;
-  double sample_every_closing = 0.2e-6;  ///< m of plate closing per sample
-  double drop_fraction = 0.2;
-  int drop_samples = 5;
-  double min_failure_strain = 0.005;  ///< the drop criterion is armed beyond this strain
-  double max_strain = 0.3;
-  double pellet_diameter = 6e-3;  ///< m, nominal (stress formulas)
-  double pellet_length = 20e-3;   ///< m, nominal
-};
 
 struct CompressionSample {
   double time, gap, force_top, force_bottom, force, length, strain, stress, brazilian_stress;

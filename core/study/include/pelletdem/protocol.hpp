@@ -11,6 +11,7 @@
 
 #include "pelletdem/output_directory.hpp"
 #include "pelletdem/run_status.hpp"
+#include "pelletdem/scenario_definition.hpp"
 
 namespace pelletdem {
 
@@ -41,6 +42,6 @@ class Protocol {
 
 /// Makes the scenario's protocol; compression protocols add their kernel-owned plates to `sim`
 /// (Simulation::add_plate, before initialize()).
-std::unique_ptr<Protocol> make_protocol(const nlohmann::json& protocol, Simulation& sim);
+std::unique_ptr<Protocol> make_protocol(const ProtocolDefinition& protocol, Simulation& sim);
 
 }  // namespace pelletdem
