@@ -22,6 +22,7 @@ add_executable(pelletdem_tests
   study/test_compression.cpp
   study/test_output_safety.cpp
   study/test_sweep.cpp
+  study/test_scenario_definition.cpp
   plugins/hertz_mindlin/test_hertz_mindlin.cpp
   plugins/hertz_mindlin/test_restitution.cpp
   plugins/hertz_mindlin/test_tangential.cpp
