@@ -79,13 +79,8 @@ install(DIRECTORY core/sdk/include/pelletdem DESTINATION ${CMAKE_INSTALL_INCLUDE
 install(FILES ${PELLETDEM_SDK_GENERATED}/pelletdem/sdk_hash.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pelletdem)
 install(TARGETS pelletdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_cylinder_packing
-                pelletdem_timoshenko_beam pelletdem_parallel_bond
-  LIBRARY DESTINATION ${PELLETDEM_PLUGIN_INSTALL_DIR})
+# The built-in plugins and their schemas: installed by pelletdem_add_plugin (cmake/PelletdemPlugin.cmake).
 install(DIRECTORY schemas/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pelletdem/schemas)
-# The built-in plugins' schemas live beside their sources; installed together for readers.
-file(GLOB PELLETDEM_PLUGIN_SCHEMAS ${PROJECT_SOURCE_DIR}/plugins/*/*/*.schema.json)
-install(FILES ${PELLETDEM_PLUGIN_SCHEMAS} DESTINATION ${CMAKE_INSTALL_DATADIR}/pelletdem/schemas/plugins)
 install(EXPORT pelletdemTargets NAMESPACE pelletdem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pelletdem)
 configure_package_config_file(cmake/pelletdemConfig.cmake.in ${CMAKE_BINARY_DIR}/pelletdemConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pelletdem PATH_VARS PELLETDEM_PLUGIN_INSTALL_DIR)

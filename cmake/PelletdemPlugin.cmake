@@ -1,12 +1,23 @@
-# pelletdem_add_plugin(NAME <target> SOURCES <files...> SCHEMAS <schema files...>)
+# pelletdem_add_plugin(NAME <target> SOURCES <files...> SCHEMAS <schema files...>
+#                      [DESTINATION <dir>] [NO_INSTALL])
 #
 # Builds a pelletdem plugin: a shared library linked against the core, with
 # hidden visibility (only the plugin table is exported) and each listed schema
 # embedded as `pelletdem_schema_<basename>` (a null-terminated JSON string).
 # Used by the built-in plugins and, through the installed CMake package, by
 # out-of-tree plugins.
+#
+# It also installs what it builds: the library into DESTINATION (default: the
+# built-in plugins' directory in this project, `<libdir>/pelletdem/plugins` of the
+# install prefix out of tree; a directory on PELLETDEM_PLUGIN_PATH, or pelletdem's own
+# plugin directory, PELLETDEM_PLUGIN_DIR, makes the CLI find it) and its schemas into
+# `<datadir>/pelletdem/schemas/plugins`, for readers. NO_INSTALL skips both (test fixtures).
+include(GNUInstallDirs)
 function(pelletdem_add_plugin)
-  cmake_parse_arguments(P "" "NAME" "SOURCES;SCHEMAS" ${ARGN})
+  cmake_parse_arguments(P "NO_INSTALL" "NAME;DESTINATION" "SOURCES;SCHEMAS" ${ARGN})
+  if(P_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "pelletdem_add_plugin: unknown arguments ${P_UNPARSED_ARGUMENTS}")
+  endif()
   set(embedded)
   foreach(schema IN LISTS P_SCHEMAS)
     get_filename_component(base ${schema} NAME_WE)
@@ -28,5 +39,16 @@ function(pelletdem_add_plugin)
   endif()
   if(COMMAND pelletdem_target_warnings)
     pelletdem_target_warnings(${P_NAME})
+  endif()
+  if(NOT P_NO_INSTALL)
+    if(P_DESTINATION)
+      set(destination ${P_DESTINATION})
+    elseif(PELLETDEM_PLUGIN_INSTALL_DIR)
+      set(destination ${PELLETDEM_PLUGIN_INSTALL_DIR})
+    else()
+      set(destination ${CMAKE_INSTALL_LIBDIR}/pelletdem/plugins)
+    endif()
+    install(TARGETS ${P_NAME} LIBRARY DESTINATION ${destination})
+    install(FILES ${P_SCHEMAS} DESTINATION ${CMAKE_INSTALL_DATADIR}/pelletdem/schemas/plugins)
   endif()
 endfunction()

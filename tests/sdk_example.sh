@@ -15,6 +15,12 @@ cmake -S "$src/examples/plugin_linear_brittle" -B "$work/example-build" -DCMAKE_
 cmake --build "$work/example-build" -j2 >"$work/build.log" 2>&1 || fail "build: $(tail -20 "$work/build.log")"
 cmake --install "$work/example-build" --prefix "$work/my_plugins" >>"$work/build.log" 2>&1 || fail "plugin install"
 [[ -f $work/my_plugins/liblinear_brittle.so ]] || fail "plugin library not installed"
+[[ -f $work/my_plugins/share/pelletdem/schemas/plugins/linear_brittle.schema.json ]] || fail "plugin schema not installed"
+for p in hertz_mindlin timoshenko_beam parallel_bond plane lattice cylinder_packing; do
+  [[ -f $work/prefix/lib/pelletdem/plugins/libpelletdem_$p.so ]] || fail "built-in plugin $p not installed"
+done
+[[ -f $work/prefix/share/pelletdem/schemas/plugins/timoshenko_beam.schema.json ]] || fail "built-in schema not installed"
+! ls $work/prefix/lib/pelletdem/plugins | grep -q fixture || fail "a test fixture was installed"
 export PELLETDEM_PLUGIN_PATH="$work/my_plugins"
 "$work/prefix/bin/pelletdem" plugins >"$work/plugins.txt"
 grep -q "linear_brittle" "$work/plugins.txt" || fail "installed pelletdem does not list linear_brittle: $(cat "$work/plugins.txt")"
