@@ -65,6 +65,7 @@ pelletdem_layer(pelletdem_kernel_objects
   kernel/src/integrator.cpp
   kernel/src/neighbor_list.cpp
   kernel/src/simulation.cpp
+  kernel/src/simulation_state.cpp
   kernel/src/spatial_order.cpp
   kernel/src/timestep.cpp)
 pelletdem_layer(pelletdem_study_objects
@@ -74,6 +75,7 @@ pelletdem_layer(pelletdem_study_objects
   SOURCES
   ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp
   study/src/calibration_run.cpp
+  study/src/checkpoint_file.cpp
   study/src/calibration_spec.cpp
   study/src/compression_analysis.cpp
   study/src/compression_protocol.cpp

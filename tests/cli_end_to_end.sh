@@ -264,6 +264,78 @@ assert not os.path.exists(os.path.join(d, "summary.json.tmp"))
 EOF
 done
 
+# (g2) Resume: a run stopped by SIGTERM, or killed outright after a periodic checkpoint, and
+# continued with `run --resume DIR` ends with the state hash and every output file of the
+# uninterrupted run.
+python3 - "$src/tests/fixtures/sweep/small_pellet_uniaxial.json" "$work/medium.json" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["name"] = "medium_pellet"
+d["protocol"]["closing_speed"] = 0.01
+d["output"] = {"vtk_frames": 3, "force_samples": 2000}
+json.dump(d, open(sys.argv[2], "w"))
+EOF
+"$pelletdem" run "$work/medium.json" --out "$work/resume_straight" --quiet >/dev/null ||
+  fail "resume: the straight run failed"
+compare_resumed() {  # $1: resumed directory
+  python3 - "$work/resume_straight" "$1" <<'EOF' || fail "resume: $1 differs from the straight run"
+import json, os, sys
+a, b = sys.argv[1], sys.argv[2]
+sa, sb = (json.load(open(os.path.join(d, "summary.json"))) for d in (a, b))
+assert sb["resumed_from_step"] and sb["resumed_from_step"] > 0, sb["resumed_from_step"]
+assert sa["state_hash"] == sb["state_hash"], (sa["state_hash"], sb["state_hash"])
+for k in ("status", "steps", "peak_stress_Pa", "strain_at_peak", "bonds_broken"):
+    assert sa[k] == sb[k], (k, sa[k], sb[k])
+for name in sorted(os.listdir(a)):
+    if name in ("summary.json", "pelletdem_run.manifest", "stress_strain.png", "checkpoint.bin"):
+        continue
+    assert open(os.path.join(a, name), "rb").read() == open(os.path.join(b, name), "rb").read(), name
+EOF
+}
+"$pelletdem" run "$work/medium.json" --out "$work/resume_term" --quiet >/dev/null 2>&1 &
+pid=$!
+wait_for_rows "$work/resume_term" "$pid"
+kill -s TERM "$pid"
+set +e
+wait "$pid"
+rc=$?
+set -e
+[[ $rc -eq 143 ]] || fail "resume: the SIGTERM run exited $rc, expected 143"
+[[ -f $work/resume_term/checkpoint.bin ]] || fail "resume: no checkpoint after SIGTERM"
+"$pelletdem" run --resume "$work/resume_term" --quiet >"$work/resume_term.log" 2>&1 ||
+  fail "resume after SIGTERM: $(tail -3 "$work/resume_term.log")"
+compare_resumed "$work/resume_term"
+"$pelletdem" run "$work/medium.json" --out "$work/resume_kill" --checkpoint-every 10000 --quiet \
+  >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 1200); do
+  [[ -f $work/resume_kill/checkpoint.bin ]] && break
+  kill -0 "$pid" 2>/dev/null || break
+  sleep 0.1
+done
+kill -s KILL "$pid" 2>/dev/null || true
+wait "$pid" 2>/dev/null || true
+if [[ ! -f $work/resume_kill/summary.json ]]; then  # killed before the end, as intended
+  "$pelletdem" run --resume "$work/resume_kill" --quiet >"$work/resume_kill.log" 2>&1 ||
+    fail "resume after SIGKILL: $(tail -3 "$work/resume_kill.log")"
+  compare_resumed "$work/resume_kill"
+fi
+# Refusals: a finished run, a scenario beside --resume, a malformed --checkpoint-every.
+set +e
+"$pelletdem" run --resume "$work/resume_straight" --quiet >"$work/resume_bad.log" 2>&1
+rc_done=$?
+"$pelletdem" run "$work/medium.json" --resume "$work/resume_term" >>"$work/resume_bad.log" 2>&1
+rc_both=$?
+"$pelletdem" run "$work/medium.json" --out "$work/resume_flag" --checkpoint-every 10x \
+  >>"$work/resume_bad.log" 2>&1
+rc_flag=$?
+set -e
+[[ $rc_done -eq 2 && $rc_both -eq 2 && $rc_flag -eq 2 ]] ||
+  fail "resume refusals: exit codes $rc_done $rc_both $rc_flag, expected 2 ($(cat "$work/resume_bad.log"))"
+grep -q "only an interrupted run can be resumed" "$work/resume_bad.log" || fail "resume: finished run"
+grep -q -- "--checkpoint-every: expected a positive step count" "$work/resume_bad.log" ||
+  fail "resume: --checkpoint-every message"
+
 # (h) A write that fails (here: a file-size limit) stops the run with exit code 5, the file named,
 # status io_error in the summary, and no temporary summary left behind.
 set +e

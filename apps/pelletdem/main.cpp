@@ -72,26 +72,68 @@ void print_results(const nlohmann::json& s) {
   }
 }
 
+/// `--checkpoint-every`: a step count ("200000") or wall seconds with an s ("600s").
+void parse_checkpoint_every(const std::string& text, pelletdem::RunOptions& options) {
+  if (text.empty()) return;
+  const bool seconds = text.back() == 's';
+  const std::string number = seconds ? text.substr(0, text.size() - 1) : text;
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(number, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != number.size() || number.empty() || !(value > 0.0) || !std::isfinite(value) ||
+      (!seconds && value != std::floor(value)))
+    throw pelletdem::InputError("--checkpoint-every",
+                                "expected a positive step count (200000) or wall seconds (600s), "
+                                "got '" +
+                                    text + "'");
+  if (seconds)
+    options.checkpoint_every_seconds = value;
+  else
+    options.checkpoint_every_steps = static_cast<std::uint64_t>(value);
+}
+
 int command_run(const std::string& file, const std::string& out, int threads, bool quiet,
-                bool overwrite) {
+                bool overwrite, const std::string& resume, const std::string& checkpoint_every) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
   for (const auto& f : registry.load_failures()) spdlog::warn("plugin: {}", f);
-  const auto scenario = pelletdem::load_scenario_file(file, registry);
+  if (!resume.empty() && (!file.empty() || !out.empty() || overwrite))
+    throw pelletdem::InputError("--resume",
+                                "continues the run in its directory: give no scenario, --out or "
+                                "--overwrite with it");
+  if (resume.empty() && file.empty())
+    throw pelletdem::InputError("scenario", "a scenario file (or --resume DIR) is required");
+  // A resumed run reads the scenario its first segment wrote (paths relative to its directory).
+  const fs::path scenario_file =
+      resume.empty() ? fs::path(file) : fs::path(resume) / "scenario.json";
+  if (!resume.empty() && !fs::is_regular_file(scenario_file))
+    throw pelletdem::InputError("--resume", "'" + resume + "' holds no scenario.json of a run");
+  const auto scenario = pelletdem::load_scenario_file(scenario_file, registry);
   auto run = pelletdem::build_run(scenario,
                                   registry);  // all input checks happen before outputs exist
   pelletdem::RunOptions options;
-  options.out_dir = out.empty() ? fs::path("out") / scenario.name() : fs::path(out);
+  options.out_dir = !resume.empty() ? fs::path(resume)
+                    : out.empty()   ? fs::path("out") / scenario.name()
+                                    : fs::path(out);
   options.threads = threads;
   options.quiet = quiet;
   options.overwrite = overwrite;
+  options.resume = !resume.empty();
+  parse_checkpoint_every(checkpoint_every, options);
   try {
     const auto summary = pelletdem::run_simulation(scenario, run, options);
     print_results(summary);
     std::cout << "outputs in        " << options.out_dir.string() << "\n";
     if (summary["status"] == "interrupted") {
-      spdlog::warn("run interrupted by {} at step {}; outputs and summary written",
-                   summary["stop_reason"].get<std::string>(), summary["steps"].dump());
+      spdlog::warn(
+          "run interrupted by {} at step {}; outputs, summary and checkpoint written (continue "
+          "with: pelletdem run --resume {})",
+          summary["stop_reason"].get<std::string>(), summary["steps"].dump(),
+          options.out_dir.string());
       return 128 + pelletdem::interrupt_signal();
     }
   } catch (const pelletdem::RunError& e) {
@@ -301,7 +343,13 @@ int main(int argc, char** argv) {
   bool quiet = false;
   bool overwrite = false;
   auto* run = app.add_subcommand("run", "Run a scenario and write its outputs");
-  run->add_option("scenario", file, "Scenario JSON file")->required();
+  std::string resume, checkpoint_every;
+  run->add_option("scenario", file, "Scenario JSON file (none with --resume)");
+  run->add_option("--resume", resume,
+                  "Continue the interrupted run in this directory from its checkpoint.bin");
+  run->add_option("--checkpoint-every", checkpoint_every,
+                  "Write checkpoint.bin every N steps (200000) or wall seconds (600s); an "
+                  "interrupted run always writes one");
   run->add_option("--out", out, "Output directory (default out/<scenario name>)");
   run->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
   run->add_flag("--quiet", quiet, "No progress output");
@@ -400,7 +448,7 @@ int main(int argc, char** argv) {
   if (*run || *sweep || *calibrate) pelletdem::install_interrupt_handlers();
   const auto dispatch = [&]() -> int {
     if (quiet || sweep_options.quiet) spdlog::set_level(spdlog::level::warn);
-    if (*run) return command_run(file, out, threads, quiet, overwrite);
+    if (*run) return command_run(file, out, threads, quiet, overwrite, resume, checkpoint_every);
     if (*validate) return command_validate(file);
     if (*pack) return command_pack(file, out, pack_overwrite);
     if (*compare) return command_compare(file, out, compare_overwrite);

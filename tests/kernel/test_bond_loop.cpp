@@ -113,6 +113,8 @@ class BreaksTwice final : public BondModel {
   }
   double critical_timestep(const ParticleStore&, const BondStore&) const override { return 1.0; }
   double strain_energy(const BondStore&) const override { return 0.0; }
+  std::vector<double> save_state() const override { return {}; }
+  void restore_state(const std::vector<double>&, const BondStore&) override {}
 };
 
 }  // namespace

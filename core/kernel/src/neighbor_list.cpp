@@ -114,4 +114,25 @@ void NeighborList::rebuild(const ParticleStore& p, const std::vector<std::uint64
   ++rebuilds_;
 }
 
+void NeighborList::save_state(StateWriter& out) const {
+  out.put(first);
+  out.put(second);
+  out.put(tangential_spring);
+  out.put(rolling_spring);
+  out.put(rebuilds_);
+  out.put(reference_position_);
+}
+
+void NeighborList::restore_state(StateReader& in) {
+  in.get(first);
+  in.get(second);
+  in.get(tangential_spring);
+  in.get(rolling_spring);
+  in.get(rebuilds_);
+  in.get(reference_position_);
+  if (second.size() != first.size() || tangential_spring.size() != first.size() ||
+      rolling_spring.size() != first.size())
+    throw StateFormatError("the neighbour list's columns differ in length");
+}
+
 }  // namespace pelletdem

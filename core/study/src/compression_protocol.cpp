@@ -142,6 +142,56 @@ void CompressionProtocol::open_outputs(OutputDirectory& out, const Simulation& s
   if (!*curve_) throw IoError(curve_file_);
 }
 
+void CompressionProtocol::save_state(StateWriter& out) const {
+  out.put(l0_);
+  out.put(closing_rate_);
+  out.put(next_sample_);
+  out.put(sum_top_);
+  out.put(sum_bottom_);
+  out.put<std::uint64_t>(accumulated_);
+  out.put(peak_force_);
+  out.put(below_);
+  out.put<std::uint8_t>(finished_ ? 1 : 0);
+  out.put(status_);
+  out.put(stop_reason_);
+  out.put<std::uint64_t>(samples_.size());
+  for (const CompressionSample& c : samples_) {
+    for (double v : {c.time, c.gap, c.force_top, c.force_bottom, c.force, c.length, c.strain,
+                     c.stress, c.brazilian_stress, c.kinetic_energy, c.bond_energy})
+      out.put(v);
+    out.put<std::uint64_t>(c.broken);
+    std::vector<std::uint64_t> by_mode(c.broken_by_mode.begin(), c.broken_by_mode.end());
+    out.put(by_mode);
+  }
+}
+
+void CompressionProtocol::restore_state(StateReader& in) {
+  in.get(l0_);
+  in.get(closing_rate_);
+  in.get(next_sample_);
+  in.get(sum_top_);
+  in.get(sum_bottom_);
+  accumulated_ = in.get<std::uint64_t>();
+  in.get(peak_force_);
+  in.get(below_);
+  finished_ = in.get<std::uint8_t>() != 0;
+  in.get(status_);
+  in.get(stop_reason_);
+  const auto n = in.get<std::uint64_t>();
+  samples_.clear();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    CompressionSample c{};
+    for (double* v : {&c.time, &c.gap, &c.force_top, &c.force_bottom, &c.force, &c.length,
+                      &c.strain, &c.stress, &c.brazilian_stress, &c.kinetic_energy, &c.bond_energy})
+      in.get(*v);
+    c.broken = in.get<std::uint64_t>();
+    std::vector<std::uint64_t> by_mode;
+    in.get(by_mode);
+    c.broken_by_mode.assign(by_mode.begin(), by_mode.end());
+    samples_.push_back(std::move(c));
+  }
+}
+
 Json CompressionProtocol::finish(OutputDirectory& out_dir, const Simulation& sim) {
   if (!curve_) open_outputs(out_dir, sim);  // a caller that did not stream gets the whole curve now
   curve_->close();

@@ -56,7 +56,7 @@ void write_all(int fd, const std::string& text, const fs::path& file) {
 
 }  // namespace
 
-OutputDirectory::OutputDirectory(fs::path dir, bool overwrite) : dir_(std::move(dir)) {
+OutputDirectory::OutputDirectory(fs::path dir, bool overwrite, bool resume) : dir_(std::move(dir)) {
   std::error_code ec;
   if (fs::exists(dir_, ec) && !fs::is_directory(dir_, ec)) refuse(dir_, "is not a directory");
   fs::create_directories(dir_, ec);
@@ -92,6 +92,13 @@ OutputDirectory::OutputDirectory(fs::path dir, bool overwrite) : dir_(std::move(
                          "', which no pelletdem run wrote there; choose an empty or new directory");
       }
       to_remove.push_back(entry.path());
+    }
+    if (resume) {
+      if (!earlier_run) refuse(dir_, "holds no earlier run to resume (no pelletdem_run.manifest)");
+      listed_ = earlier;
+      manifest_fd_ = ::open(manifest.c_str(), O_WRONLY | O_APPEND | O_NOFOLLOW | O_CLOEXEC);
+      if (manifest_fd_ < 0) refuse(dir_, "is not writable (cannot open its manifest)");
+      return;
     }
     if (earlier_run && !overwrite) {
       refuse(dir_,

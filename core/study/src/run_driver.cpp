@@ -6,12 +6,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <limits>
 #include <numeric>
 #include <optional>
 
 #include "pelletdem/build_info.hpp"
+#include "pelletdem/checkpoint_file.hpp"
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
 #include "pelletdem/interruption.hpp"
@@ -40,6 +42,29 @@ class ForceSeries {
  public:
   ForceSeries(const fs::path& file, const Simulation& sim) : file_(file.string()), out_(file) {
     out_.precision(12);
+    write_header(sim);
+  }
+  /// A resumed run: the file cut back to `size` bytes (its length at the checkpoint), then
+  /// continued.
+  ForceSeries(const fs::path& file, std::uint64_t size) : file_(file.string()) {
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec) || fs::file_size(file, ec) < size)
+      throw InputError("--resume", "'" + file_ + "' is shorter than at the checkpoint");
+    fs::resize_file(file, size, ec);
+    if (ec) throw IoError(file_);
+    out_.open(file, std::ios::app);
+    out_.precision(12);
+    if (!out_) throw IoError(file_);
+  }
+  /// Bytes written so far (flushed).
+  std::uint64_t size() {
+    flush();
+    std::error_code ec;
+    const auto n = fs::file_size(file_, ec);
+    if (ec) throw IoError(file_);
+    return n;
+  }
+  void write_header(const Simulation& sim) {
     out_ << "time_s,step";
     for (const auto& g : sim.geometry) {
       for (const char* column : {"_fx_N", "_fy_N", "_fz_N", "_max_overlap_m", "_position_x_m",
@@ -296,50 +321,150 @@ void write_json_atomically(const fs::path& file, const Json& value) {
   fs::rename(tmp, file);
 }
 
+namespace {
+
+/// What the run driver carries between steps beyond the kernel and the protocol: the output
+/// cadence fixed at the start, the position in forces.csv, the VTK frames, the wall time.
+struct DriverState {
+  double planned_steps = 0.0;
+  std::uint64_t vtk_every = 0, force_every = 0;
+  double wall_before = 0.0;  ///< s spent by earlier segments of a resumed run
+  double logged_dt = 0.0;
+  std::uint64_t resumed_from = 0;  ///< step of the checkpoint this segment started from (0: none)
+};
+
+std::vector<char> checkpoint_payload(const Simulation& sim, const Protocol& protocol,
+                                     const DriverState& d, std::uint64_t forces_bytes,
+                                     const VtkSeries& vtk, double wall) {
+  StateWriter out;
+  sim.save_state(out);
+  protocol.save_state(out);
+  out.put(d.planned_steps);
+  out.put(d.vtk_every);
+  out.put(d.force_every);
+  out.put(forces_bytes);
+  vtk.save_state(out);
+  out.put(wall);
+  out.put(d.logged_dt);
+  return out.bytes();
+}
+
+/// FNV-1a of the kernel state: equal for two runs exactly when their states are bit-identical.
+std::string state_hash(const Simulation& sim) {
+  StateWriter out;
+  sim.save_state(out);
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx",
+                static_cast<unsigned long long>(fnv1a(out.bytes().data(), out.bytes().size())));
+  return text;
+}
+
+/// A directory whose run ended on its own (failure, no failure, completed) has nothing to resume.
+void require_resumable(const fs::path& dir) {
+  const fs::path summary = dir / "summary.json";
+  std::error_code ec;
+  if (!fs::exists(summary, ec)) return;  // killed outright: the checkpoint is all there is
+  std::ifstream in(summary);
+  const Json s = Json::parse(in, nullptr, false);
+  const std::string status = s.is_object() && s.contains("status") && s["status"].is_string()
+                                 ? s["status"].get<std::string>()
+                                 : "";
+  if (status != "interrupted" && status != "io_error")
+    throw InputError("--resume", "the run in '" + dir.string() + "' ended with status '" + status +
+                                     "'; only an interrupted run can be resumed");
+}
+
+}  // namespace
+
 Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& options) {
   Simulation& sim = *run.simulation;
   Protocol& protocol = *run.protocol;
   const StopDefinition& stop = scenario.definition.stop;
-  const double planned_steps = check_run_plan(scenario, run).steps;
+  DriverState d;
+  d.planned_steps = check_run_plan(scenario, run).steps;
   omp_set_num_threads(options.threads);  // results do not depend on it (no parallel reductions)
 
-  OutputDirectory out(options.out_dir, options.overwrite);
-  write_resolved_scenario(scenario, out);
+  if (options.resume) require_resumable(options.out_dir);
+  OutputDirectory out(options.out_dir, options.overwrite, options.resume);
+  if (!options.resume) write_resolved_scenario(scenario, out);
+  const std::uint64_t fingerprint = fingerprint_of_file(out.file("scenario.json"));
   const fs::path summary_file = out.file("summary.json");
   out.file("summary.json.tmp");
-  ForceSeries forces(out.file("forces.csv"), sim);
+  const fs::path checkpoint_file = out.file(kCheckpointName);
+  out.file(std::string(kCheckpointName) + ".tmp");
   VtkSeries vtk(out, sim.failure_modes());
-  std::optional<BreakLog> break_log;
+  std::optional<ForceSeries> forces;
+  if (options.resume) {
+    const std::vector<char> payload = read_checkpoint_file(checkpoint_file, fingerprint);
+    StateReader in(payload.data(), payload.size());
+    std::uint64_t forces_bytes = 0;
+    try {
+      sim.restore_state(in);
+      protocol.restore_state(in);
+      in.get(d.planned_steps);
+      in.get(d.vtk_every);
+      in.get(d.force_every);
+      in.get(forces_bytes);
+      vtk.restore_state(in);
+      in.get(d.wall_before);
+      in.get(d.logged_dt);
+      if (!in.at_end()) throw StateFormatError("it has bytes after the run driver's state");
+    } catch (const StateFormatError& e) {
+      throw InputError("--resume", "checkpoint '" + checkpoint_file.string() +
+                                       "' does not match this scenario: " + e.what());
+    }
+    d.resumed_from = sim.steps();
+    forces.emplace(out.file("forces.csv"), forces_bytes);
+  } else {
+    forces.emplace(out.file("forces.csv"), sim);
+    const auto every = [&](std::uint64_t count) {
+      return count == 0
+                 ? std::numeric_limits<std::uint64_t>::max()
+                 : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(d.planned_steps) / count);
+    };
+    d.vtk_every = every(scenario.definition.output.vtk_frames);
+    d.force_every = every(scenario.definition.output.force_samples);
+    d.logged_dt = sim.dt;
+  }
+  std::optional<BreakLog> break_log;  // rewritten whole from the breaks so far on a resume
   if (sim.bond_model) break_log.emplace(out.file("breaks.csv"), sim.failure_modes());
   protocol.open_outputs(out, sim);
   const auto bond_frame = [&]() -> const BondStore* {
     return sim.bonds_created() ? &sim.bonds : nullptr;
   };
-  const std::uint64_t vtk_frames = scenario.definition.output.vtk_frames;
-  const std::uint64_t force_rows = scenario.definition.output.force_samples;
-  const auto every = [&](std::uint64_t count) {
-    return count == 0
-               ? std::numeric_limits<std::uint64_t>::max()
-               : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(planned_steps) / count);
-  };
-  const std::uint64_t vtk_every = every(vtk_frames);
-  const std::uint64_t force_every = every(force_rows);
+  const bool vtk_on = scenario.definition.output.vtk_frames > 0;
 
   if (!options.quiet) {
     spdlog::info(
-        "{}: {} particles, {} geometries, dt = {:.4g} s (Rayleigh {:.4g} s), about {:.0f} steps",
+        "{}: {} particles, {} geometries, dt = {:.4g} s (Rayleigh {:.4g} s), about {:.0f} steps{}",
         scenario.name(), sim.particles.size(), sim.geometry.size(), sim.dt,
-        rayleigh_timestep(sim.particles, sim.materials), planned_steps);
+        rayleigh_timestep(sim.particles, sim.materials), d.planned_steps,
+        options.resume ? fmt::format(", resumed at step {}", sim.steps()) : std::string());
   }
   const auto t0 = Clock::now();
-  auto last_report = t0;
-  std::uint64_t last_steps = 0;
+  auto last_report = t0, last_checkpoint = t0;
+  std::uint64_t last_steps = sim.steps();
   RunStatus status = RunStatus::completed;
   std::string stop_reason;
-  double logged_dt = sim.dt;
-  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  if (vtk_frames > 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
-  forces.write(sim);
+  const auto elapsed = [&] {
+    return d.wall_before + std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  const auto write_checkpoint = [&] {
+    write_checkpoint_file(checkpoint_file, fingerprint,
+                          checkpoint_payload(sim, protocol, d, forces->size(), vtk, elapsed()));
+    last_checkpoint = Clock::now();
+  };
+  if (!options.resume) {
+    if (vtk_on) vtk.write_frame(sim.time(), sim.particles, bond_frame());
+    forces->write(sim);
+  }
+  if (break_log) break_log->write_new(sim);
+  const auto make = [&](RunStatus st, const std::string& reason) {
+    Json summary = make_summary(scenario, sim, elapsed(), options, st, reason);
+    summary["state_hash"] = state_hash(sim);
+    summary["resumed_from_step"] = d.resumed_from > 0 ? Json(d.resumed_from) : Json(nullptr);
+    return summary;
+  };
   try {
     for (;;) {
       if (sim.time() >= stop.end_time * (1.0 - 1e-12)) {
@@ -353,29 +478,41 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
       sim.step();
       protocol.after_step(sim);
       const std::uint64_t n = sim.steps();
-      if (const int signal = interrupt_signal()) {
-        status = RunStatus::interrupted;
-        stop_reason = signal_name(signal);
-        break;
-      }
       if (protocol.finished()) {
         status = protocol.status();
         stop_reason = protocol.stop_reason();
         break;
       }
-      if (n % force_every == 0) forces.write(sim);
+      if (n % d.force_every == 0) forces->write(sim);
       if (break_log) break_log->write_new(sim);
-      if (n % vtk_every == 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
+      if (n % d.vtk_every == 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
+      int signal = interrupt_signal();
+      if (signal == 0 && options.interrupt_at_step > 0 && n == options.interrupt_at_step)
+        signal = SIGTERM;  // a test's stand-in for a signal after this step
+      if (signal != 0) {
+        // The step's outputs are written: the checkpoint continues exactly after them.
+        write_checkpoint();
+        status = RunStatus::interrupted;
+        stop_reason = signal_name(signal);
+        break;
+      }
+      if (options.checkpoint_every_steps > 0 && n % options.checkpoint_every_steps == 0)
+        write_checkpoint();
       if (n % 256 == 0) {
-        if (sim.dt < 0.9 * logged_dt) {
-          spdlog::info(
-              "step {}: dt reduced to {:.4g} s (contacts stiffen under load; stability "
-              "bound {:.4g} s)",
-              n, sim.dt, sim.dt_contact_limit());
-          logged_dt = sim.dt;
+        if (sim.dt < 0.9 * d.logged_dt) {
+          if (!options.quiet)
+            spdlog::info(
+                "step {}: dt reduced to {:.4g} s (contacts stiffen under load; stability "
+                "bound {:.4g} s)",
+                n, sim.dt, sim.dt_contact_limit());
+          d.logged_dt = sim.dt;
         }
         const auto now = Clock::now();
         const double since = std::chrono::duration<double>(now - last_report).count();
+        if (options.checkpoint_every_seconds > 0.0 &&
+            std::chrono::duration<double>(now - last_checkpoint).count() >=
+                options.checkpoint_every_seconds)
+          write_checkpoint();
         if (elapsed() > stop.max_wall_time) {
           status = protocol.status() == RunStatus::completed ? RunStatus::wall_time_limit
                                                              : RunStatus::no_failure;
@@ -386,7 +523,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
           const double rate = static_cast<double>(n - last_steps) / since;
           const double frac =
               std::min(1.0, std::max(stop_fraction(stop, sim), protocol.progress(sim)));
-          const double eta = rate > 0 ? (planned_steps - static_cast<double>(n)) / rate : 0.0;
+          const double eta = rate > 0 ? (d.planned_steps - static_cast<double>(n)) / rate : 0.0;
           spdlog::info("{:5.1f} % | step {} | t = {:.4g} s | {:.0f} steps/s | ETA {:.0f} s",
                        100.0 * frac, n, sim.time(), rate, eta);
           last_report = now;
@@ -399,15 +536,18 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
     // A compression run that ended on a stop criterion before failing did not fail.
     if (status == RunStatus::completed && protocol.status() != RunStatus::completed)
       status = protocol.status();
-    forces.write(sim);
+    // The last state (after an interruption: after the checkpoint, which a resume cuts back to).
+    forces->write(sim);
     if (break_log) break_log->write_new(sim);
-    if (vtk_frames > 0 && sim.steps() % vtk_every != 0)
+    if (vtk_on && sim.steps() % d.vtk_every != 0)
       vtk.write_frame(sim.time(), sim.particles, bond_frame());
-    Json summary = make_summary(scenario, sim, elapsed(), options, status, stop_reason);
+    Json summary = make(status, stop_reason);
     summary["vtk_frames"] = vtk.frames();
     if (status == RunStatus::interrupted) {
-      summary["interrupted"] = {
-          {"signal", stop_reason}, {"step", sim.steps()}, {"time_s", sim.time()}};
+      summary["interrupted"] = {{"signal", stop_reason},
+                                {"step", sim.steps()},
+                                {"time_s", sim.time()},
+                                {"checkpoint", kCheckpointName}};
     }
     const Json protocol_results = protocol.finish(out, sim);
     summary.update(protocol_results);
@@ -424,8 +564,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   } catch (const IoError& e) {
     // The summary says why the run stopped, if it can still be written.
     try {
-      Json summary =
-          make_summary(scenario, sim, elapsed(), options, RunStatus::io_error, "io_error");
+      Json summary = make(RunStatus::io_error, "io_error");
       summary["error"] = {{"step", sim.steps()}, {"cause", e.what()}};
       write_json_atomically(summary_file, summary);
       out.finalize();
@@ -433,9 +572,9 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
     }
     throw;
   } catch (const RunError& e) {
-    forces.flush();
+    forces->flush();
     if (break_log) break_log->write_new(sim);
-    Json summary = make_summary(scenario, sim, elapsed(), options, RunStatus::unstable, "error");
+    Json summary = make(RunStatus::unstable, "error");
     summary["error"] = {{"step", e.step()}, {"cause", e.cause()}};
     write_json_atomically(summary_file, summary);
     out.finalize();

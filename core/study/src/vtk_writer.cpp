@@ -129,4 +129,36 @@ void VtkSeries::write_frame(double time, const ParticleStore& particles, const B
   }
 }
 
+namespace {
+
+void save_entries(const std::vector<std::pair<double, std::string>>& entries, StateWriter& out) {
+  out.put<std::uint64_t>(entries.size());
+  for (const auto& [t, name] : entries) {
+    out.put(t);
+    out.put(name);
+  }
+}
+
+}  // namespace
+
+void VtkSeries::save_state(StateWriter& out) const {
+  save_entries(entries_, out);
+  save_entries(bond_entries_, out);
+}
+
+void VtkSeries::restore_state(StateReader& in) {
+  for (auto* list : {&entries_, &bond_entries_}) {
+    list->clear();
+    const auto n = in.get<std::uint64_t>();
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const double t = in.get<double>();
+      std::string name;
+      in.get(name);
+      list->emplace_back(t, std::move(name));
+    }
+  }
+  if (!entries_.empty()) write_pvd(dir_.file("particles.pvd"), entries_);
+  if (!bond_entries_.empty()) write_pvd(dir_.file("bonds.pvd"), bond_entries_);
+}
+
 }  // namespace pelletdem

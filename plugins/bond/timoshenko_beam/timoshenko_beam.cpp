@@ -195,6 +195,15 @@ std::vector<FailureMode> TimoshenkoBeam::failure_modes() const {
   return {{"tension", "Pa"}, {"compression", "Pa"}, {"shear", "Pa"}};
 }
 
+std::vector<double> TimoshenkoBeam::save_state() const {
+  return {omega_max_, stiffness_damping_beta_};
+}
+
+void TimoshenkoBeam::restore_state(const std::vector<double>& state, const BondStore&) {
+  omega_max_ = state.at(0);
+  stiffness_damping_beta_ = state.at(1);
+}
+
 double TimoshenkoBeam::critical_timestep(const ParticleStore&, const BondStore&) const {
   if (!(omega_max_ > 0.0)) return std::numeric_limits<double>::infinity();
   return damped_step_limit(omega_max_, params_.stiffness_damping ? params_.damping_ratio : 0.0);

@@ -42,6 +42,9 @@ class TimoshenkoBeam final : public BondModel {
   void evaluate(const BondContext& ctx, BondStore& bonds, std::vector<BreakEvent>& breaks) override;
   double critical_timestep(const ParticleStore& particles, const BondStore& bonds) const override;
   double strain_energy(const BondStore& bonds) const override;
+  /// The frequency bound and the stiffness-damping coefficient of initialize().
+  std::vector<double> save_state() const override;
+  void restore_state(const std::vector<double>& state, const BondStore& bonds) override;
   const Parameters& parameters() const { return params_; }
 
  private:

@@ -33,6 +33,12 @@ class PlanePlugin final : public Geometry {
   }
   void advance(double dt) override { plane_.advance(dt); }
   Vec3 anchor() const override { return plane_.point; }
+  std::vector<double> save_state() const override {
+    return {plane_.point.x(), plane_.point.y(), plane_.point.z()};  // normal, velocity: constant
+  }
+  void restore_state(const std::vector<double>& state) override {
+    plane_.point = Vec3(state.at(0), state.at(1), state.at(2));
+  }
 
  private:
   Plane plane_;

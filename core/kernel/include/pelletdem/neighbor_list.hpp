@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pelletdem/particle_store.hpp"
+#include "pelletdem/state_archive.hpp"
 
 namespace pelletdem {
 
@@ -29,6 +30,11 @@ class NeighborList {
   /// Rebuilds from a cell list; pairs whose key is in `excluded` (sorted keys, e.g. bonded pairs)
   /// are skipped.
   void rebuild(const ParticleStore& particles, const std::vector<std::uint64_t>& excluded);
+
+  /// Checkpoints: the pairs with their histories, the rebuild count and the reference positions
+  /// (so the next rebuild happens at the same step).
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
 
   static std::uint64_t key(Index i, Index j) { return (static_cast<std::uint64_t>(i) << 32) | j; }
 

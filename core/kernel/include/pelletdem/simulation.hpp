@@ -16,6 +16,7 @@
 #include "pelletdem/geometry.hpp"
 #include "pelletdem/neighbor_list.hpp"
 #include "pelletdem/plugin_handle.hpp"
+#include "pelletdem/state_archive.hpp"
 
 namespace pelletdem {
 
@@ -113,6 +114,12 @@ class Simulation {
   void initialize();
   /// Advances one time step; throws RunError if the state becomes unstable.
   void step();
+  /// Checkpoints (docs/theory.md §1.4): everything the next steps depend on, so that a restored
+  /// run continues bit-identically. restore_state() is called on a simulation built and
+  /// initialised from the same scenario; a checkpoint of another one (other particle or
+  /// geometry counts, other bond model) throws StateFormatError.
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
   /// Throws RunError naming the step and particle if a state is non-finite, outside the domain,
   /// or moving more than half its radius per step. Changes nothing.
   void check_health() const;

@@ -142,6 +142,15 @@ class BondLoop : public BondModel {
     return omega_max_ > 0.0 ? 2.0 / omega_max_ : std::numeric_limits<double>::infinity();
   }
 
+  /// The loop's only state beyond the store is the frequency bound of initialize(); a law keeps
+  /// its per-bond state in the store and only its parameters in itself.
+  std::vector<double> save_state() const override {
+    return {omega_max_};
+  }
+  void restore_state(const std::vector<double>& state, const BondStore&) override {
+    omega_max_ = state.at(0);
+  }
+
   double strain_energy(const BondStore& bonds) const override {
     double e = 0.0;
     for (std::size_t b = 0; b < bonds.size(); ++b) {

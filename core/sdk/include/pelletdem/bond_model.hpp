@@ -113,6 +113,13 @@ class BondModel : public PluginObject {
                                    const BondStore& bonds) const = 0;
   /// Elastic energy stored in the intact bonds (J).
   virtual double strain_energy(const BondStore& bonds) const = 0;
+  /// Checkpoints: the model's own state beyond the BondStore (what initialize() set and
+  /// evaluate() carries between steps), as doubles; restore_state() receives them on a model
+  /// configured from the same parameters, with the restored `bonds`, so that the next
+  /// evaluate() is bit-identical to the uninterrupted run's. A model with no such state returns
+  /// an empty vector.
+  virtual std::vector<double> save_state() const = 0;
+  virtual void restore_state(const std::vector<double>& state, const BondStore& bonds) = 0;
 };
 
 }  // namespace pelletdem

@@ -43,6 +43,10 @@ class Geometry : public PluginObject {
   virtual void advance(double dt) = 0;
   /// The geometry's reference point, moving with it (m): for output and the automatic domain.
   virtual Vec3 anchor() const = 0;
+  /// Checkpoints: the geometry's moving state (position, velocity, …) as doubles, restored on
+  /// a geometry configured from the same parameters.
+  virtual std::vector<double> save_state() const = 0;
+  virtual void restore_state(const std::vector<double>& state) = 0;
 };
 
 }  // namespace pelletdem

@@ -37,8 +37,11 @@ class CompressionProtocol final : public Protocol {
   std::string stop_reason() const override { return stop_reason_; }
   double planned_steps(const Simulation& sim) const override;
   double progress(const Simulation& sim) const override;
-  /// curve.csv, one row per sample, each written whole and flushed as it is taken.
+  /// curve.csv, one row per sample, each written whole and flushed as it is taken (the samples
+  /// so far first: a resumed run rewrites the curve up to its checkpoint).
   void open_outputs(OutputDirectory& out, const Simulation& sim) override;
+  void save_state(StateWriter& out) const override;
+  void restore_state(StateReader& in) override;
   nlohmann::json finish(OutputDirectory& out, const Simulation& sim) override;
 
   const std::vector<CompressionSample>& samples() const { return samples_; }

@@ -13,7 +13,9 @@
 /// - a directory holding anything else is refused, overwrite or not; so is a
 ///   manifest that is not a plain file (a symbolic link, a hard link);
 /// - a directory another run is writing into (an flock on the directory) is
-///   refused.
+///   refused;
+/// - `resume` claims a directory holding an earlier run (a manifest, and only files it lists)
+///   to continue it: nothing is removed, and the files it lists stay this run's outputs.
 #include <filesystem>
 #include <set>
 #include <string>
@@ -26,7 +28,7 @@ class OutputDirectory {
  public:
   /// Claims `dir` for a new run (creating it if needed). Throws InputError("--out", …) when
   /// the directory is refused (see above); nothing in it has changed then.
-  OutputDirectory(std::filesystem::path dir, bool overwrite);
+  OutputDirectory(std::filesystem::path dir, bool overwrite, bool resume = false);
   ~OutputDirectory();
   OutputDirectory(const OutputDirectory&) = delete;
   OutputDirectory& operator=(const OutputDirectory&) = delete;

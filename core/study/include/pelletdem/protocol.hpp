@@ -12,6 +12,7 @@
 #include "pelletdem/output_directory.hpp"
 #include "pelletdem/run_status.hpp"
 #include "pelletdem/scenario_definition.hpp"
+#include "pelletdem/state_archive.hpp"
 
 namespace pelletdem {
 
@@ -36,6 +37,10 @@ class Protocol {
     (void)out;
     (void)sim;
   }
+  /// Checkpoints: the protocol's own state (samples so far, its stop criterion's counters),
+  /// restored on a protocol made from the same scenario. A protocol without state writes none.
+  virtual void save_state(StateWriter& out) const { (void)out; }
+  virtual void restore_state(StateReader& in) { (void)in; }
   /// Writes the protocol's outputs (curve, plot) and returns what goes into summary.json.
   virtual nlohmann::json finish(OutputDirectory& out, const Simulation& sim) = 0;
 };

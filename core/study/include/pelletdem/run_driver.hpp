@@ -17,10 +17,21 @@ struct RunOptions {
   bool overwrite = false;  ///< replace an earlier run's outputs in out_dir (see OutputDirectory)
   int threads = 1;
   double progress_interval_s = 2.0;  ///< wall seconds between progress lines
+  /// Checkpoints (checkpoint.bin, docs/theory.md §1.4) every this many steps and/or wall
+  /// seconds (0: none); an interrupted run (SIGINT, SIGTERM) always writes one.
+  std::uint64_t checkpoint_every_steps = 0;
+  double checkpoint_every_seconds = 0.0;
+  /// Continue the run in out_dir from its checkpoint (the scenario is out_dir/scenario.json).
+  bool resume = false;
+  /// Tests: behave as if SIGTERM arrived during this step (0: never).
+  std::uint64_t interrupt_at_step = 0;
 };
 
 /// Returns the summary (also written to out_dir/summary.json). On instability the summary
-/// says so (status "unstable", step, cause) and the RunError is rethrown.
+/// says so (status "unstable", step, cause) and the RunError is rethrown. With `resume`, the
+/// run continues from out_dir/checkpoint.bin (refused, InputError("--resume", …), when it is
+/// missing, of another format or scenario, truncated or corrupted) and ends with the outputs
+/// and state of the uninterrupted run (summary `state_hash`).
 nlohmann::json run_simulation(const Scenario& scenario, Run& run, const RunOptions& options);
 
 /// The number of steps the run plans (its stop criteria, or the compression protocol's

@@ -8,6 +8,7 @@
 #include "pelletdem/bond_model.hpp"
 #include "pelletdem/output_directory.hpp"
 #include "pelletdem/particle_store.hpp"
+#include "pelletdem/state_archive.hpp"
 
 namespace pelletdem {
 
@@ -30,6 +31,10 @@ class VtkSeries {
   /// .pvd series files listing every frame so far.
   void write_frame(double time, const ParticleStore& particles, const BondStore* bonds = nullptr);
   std::size_t frames() const { return entries_.size(); }
+  /// Checkpoints: the frames so far; restore_state() also rewrites the .pvd files to list
+  /// exactly them (a frame written after the checkpoint is written again when it comes).
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
 
  private:
   OutputDirectory& dir_;

@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: MIT
+// Simulation::save_state / restore_state: the kernel's part of a checkpoint (docs/theory.md §1.4).
+// The order of the writes is the format: a change here changes kCheckpointFormat (study).
+#include "pelletdem/simulation.hpp"
+
+namespace pelletdem {
+namespace {
+
+void save_particles(const ParticleStore& p, StateWriter& out) {
+  out.put(p.position);
+  out.put(p.velocity);
+  out.put(p.angular_velocity);
+  out.put(p.force);
+  out.put(p.torque);
+  out.put(p.radius);
+  out.put(p.mass);
+  out.put(p.inv_mass);
+  out.put(p.inertia);
+  out.put(p.inv_inertia);
+  out.put(p.material);
+  out.put(p.kinematic);
+  out.put(p.id);
+}
+
+void restore_particles(ParticleStore& p, StateReader& in) {
+  in.get_same_size(p.position, "particles");
+  in.get_same_size(p.velocity, "particles");
+  in.get_same_size(p.angular_velocity, "particles");
+  in.get_same_size(p.force, "particles");
+  in.get_same_size(p.torque, "particles");
+  in.get_same_size(p.radius, "particles");
+  in.get_same_size(p.mass, "particles");
+  in.get_same_size(p.inv_mass, "particles");
+  in.get_same_size(p.inertia, "particles");
+  in.get_same_size(p.inv_inertia, "particles");
+  in.get_same_size(p.material, "particles");
+  in.get_same_size(p.kinematic, "particles");
+  in.get_same_size(p.id, "particles");
+}
+
+void save_break(const BreakRecord& r, StateWriter& out) {
+  out.put<std::uint64_t>(r.event.bond);
+  out.put(r.event.modes);
+  out.put(r.event.measure);
+  out.put(r.event.limit);
+  out.put(r.event.released_energy);
+  out.put(r.time);
+  out.put(r.step);
+  out.put(r.id_first);
+  out.put(r.id_second);
+  out.put(r.midpoint);
+}
+
+BreakRecord restore_break(StateReader& in) {
+  BreakRecord r;
+  r.event.bond = in.get<std::uint64_t>();
+  in.get(r.event.modes);
+  in.get(r.event.measure);
+  in.get(r.event.limit);
+  in.get(r.event.released_energy);
+  in.get(r.time);
+  in.get(r.step);
+  in.get(r.id_first);
+  in.get(r.id_second);
+  in.get(r.midpoint);
+  return r;
+}
+
+}  // namespace
+
+void Simulation::save_state(StateWriter& out) const {
+  out.put(time_);
+  out.put(steps_);
+  out.put(dt);
+  out.put(evaluation_);
+  out.put(dt_bond_limit_);
+  out.put(dt_contact_limit_);
+  out.put(dt_initial_);
+  out.put<std::uint64_t>(removed_);
+  out.put(removed_flag_);
+  save_particles(particles, out);
+
+  out.put<std::uint64_t>(geometry.size());
+  for (const GeometryEntry& g : geometry) {
+    out.put<std::uint8_t>(g.plate ? 1 : 0);
+    if (g.plate) {
+      out.put(g.plate->point);
+      out.put(g.plate->normal);
+      out.put(g.plate->velocity);
+    } else {
+      out.put(g.object->save_state());
+    }
+    out.put(g.reaction_force);
+    out.put(g.max_overlap);
+    out.put(g.contacts);
+    out.put(g.spring);
+    out.put(g.rolling);
+    out.put(g.touched);
+  }
+  neighbors.save_state(out);
+
+  out.put<std::uint8_t>(bond_model ? 1 : 0);
+  out.put<std::uint8_t>(bonds_created_ ? 1 : 0);
+  if (bond_model && bonds_created_) {
+    out.put(bond_creation.contact_radius_multiplier);
+    out.put(bonds.first);
+    out.put(bonds.second);
+    out.put(bonds.state);
+    out.put(bonds.force_on_first);
+    out.put(bonds.torque_on_first);
+    out.put(bonds.force_on_second);
+    out.put(bonds.torque_on_second);
+    out.put(bonds.intact_);
+    out.put(bonds.ratios_);
+    out.put<std::uint64_t>(bonds.modes_);
+    out.put(bond_model->save_state());
+    out.put(excluded_pairs_);
+    out.put(bond_offsets_);
+    out.put(bond_entries_);
+    out.put<std::uint64_t>(bonds_initial_);
+    out.put<std::uint64_t>(bonds_removed_);
+    out.put<std::uint64_t>(breaks.size());
+    for (const BreakRecord& r : breaks) save_break(r, out);
+  }
+}
+
+void Simulation::restore_state(StateReader& in) {
+  in.get(time_);
+  in.get(steps_);
+  in.get(dt);
+  in.get(evaluation_);
+  in.get(dt_bond_limit_);
+  in.get(dt_contact_limit_);
+  in.get(dt_initial_);
+  removed_ = in.get<std::uint64_t>();
+  in.get(removed_flag_);
+  restore_particles(particles, in);
+
+  if (in.get<std::uint64_t>() != geometry.size())
+    throw StateFormatError("the checkpoint has another number of geometries");
+  for (GeometryEntry& g : geometry) {
+    const bool plate = in.get<std::uint8_t>() != 0;
+    if (plate != g.plate.has_value())
+      throw StateFormatError("geometry '" + g.name + "' is a plate in one and not the other");
+    if (g.plate) {
+      in.get(g.plate->point);
+      in.get(g.plate->normal);
+      in.get(g.plate->velocity);
+    } else {
+      std::vector<double> state;
+      in.get(state);
+      g.object->restore_state(state);
+    }
+    in.get(g.reaction_force);
+    in.get(g.max_overlap);
+    in.get(g.contacts);
+    in.get_same_size(g.spring, "geometry histories");
+    in.get_same_size(g.rolling, "geometry histories");
+    in.get_same_size(g.touched, "geometry histories");
+  }
+  neighbors.restore_state(in);
+
+  const bool bonded = in.get<std::uint8_t>() != 0;
+  if (bonded != static_cast<bool>(bond_model))
+    throw StateFormatError("the checkpoint and the scenario differ in having a bond model");
+  bonds_created_ = in.get<std::uint8_t>() != 0;
+  if (!bonded || !bonds_created_) return;
+  in.get(bond_creation.contact_radius_multiplier);
+  in.get(bonds.first);
+  in.get(bonds.second);
+  in.get(bonds.state);
+  in.get(bonds.force_on_first);
+  in.get(bonds.torque_on_first);
+  in.get(bonds.force_on_second);
+  in.get(bonds.torque_on_second);
+  in.get(bonds.intact_);
+  in.get(bonds.ratios_);
+  bonds.modes_ = in.get<std::uint64_t>();
+  const std::size_t n = bonds.first.size();
+  if (bonds.second.size() != n || bonds.intact_.size() != n || bonds.force_on_first.size() != n ||
+      bonds.modes_ != failure_modes_.size() || bonds.ratios_.size() != n * bonds.modes_)
+    throw StateFormatError("the bond columns differ in length or in failure modes");
+  std::vector<double> model_state;
+  in.get(model_state);
+  bond_model->restore_state(model_state, bonds);
+  in.get(excluded_pairs_);
+  in.get(bond_offsets_);
+  in.get(bond_entries_);
+  bonds_initial_ = in.get<std::uint64_t>();
+  bonds_removed_ = in.get<std::uint64_t>();
+  const auto n_breaks = in.get<std::uint64_t>();
+  if (n_breaks > n) throw StateFormatError("more breaks than bonds");
+  breaks.clear();
+  for (std::uint64_t k = 0; k < n_breaks; ++k) breaks.push_back(restore_break(in));
+}
+
+}  // namespace pelletdem

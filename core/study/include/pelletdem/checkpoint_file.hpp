@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The checkpoint file of a run (`checkpoint.bin` in its output directory; docs/theory.md §1.4):
+///
+///   "PELLETDEM-CHECKPOINT\n"  magic (21 bytes)
+///   uint32   format version (kCheckpointFormat)
+///   uint64   fingerprint of the run's scenario.json (FNV-1a of its bytes)
+///   uint64   payload size n
+///   n bytes  payload: the kernel's state, the protocol's, the run driver's (run_driver.cpp)
+///   uint64   FNV-1a of the payload
+///
+/// written through `checkpoint.bin.tmp` and a rename, so a checkpoint on disk is always whole.
+/// Reading refuses another magic, another format version, another scenario, a truncated file
+/// and a payload whose checksum does not match, each with its reason.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pelletdem {
+
+inline constexpr std::uint32_t kCheckpointFormat = 1;
+inline constexpr const char* kCheckpointName = "checkpoint.bin";
+
+/// FNV-1a, 64 bit.
+std::uint64_t fnv1a(const char* data, std::size_t size,
+                    std::uint64_t hash = 14695981039346656037ull);
+std::uint64_t fingerprint_of_file(const std::filesystem::path& file);
+
+/// Writes `payload` to `file` atomically (via `<file>.tmp`); throws IoError.
+void write_checkpoint_file(const std::filesystem::path& file, std::uint64_t fingerprint,
+                           const std::vector<char>& payload);
+
+/// The payload of `file`, checked as above; throws InputError("--resume", reason).
+std::vector<char> read_checkpoint_file(const std::filesystem::path& file,
+                                       std::uint64_t expected_fingerprint);
+
+}  // namespace pelletdem
