@@ -24,6 +24,7 @@ add_executable(pelletdem_tests
   study/test_sweep.cpp
   study/test_scenario_definition.cpp
   study/test_checkpoint.cpp
+  study/test_combined_timestep.cpp
   plugins/hertz_mindlin/test_hertz_mindlin.cpp
   plugins/hertz_mindlin/test_restitution.cpp
   plugins/hertz_mindlin/test_tangential.cpp

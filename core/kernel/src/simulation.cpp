@@ -402,12 +402,36 @@ double Simulation::contact_timestep_limit() const {
   return contact_model->critical_timestep(context(dt), pairs_, walls_);
 }
 
+double Simulation::combined_timestep_limit() const {
+  const double bond = bonds_created_ && bonds_intact() > 0
+                          ? dt_bond_limit_
+                          : std::numeric_limits<double>::infinity();
+  // The element-eigenvalue partition of each particle's mass among its contacts (at least one
+  // share) bounds the whole contact network; Weyl's inequality adds the bond network's bound
+  // (ω² ≤ ω_b² + ω_c² on the same mass matrix).
+  mass_shares_.assign(particles.size(), 0.0);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    mass_shares_[pairs_.first[k]] += 1.0;
+    mass_shares_[pairs_.second[k]] += 1.0;
+  }
+  for (std::size_t k = 0; k < walls_.size(); ++k) mass_shares_[walls_.particle[k]] += 1.0;
+  for (double& n : mass_shares_) n = std::max(n, 1.0);
+  ContactContext ctx = context(dt);
+  ctx.mass_shares = &mass_shares_;
+  const double contacts = contact_model->critical_timestep(ctx, pairs_, walls_);
+  if (!std::isfinite(contacts)) return bond;
+  if (!std::isfinite(bond)) return contacts;
+  return 1.0 / std::sqrt(1.0 / (contacts * contacts) + 1.0 / (bond * bond));
+}
+
 // Contacts stiffen as they load (S ∝ sqrt(δ)), so their bound falls during a run: an automatic
 // step follows it down (never up, so a run does not oscillate between steps); a fixed step that
 // exceeds it would diverge, so the run stops (docs/theory.md §1.3).
 void Simulation::limit_timestep_by_contacts() {
   const double limit = contact_timestep_limit();
+  const double combined = combined_timestep_limit();
   dt_contact_limit_ = std::min(dt_contact_limit_, limit);
+  dt_combined_limit_ = std::min(dt_combined_limit_, combined);
   if (fixed_dt) {
     if (dt > limit) {
       throw RunError(steps_, "time step " + format_number(dt) +
@@ -415,8 +439,17 @@ void Simulation::limit_timestep_by_contacts() {
                                  " s (contacts stiffen under load): lower /time_step/value or use "
                                  "mode auto");
     }
+    if (dt > combined) {
+      throw RunError(steps_, "time step " + format_number(dt) +
+                                 " s exceeds the combined stability limit " +
+                                 format_number(combined) +
+                                 " s of the bonds and contacts acting on the same particles (bond "
+                                 "network " +
+                                 format_number(dt_bond_limit_) +
+                                 " s): lower /time_step/value or use mode auto");
+    }
   } else {
-    dt = std::min(dt, contact_fraction * limit);
+    dt = std::min({dt, contact_fraction * limit, combined});
   }
 }
 

@@ -75,6 +75,7 @@ void Simulation::save_state(StateWriter& out) const {
   out.put(evaluation_);
   out.put(dt_bond_limit_);
   out.put(dt_contact_limit_);
+  out.put(dt_combined_limit_);
   out.put(dt_initial_);
   out.put<std::uint64_t>(removed_);
   out.put(removed_flag_);
@@ -131,6 +132,7 @@ void Simulation::restore_state(StateReader& in) {
   in.get(evaluation_);
   in.get(dt_bond_limit_);
   in.get(dt_contact_limit_);
+  in.get(dt_combined_limit_);
   in.get(dt_initial_);
   removed_ = in.get<std::uint64_t>();
   in.get(removed_flag_);

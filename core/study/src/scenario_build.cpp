@@ -246,7 +246,8 @@ void initialize(Simulation& sim) {
   } catch (const RunError& e) {
     // The initial loads are in place when the checks run: a fixed step above the contacts' bound
     // is the time step's fault, anything else the particles'.
-    const bool step = sim.fixed_dt && sim.dt > sim.contact_timestep_limit();
+    const bool step = sim.fixed_dt && sim.dt > std::min(sim.contact_timestep_limit(),
+                                                        sim.combined_timestep_limit());
     throw InputError(step ? "/time_step/value" : "/particles",
                      "initial state is invalid: " + e.cause());
   }

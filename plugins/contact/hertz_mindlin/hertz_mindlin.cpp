@@ -289,25 +289,28 @@ void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b
 double HertzMindlin::critical_timestep(const ContactContext& ctx, const PairContactBatch& pairs,
                                        const WallContactBatch& walls) const {
   const ParticleStore& p = ctx.particles;
+  // With mass shares n_i (docs/theory.md §1.3) each particle enters with m_i/n_i and I_i/n_i.
+  const auto share = [&](Index i) { return ctx.mass_shares ? (*ctx.mass_shares)[i] : 1.0; };
   double bound = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const Index i = pairs.first[k], j = pairs.second[k];
     const double delta = pairs.overlap[k];
     const double l_i = p.radius[i] - 0.5 * delta, l_j = p.radius[j] - 0.5 * delta;
     const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-    const double inv_m = 1.0 / p.mass[i] + 1.0 / p.mass[j];
-    const double inv_m_t = inv_m + l_i * l_i / p.inertia[i] + l_j * l_j / p.inertia[j];
+    const double n_i = share(i), n_j = share(j);
+    const double inv_m = n_i / p.mass[i] + n_j / p.mass[j];
+    const double inv_m_t = inv_m + n_i * l_i * l_i / p.inertia[i] + n_j * l_j * l_j / p.inertia[j];
     bound = std::min(bound, contact_step_limit(constants(p.material[i], p.material[j]),
                                                r_eff * delta, inv_m, inv_m_t));
   }
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const Index i = walls.particle[k];
     const double l = p.radius[i] - 0.5 * walls.overlap[k];
-    const double inv_m = 1.0 / p.mass[i];
-    bound = std::min(
-        bound,
-        contact_step_limit(constants(p.material[i], ctx.wall_material[walls.wall[k]]),
-                           p.radius[i] * walls.overlap[k], inv_m, inv_m + l * l / p.inertia[i]));
+    const double inv_m = share(i) / p.mass[i];
+    bound = std::min(bound,
+                     contact_step_limit(constants(p.material[i], ctx.wall_material[walls.wall[k]]),
+                                        p.radius[i] * walls.overlap[k], inv_m,
+                                        inv_m + share(i) * l * l / p.inertia[i]));
   }
   return bound;
 }

@@ -138,6 +138,12 @@ class Simulation {
   double contact_timestep_limit() const;
   /// Smallest contact stability bound met so far, s (checked every 16 steps).
   double dt_contact_limit() const { return dt_contact_limit_; }
+  /// The bonds and contacts acting on the same particles together (docs/theory.md §1.3):
+  /// 1/sqrt(1/Δt_b² + 1/Δt_c²) of the bond network's bound and the contact network's (each
+  /// particle's mass shared among its contacts); every step stays at or below it.
+  double combined_timestep_limit() const;
+  /// The smallest combined limit so far, s.
+  double dt_combined_limit() const { return dt_combined_limit_; }
   /// The time step the run started with, s (auto: reduced later when contacts stiffen).
   double dt_initial() const { return dt_initial_; }
 
@@ -190,6 +196,8 @@ class Simulation {
   std::vector<std::uint8_t> removed_flag_;
   double dt_bond_limit_ = std::numeric_limits<double>::infinity();
   double dt_contact_limit_ = std::numeric_limits<double>::infinity();
+  double dt_combined_limit_ = std::numeric_limits<double>::infinity();
+  mutable std::vector<double> mass_shares_;  // scratch of combined_timestep_limit()
   double dt_initial_ = 0.0;
   std::size_t bonds_initial_ = 0;
   std::vector<BreakEvent> new_breaks_;

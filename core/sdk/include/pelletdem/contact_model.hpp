@@ -4,6 +4,7 @@
 /// particle–particle and particle–geometry contact.
 #include <nlohmann/json_fwd.hpp>
 #include <span>
+#include <vector>
 
 #include "pelletdem/contact_batch.hpp"
 #include "pelletdem/materials.hpp"
@@ -18,6 +19,10 @@ struct ContactContext {
   std::span<const Index> wall_material;  ///< material of each geometry
   double dt;                             ///< s, advances the contact histories (0 at t = 0)
   double step_dt = 0.0;                  ///< s, the time step these loads are integrated over
+  /// For critical_timestep() only: when set, each particle's mass and inertia are divided by its
+  /// entry (its number of contacts: the element-eigenvalue partition of its mass among them), so
+  /// the result bounds the contact network, not one contact (docs/theory.md §1.3).
+  const std::vector<double>* mass_shares = nullptr;
 };
 
 class ContactModel : public PluginObject {
@@ -33,8 +38,9 @@ class ContactModel : public PluginObject {
                         WallContactBatch& walls) = 0;
   /// Largest stable time step of the current contacts, s: the smallest over the batch of each
   /// contact's own explicit-integration limit (every load mode, damping included; infinity when
-  /// there are none). The kernel keeps an automatic dt below a fraction of it and stops a fixed dt
-  /// that exceeds it (docs/theory.md §1.3).
+  /// there are none), with the masses of ctx.mass_shares when given. The kernel keeps an automatic
+  /// dt below a fraction of the per-contact limit and every dt below the network limit combined
+  /// with the bonds' (docs/theory.md §1.3).
   virtual double critical_timestep(const ContactContext& ctx, const PairContactBatch& pairs,
                                    const WallContactBatch& walls) const = 0;
 };
