@@ -14,6 +14,7 @@ endif()
 
 option(PELLETDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PELLETDEM_BUILD_TESTS "Build the test suite" ON)
+option(PELLETDEM_FUZZ "Build the libFuzzer targets (clang; the fuzz preset, make fuzz)" OFF)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -27,6 +28,15 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(PELLETDEM_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/pelletdem/plugins)
 set(PELLETDEM_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/pelletdem/plugins)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+if(PELLETDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PELLETDEM_FUZZ needs clang (cmake --preset fuzz)")
+  endif()
+  # Coverage instrumentation everywhere, so libFuzzer sees the parsers' branches.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 if(PELLETDEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

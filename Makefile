@@ -7,7 +7,7 @@ JOBS       ?= $(shell nproc)
 SCENARIO   ?= scenarios/paper/tmw_961_uniaxial_crm1.2.json
 OUT        ?= out/tmw_961_uniaxial
 
-.PHONY: deps configure build run test test-asan tidy format format-check clean study calibrate-all
+.PHONY: deps configure build run test test-asan fuzz tidy format format-check clean study calibrate-all
 
 deps:
 	./scripts/install-deps.sh
@@ -28,6 +28,16 @@ test-asan: deps
 	cmake --preset asan -B $(ASAN_DIR)
 	cmake --build $(ASAN_DIR) -j $(JOBS)
 	ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) -LE long
+
+# libFuzzer over every parser (tests/fuzz/README.md): FUZZ_SECONDS per target (default 600),
+# each from its seed corpus; a finding stops with the input's path (then add it to the corpus).
+FUZZ_SECONDS ?= 600
+FUZZ_DIR     ?= build-fuzz
+fuzz: deps
+	./scripts/install-deps.sh clang libclang-rt-14-dev
+	cmake --preset fuzz -B $(FUZZ_DIR)
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target pelletdem_fuzz
+	./tests/fuzz/run_fuzzers.sh $(FUZZ_DIR) $(FUZZ_SECONDS)
 
 # clang-tidy with the curated checks of .clang-tidy over our own sources (installs clang-tidy
 # from Debian if missing; about 30 s per file on this 2-core machine, so not part of .ci/run).

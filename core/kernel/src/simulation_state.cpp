@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Simulation::save_state / restore_state: the kernel's part of a checkpoint (docs/theory.md §1.4).
 // The order of the writes is the format: a change here changes kCheckpointFormat (study).
+#include <algorithm>
+
 #include "pelletdem/simulation.hpp"
 
 namespace pelletdem {
@@ -151,7 +153,11 @@ void Simulation::restore_state(StateReader& in) {
     } else {
       std::vector<double> state;
       in.get(state);
-      g.object->restore_state(state);
+      try {
+        g.object->restore_state(state);
+      } catch (const std::exception& e) {
+        throw StateFormatError("geometry '" + g.name + "' refused its state: " + e.what());
+      }
     }
     in.get(g.reaction_force);
     in.get(g.max_overlap);
@@ -161,6 +167,12 @@ void Simulation::restore_state(StateReader& in) {
     in.get_same_size(g.touched, "geometry histories");
   }
   neighbors.restore_state(in);
+  const auto in_range = [&](const std::vector<Index>& v) {
+    return std::all_of(v.begin(), v.end(), [&](Index i) { return i < particles.size(); });
+  };
+  if (!in_range(neighbors.first) || !in_range(neighbors.second) ||
+      removed_flag_.size() > particles.size())
+    throw StateFormatError("a particle index is out of range");
 
   const bool bonded = in.get<std::uint8_t>() != 0;
   if (bonded != static_cast<bool>(bond_model))
@@ -182,12 +194,27 @@ void Simulation::restore_state(StateReader& in) {
   if (bonds.second.size() != n || bonds.intact_.size() != n || bonds.force_on_first.size() != n ||
       bonds.modes_ != failure_modes_.size() || bonds.ratios_.size() != n * bonds.modes_)
     throw StateFormatError("the bond columns differ in length or in failure modes");
+  if (!in_range(bonds.first) || !in_range(bonds.second) || bonds.state.size() % std::max<std::size_t>(n, 1) != 0 ||
+      bonds.torque_on_first.size() != n || bonds.force_on_second.size() != n ||
+      bonds.torque_on_second.size() != n)
+    throw StateFormatError("a bond column is out of range");
   std::vector<double> model_state;
   in.get(model_state);
-  bond_model->restore_state(model_state, bonds);
+  try {
+    bond_model->restore_state(model_state, bonds);
+  } catch (const std::exception& e) {
+    throw StateFormatError(std::string("the bond model refused its state: ") + e.what());
+  }
   in.get(excluded_pairs_);
   in.get(bond_offsets_);
   in.get(bond_entries_);
+  const bool lists_valid =
+      bond_offsets_.size() == particles.size() + 1 && bond_offsets_.front() == 0 &&
+      std::is_sorted(bond_offsets_.begin(), bond_offsets_.end()) &&
+      bond_offsets_.back() == bond_entries_.size() &&
+      std::all_of(bond_entries_.begin(), bond_entries_.end(),
+                  [&](std::size_t e) { return (e >> 1) < n; });
+  if (!lists_valid) throw StateFormatError("the per-particle bond lists are inconsistent");
   bonds_initial_ = in.get<std::uint64_t>();
   bonds_removed_ = in.get<std::uint64_t>();
   const auto n_breaks = in.get<std::uint64_t>();

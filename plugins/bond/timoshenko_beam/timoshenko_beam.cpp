@@ -34,6 +34,7 @@
 #include "timoshenko_beam.hpp"
 
 #include <cmath>
+#include <stdexcept>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_stability.hpp>
@@ -199,9 +200,11 @@ std::vector<double> TimoshenkoBeam::save_state() const {
   return {omega_max_, stiffness_damping_beta_};
 }
 
-void TimoshenkoBeam::restore_state(const std::vector<double>& state, const BondStore&) {
-  omega_max_ = state.at(0);
-  stiffness_damping_beta_ = state.at(1);
+void TimoshenkoBeam::restore_state(const std::vector<double>& state, const BondStore& bonds) {
+  if (state.size() != 2 || bonds.state.size() != bonds.size() * kColumns)
+    throw std::invalid_argument("the per-bond state does not match the beam's layout");
+  omega_max_ = state[0];
+  stiffness_damping_beta_ = state[1];
 }
 
 double TimoshenkoBeam::critical_timestep(const ParticleStore&, const BondStore&) const {

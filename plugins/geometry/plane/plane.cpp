@@ -4,6 +4,7 @@
 //   h = (x_i − p_w)·n_w,  δ_n = r_i − h > 0,  contact normal (particle → wall) = −n_w.
 #include <boost/dll/alias.hpp>
 #include <cmath>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <pelletdem/error.hpp>
 #include <pelletdem/geometry.hpp>
@@ -37,7 +38,8 @@ class PlanePlugin final : public Geometry {
     return {plane_.point.x(), plane_.point.y(), plane_.point.z()};  // normal, velocity: constant
   }
   void restore_state(const std::vector<double>& state) override {
-    plane_.point = Vec3(state.at(0), state.at(1), state.at(2));
+    if (state.size() != 3) throw std::invalid_argument("a plane's state is its point (3 values)");
+    plane_.point = Vec3(state[0], state[1], state[2]);
   }
 
  private:

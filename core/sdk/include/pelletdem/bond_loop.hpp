@@ -22,6 +22,7 @@
 /// so results do not depend on the thread count.
 #include <algorithm>
 #include <array>
+#include <stdexcept>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
@@ -147,8 +148,10 @@ class BondLoop : public BondModel {
   std::vector<double> save_state() const override {
     return {omega_max_};
   }
-  void restore_state(const std::vector<double>& state, const BondStore&) override {
-    omega_max_ = state.at(0);
+  void restore_state(const std::vector<double>& state, const BondStore& bonds) override {
+    if (state.size() != 1 || bonds.state.size() != bonds.size() * kStride)
+      throw std::invalid_argument("the per-bond state does not match the law's layout");
+    omega_max_ = state[0];
   }
 
   double strain_energy(const BondStore& bonds) const override {
