@@ -80,6 +80,7 @@ pelletdem_layer(pelletdem_study_objects
   study/src/compression_analysis.cpp
   study/src/compression_protocol.cpp
   study/src/design.cpp
+  study/src/fragments.cpp
   study/src/interruption.cpp
   study/src/json_file.cpp
   study/src/measured_curve.cpp

@@ -3,6 +3,7 @@ include(Catch)
 
 # Test-only plugin libraries for the loader tests (never installed).
 add_subdirectory(fixtures)
+add_subdirectory(fuzz)
 
 # The tests mirror the tree: kernel/, study/, plugins/<name>/ and properties/ (the property
 # suite run over every bond model).
@@ -25,6 +26,7 @@ add_executable(pelletdem_tests
   study/test_scenario_definition.cpp
   study/test_checkpoint.cpp
   study/test_combined_timestep.cpp
+  study/test_fragments.cpp
   plugins/hertz_mindlin/test_hertz_mindlin.cpp
   plugins/hertz_mindlin/test_restitution.cpp
   plugins/hertz_mindlin/test_tangential.cpp

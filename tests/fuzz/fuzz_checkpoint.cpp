@@ -3,15 +3,13 @@
 // version, fingerprint, checksum) and, bypassing the checksum, as the payload restored into a
 // bonded two-plate run, which then takes steps: a restored state is either refused or runs (a
 // RunError is a valid outcome of a nonsense state; a crash is not).
+#include <cstring>
 #include <pelletdem/checkpoint_file.hpp>
 #include <pelletdem/error.hpp>
 #include <pelletdem/plugin_registry.hpp>
 #include <pelletdem/scenario.hpp>
 
-#include <cstring>
-
 #include "fuzz_support.hpp"
-
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static pelletdem::PluginRegistry& registry = *[] {

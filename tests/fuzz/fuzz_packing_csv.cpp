@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Fuzz target: a packing CSV (x,y,z,r[,id] with any header order) → spheres, with the overlap check.
+// Fuzz target: a packing CSV (x,y,z,r[,id] with any header order) → spheres, with the overlap
+// check.
 #include <pelletdem/error.hpp>
 #include <pelletdem/packing_csv.hpp>
 

@@ -17,8 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return r;
   }();
   try {
-    const auto doc =
-        pelletdem::parse_json_strict(std::string(reinterpret_cast<const char*>(data), size), "fuzz");
+    const auto doc = pelletdem::parse_json_strict(
+        std::string(reinterpret_cast<const char*>(data), size), "fuzz");
     const auto scenario = pelletdem::load_scenario(doc, ".", registry);
     const auto* inline_particles = scenario.definition.particles.inline_particles();
     if (inline_particles && inline_particles->size() <= 64) {

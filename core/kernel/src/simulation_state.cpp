@@ -194,9 +194,9 @@ void Simulation::restore_state(StateReader& in) {
   if (bonds.second.size() != n || bonds.intact_.size() != n || bonds.force_on_first.size() != n ||
       bonds.modes_ != failure_modes_.size() || bonds.ratios_.size() != n * bonds.modes_)
     throw StateFormatError("the bond columns differ in length or in failure modes");
-  if (!in_range(bonds.first) || !in_range(bonds.second) || bonds.state.size() % std::max<std::size_t>(n, 1) != 0 ||
-      bonds.torque_on_first.size() != n || bonds.force_on_second.size() != n ||
-      bonds.torque_on_second.size() != n)
+  if (!in_range(bonds.first) || !in_range(bonds.second) ||
+      bonds.state.size() % std::max<std::size_t>(n, 1) != 0 || bonds.torque_on_first.size() != n ||
+      bonds.force_on_second.size() != n || bonds.torque_on_second.size() != n)
     throw StateFormatError("a bond column is out of range");
   std::vector<double> model_state;
   in.get(model_state);
@@ -208,12 +208,12 @@ void Simulation::restore_state(StateReader& in) {
   in.get(excluded_pairs_);
   in.get(bond_offsets_);
   in.get(bond_entries_);
-  const bool lists_valid =
-      bond_offsets_.size() == particles.size() + 1 && bond_offsets_.front() == 0 &&
-      std::is_sorted(bond_offsets_.begin(), bond_offsets_.end()) &&
-      bond_offsets_.back() == bond_entries_.size() &&
-      std::all_of(bond_entries_.begin(), bond_entries_.end(),
-                  [&](std::size_t e) { return (e >> 1) < n; });
+  const bool lists_valid = bond_offsets_.size() == particles.size() + 1 &&
+                           bond_offsets_.front() == 0 &&
+                           std::is_sorted(bond_offsets_.begin(), bond_offsets_.end()) &&
+                           bond_offsets_.back() == bond_entries_.size() &&
+                           std::all_of(bond_entries_.begin(), bond_entries_.end(),
+                                       [&](std::size_t e) { return (e >> 1) < n; });
   if (!lists_valid) throw StateFormatError("the per-particle bond lists are inconsistent");
   bonds_initial_ = in.get<std::uint64_t>();
   bonds_removed_ = in.get<std::uint64_t>();

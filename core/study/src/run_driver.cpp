@@ -16,6 +16,7 @@
 #include "pelletdem/checkpoint_file.hpp"
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
+#include "pelletdem/fragments.hpp"
 #include "pelletdem/interruption.hpp"
 #include "pelletdem/output_directory.hpp"
 #include "pelletdem/safe_text.hpp"
@@ -350,6 +351,19 @@ std::vector<char> checkpoint_payload(const Simulation& sim, const Protocol& prot
   return out.bytes();
 }
 
+/// The end state's spheres and bonds for the fragment analysis (debris that left the domain
+/// included: its spheres stay in the store).
+FragmentInput fragment_input(const Simulation& sim) {
+  FragmentInput in{sim.particles.position, sim.particles.radius, sim.particles.mass, {}, {}, {}, 0};
+  if (sim.bonds_created()) {
+    in.first = sim.bonds.first;
+    in.second = sim.bonds.second;
+    in.intact = sim.bonds.intact();
+    in.bonds_initial = sim.bonds_initial();
+  }
+  return in;
+}
+
 /// FNV-1a of the kernel state: equal for two runs exactly when their states are bit-identical.
 std::string state_hash(const Simulation& sim) {
   StateWriter out;
@@ -552,6 +566,10 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
     }
     const Json protocol_results = protocol.finish(out, sim);
     summary.update(protocol_results);
+    const FragmentAnalysis fragments =
+        analyze_fragments(fragment_input(sim), scenario.definition.analysis.fines_sieve);
+    write_fragments_csv(out.file("fragments.csv"), fragments);
+    summary["fragments"] = fragment_summary(fragments);
     // A KPI that is not a finite number is an error, never a null in a summary that looks done.
     for (const auto& [key, value] : protocol_results.items()) {
       if (value.is_number_float() && !std::isfinite(value.get<double>()))

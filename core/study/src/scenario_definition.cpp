@@ -174,6 +174,8 @@ ScenarioDefinition read_scenario_definition(const Json& doc) {
   def.limits.max_particles = limits.at("max_particles").get<double>();
   def.limits.max_memory = limits.at("max_memory").get<double>();
   def.limits.max_output = limits.at("max_output").get<double>();
+  if (doc.contains("analysis"))
+    def.analysis.fines_sieve = doc["analysis"].value("fines_sieve", def.analysis.fines_sieve);
   return def;
 }
 

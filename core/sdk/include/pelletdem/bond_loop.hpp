@@ -22,12 +22,12 @@
 /// so results do not depend on the thread count.
 #include <algorithm>
 #include <array>
-#include <stdexcept>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
 #include <limits>
 #include <nlohmann/json_fwd.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 

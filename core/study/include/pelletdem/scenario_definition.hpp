@@ -113,6 +113,11 @@ struct ProtocolDefinition {
   std::optional<CompressionSettings> compression;
 };
 
+/// `/analysis`: the end-of-run analyses of every run.
+struct AnalysisDefinition {
+  double fines_sieve = 3.15e-3;  ///< m, the sieve of the fines fraction (ISO 17831-1: 3.15 mm)
+};
+
 struct ScenarioDefinition {
   std::string name;
   std::uint64_t seed = 1;
@@ -132,6 +137,7 @@ struct ScenarioDefinition {
   StopDefinition stop;
   OutputDefinition output;
   LimitsDefinition limits;
+  AnalysisDefinition analysis;
 };
 
 /// Reads a schema-valid document with its defaults filled. The presence rules the schema
