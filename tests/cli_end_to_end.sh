@@ -272,6 +272,7 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 d["name"] = "medium_pellet"
 d["protocol"]["closing_speed"] = 0.01
+d["stop"] = {"max_wall_time": 3600}  # a wall-time stop would differ between two runs
 d["output"] = {"vtk_frames": 3, "force_samples": 2000}
 json.dump(d, open(sys.argv[2], "w"))
 EOF

@@ -40,7 +40,10 @@ if [[ -n $mpirun ]]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
   "$pelletdem" sweep "$fixtures/small_pellet_sweep.json" --out "$work/jobs" --jobs 2 --quiet ||
     fail "sweep --jobs 2 exited with $?"
-  timeout 300 "$mpirun" --oversubscribe -n 2 "$pelletdem" sweep "$fixtures/small_pellet_sweep.json" \
+  # Open MPI leaks at MPI_Finalize (its own and its dlclosed components'): a sanitizer build
+  # checks everything else of the ranks, not those leaks.
+  export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
+  timeout 300 "$mpirun" --oversubscribe -x ASAN_OPTIONS -n 2 "$pelletdem" sweep "$fixtures/small_pellet_sweep.json" \
     --out "$work/mpi" --quiet >"$work/mpi.log" 2>&1 || fail "mpirun sweep exited with $?: $(tail -5 "$work/mpi.log")"
   same_table "$work/jobs/sweep.csv" "$work/mpi/sweep.csv" || fail "the MPI sweep differs from --jobs 2"
   echo "sweep_cli: MPI sweep (2 ranks) equals the --jobs 2 sweep"

@@ -25,6 +25,7 @@ const fs::path kFixtures = fs::path(PELLETDEM_SOURCE_DIR) / "tests" / "fixtures"
 /// The 120-sphere pellet of the sweep fixtures, with VTK frames so every output kind is compared.
 Json pellet() {
   Json doc = pelletdem::read_json_file(kFixtures / "small_pellet_uniaxial.json");
+  doc["stop"] = {{"max_wall_time", 3600}};  // no wall-time stop: slow (sanitizer) builds too
   doc["output"] = {{"vtk_frames", 5}, {"force_samples", 400}};
   return doc;
 }

@@ -20,6 +20,7 @@ const fs::path kFixtures = fs::path(PELLETDEM_SOURCE_DIR) / "tests" / "fixtures"
 
 Json run_with_step(const Json& time_step, const std::string& name) {
   Json doc = pelletdem::read_json_file(kFixtures / "small_pellet_uniaxial.json");
+  doc["stop"] = {{"max_wall_time", 3600}};  // no wall-time stop: slow (sanitizer) builds too
   doc["time_step"] = time_step;
   auto& registry = pelletdem::test::builtin_registry();
   const auto scenario = pelletdem::load_scenario(doc, kFixtures, registry);

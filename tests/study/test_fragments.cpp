@@ -126,8 +126,9 @@ TEST_CASE("every run reports its fragments; a compressed pellet's damage matches
           "[fragments]") {
   const auto fixtures = std::filesystem::path(PELLETDEM_SOURCE_DIR) / "tests/fixtures/sweep";
   auto& registry = pelletdem::test::builtin_registry();
-  const auto scenario = pelletdem::load_scenario(
-      pelletdem::read_json_file(fixtures / "small_pellet_uniaxial.json"), fixtures, registry);
+  auto doc = pelletdem::read_json_file(fixtures / "small_pellet_uniaxial.json");
+  doc["stop"] = {{"max_wall_time", 3600}};  // no wall-time stop: slow (sanitizer) builds too
+  const auto scenario = pelletdem::load_scenario(doc, fixtures, registry);
   auto run = pelletdem::build_run(scenario, registry);
   pelletdem::RunOptions options;
   options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_fragments_run";

@@ -43,6 +43,7 @@ class StateWriter {
 
  private:
   void append(const void* data, std::size_t n) {
+    if (n == 0) return;  // an empty vector's data() may be null
     const auto* p = static_cast<const char*>(data);
     bytes_.insert(bytes_.end(), p, p + n);
   }
@@ -91,6 +92,7 @@ class StateReader {
  private:
   void take(void* out, std::size_t n) {
     if (n > size_ - at_) throw StateFormatError("the data ends early (truncated or corrupted)");
+    if (n == 0) return;  // an empty vector's data() may be null
     std::memcpy(out, data_ + at_, n);
     at_ += n;
   }
