@@ -34,10 +34,10 @@
 #include "timoshenko_beam.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_stability.hpp>
+#include <stdexcept>
 
 #include "beam_kernel.hpp"
 

@@ -4,10 +4,10 @@
 //   h = (x_i − p_w)·n_w,  δ_n = r_i − h > 0,  contact normal (particle → wall) = −n_w.
 #include <boost/dll/alias.hpp>
 #include <cmath>
-#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <pelletdem/error.hpp>
 #include <pelletdem/geometry.hpp>
+#include <stdexcept>
 
 extern const char pelletdem_schema_plane[];
 
