@@ -8,64 +8,56 @@
 namespace pelletdem {
 namespace {
 
-void save_particles(const ParticleStore& p, StateWriter& out) {
-  out.put(p.position);
-  out.put(p.velocity);
-  out.put(p.angular_velocity);
-  out.put(p.force);
-  out.put(p.torque);
-  out.put(p.radius);
-  out.put(p.mass);
-  out.put(p.inv_mass);
-  out.put(p.inertia);
-  out.put(p.inv_inertia);
-  out.put(p.material);
-  out.put(p.kinematic);
-  out.put(p.id);
+// One field list serves both directions (the order of the list is the format): io() writes with
+// a StateWriter and reads with a StateReader; a column read back must keep the length the
+// rebuilt run has.
+template <class T>
+void io(StateWriter& out, const T& value) {
+  out.put(value);
+}
+template <class T>
+void io(StateReader& in, T& value) {
+  in.get(value);
+}
+template <class T>
+void io_column(StateWriter& out, const std::vector<T>& column) {
+  out.put(column);
+}
+template <class T>
+void io_column(StateReader& in, std::vector<T>& column) {
+  in.get_same_size(column, "particles");
 }
 
-void restore_particles(ParticleStore& p, StateReader& in) {
-  in.get_same_size(p.position, "particles");
-  in.get_same_size(p.velocity, "particles");
-  in.get_same_size(p.angular_velocity, "particles");
-  in.get_same_size(p.force, "particles");
-  in.get_same_size(p.torque, "particles");
-  in.get_same_size(p.radius, "particles");
-  in.get_same_size(p.mass, "particles");
-  in.get_same_size(p.inv_mass, "particles");
-  in.get_same_size(p.inertia, "particles");
-  in.get_same_size(p.inv_inertia, "particles");
-  in.get_same_size(p.material, "particles");
-  in.get_same_size(p.kinematic, "particles");
-  in.get_same_size(p.id, "particles");
+template <class Archive, class Store>  // Store: ParticleStore, const when writing
+void particle_fields(Archive& a, Store& p) {
+  io_column(a, p.position);
+  io_column(a, p.velocity);
+  io_column(a, p.angular_velocity);
+  io_column(a, p.force);
+  io_column(a, p.torque);
+  io_column(a, p.radius);
+  io_column(a, p.mass);
+  io_column(a, p.inv_mass);
+  io_column(a, p.inertia);
+  io_column(a, p.inv_inertia);
+  io_column(a, p.material);
+  io_column(a, p.kinematic);
+  io_column(a, p.id);
 }
 
-void save_break(const BreakRecord& r, StateWriter& out) {
-  out.put<std::uint64_t>(r.event.bond);
-  out.put(r.event.modes);
-  out.put(r.event.measure);
-  out.put(r.event.limit);
-  out.put(r.event.released_energy);
-  out.put(r.time);
-  out.put(r.step);
-  out.put(r.id_first);
-  out.put(r.id_second);
-  out.put(r.midpoint);
-}
-
-BreakRecord restore_break(StateReader& in) {
-  BreakRecord r;
-  r.event.bond = in.get<std::uint64_t>();
-  in.get(r.event.modes);
-  in.get(r.event.measure);
-  in.get(r.event.limit);
-  in.get(r.event.released_energy);
-  in.get(r.time);
-  in.get(r.step);
-  in.get(r.id_first);
-  in.get(r.id_second);
-  in.get(r.midpoint);
-  return r;
+template <class Archive, class Record>  // Record: BreakRecord, const when writing
+void break_fields(Archive& a, Record& r) {
+  static_assert(sizeof(r.event.bond) == sizeof(std::uint64_t));
+  io(a, r.event.bond);
+  io(a, r.event.modes);
+  io(a, r.event.measure);
+  io(a, r.event.limit);
+  io(a, r.event.released_energy);
+  io(a, r.time);
+  io(a, r.step);
+  io(a, r.id_first);
+  io(a, r.id_second);
+  io(a, r.midpoint);
 }
 
 }  // namespace
@@ -81,7 +73,7 @@ void Simulation::save_state(StateWriter& out) const {
   out.put(dt_initial_);
   out.put<std::uint64_t>(removed_);
   out.put(removed_flag_);
-  save_particles(particles, out);
+  particle_fields(out, particles);
 
   out.put<std::uint64_t>(geometry.size());
   for (const GeometryEntry& g : geometry) {
@@ -123,7 +115,7 @@ void Simulation::save_state(StateWriter& out) const {
     out.put<std::uint64_t>(bonds_initial_);
     out.put<std::uint64_t>(bonds_removed_);
     out.put<std::uint64_t>(breaks.size());
-    for (const BreakRecord& r : breaks) save_break(r, out);
+    for (const BreakRecord& r : breaks) break_fields(out, r);
   }
 }
 
@@ -138,7 +130,7 @@ void Simulation::restore_state(StateReader& in) {
   in.get(dt_initial_);
   removed_ = in.get<std::uint64_t>();
   in.get(removed_flag_);
-  restore_particles(particles, in);
+  particle_fields(in, particles);
 
   if (in.get<std::uint64_t>() != geometry.size())
     throw StateFormatError("the checkpoint has another number of geometries");
@@ -220,7 +212,8 @@ void Simulation::restore_state(StateReader& in) {
   const auto n_breaks = in.get<std::uint64_t>();
   if (n_breaks > n) throw StateFormatError("more breaks than bonds");
   breaks.clear();
-  for (std::uint64_t k = 0; k < n_breaks; ++k) breaks.push_back(restore_break(in));
+  breaks.resize(n_breaks);
+  for (BreakRecord& r : breaks) break_fields(in, r);
 }
 
 }  // namespace pelletdem

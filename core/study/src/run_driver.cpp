@@ -11,6 +11,7 @@
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <utility>
 
 #include "pelletdem/build_info.hpp"
 #include "pelletdem/checkpoint_file.hpp"
@@ -330,24 +331,36 @@ namespace {
 struct DriverState {
   double planned_steps = 0.0;
   std::uint64_t vtk_every = 0, force_every = 0;
-  double wall_before = 0.0;  ///< s spent by earlier segments of a resumed run
+  std::uint64_t forces_bytes = 0;  ///< length of forces.csv at the checkpoint
+  double wall_before = 0.0;        ///< s spent by earlier segments of a resumed run
   double logged_dt = 0.0;
   std::uint64_t resumed_from = 0;  ///< step of the checkpoint this segment started from (0: none)
 };
 
-std::vector<char> checkpoint_payload(const Simulation& sim, const Protocol& protocol,
-                                     const DriverState& d, std::uint64_t forces_bytes,
-                                     const VtkSeries& vtk, double wall) {
+// The driver's part of a checkpoint: one field list for both directions (its order is the format).
+void io(StateWriter& out, const auto& value) {
+  out.put(value);
+}
+void io(StateReader& in, auto& value) {
+  in.get(value);
+}
+template <class Archive, class State>  // State: DriverState, const when writing
+void driver_fields(Archive& a, State& d) {
+  io(a, d.planned_steps);
+  io(a, d.vtk_every);
+  io(a, d.force_every);
+  io(a, d.forces_bytes);
+  io(a, d.wall_before);
+  io(a, d.logged_dt);
+}
+
+std::vector<char> checkpoint_payload(const Simulation& sim, const Protocol& protocol, DriverState d,
+                                     const VtkSeries& vtk) {
   StateWriter out;
   sim.save_state(out);
   protocol.save_state(out);
-  out.put(d.planned_steps);
-  out.put(d.vtk_every);
-  out.put(d.force_every);
-  out.put(forces_bytes);
+  driver_fields(out, std::as_const(d));
   vtk.save_state(out);
-  out.put(wall);
-  out.put(d.logged_dt);
   return out.bytes();
 }
 
@@ -412,24 +425,18 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   if (options.resume) {
     const std::vector<char> payload = read_checkpoint_file(checkpoint_file, fingerprint);
     StateReader in(payload.data(), payload.size());
-    std::uint64_t forces_bytes = 0;
     try {
       sim.restore_state(in);
       protocol.restore_state(in);
-      in.get(d.planned_steps);
-      in.get(d.vtk_every);
-      in.get(d.force_every);
-      in.get(forces_bytes);
+      driver_fields(in, d);
       vtk.restore_state(in);
-      in.get(d.wall_before);
-      in.get(d.logged_dt);
       if (!in.at_end()) throw StateFormatError("it has bytes after the run driver's state");
     } catch (const StateFormatError& e) {
       throw InputError("--resume", "checkpoint '" + checkpoint_file.string() +
                                        "' does not match this scenario: " + e.what());
     }
     d.resumed_from = sim.steps();
-    forces.emplace(out.file("forces.csv"), forces_bytes);
+    forces.emplace(out.file("forces.csv"), d.forces_bytes);
   } else {
     forces.emplace(out.file("forces.csv"), sim);
     const auto every = [&](std::uint64_t count) {
@@ -465,8 +472,11 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
     return d.wall_before + std::chrono::duration<double>(Clock::now() - t0).count();
   };
   const auto write_checkpoint = [&] {
+    DriverState now = d;  // as a resumed segment will start: at this length and wall time
+    now.forces_bytes = forces->size();
+    now.wall_before = elapsed();
     write_checkpoint_file(checkpoint_file, fingerprint,
-                          checkpoint_payload(sim, protocol, d, forces->size(), vtk, elapsed()));
+                          checkpoint_payload(sim, protocol, now, vtk));
     last_checkpoint = Clock::now();
   };
   if (!options.resume) {
