@@ -30,28 +30,31 @@ Json pellet() {
   return doc;
 }
 
-Json run_in(const fs::path& dir, const Json& doc, std::uint64_t interrupt_at = 0) {
-  auto& registry = pelletdem::test::builtin_registry();
-  const auto scenario = pelletdem::load_scenario(doc, kFixtures, registry);
-  auto run = pelletdem::build_run(scenario, registry);
-  RunOptions options;
-  options.out_dir = dir;
+/// Runs `scenario` into options.out_dir (quiet), as `pelletdem run` does.
+Json run_scenario(const pelletdem::Scenario& scenario, RunOptions options) {
+  auto run = pelletdem::build_run(scenario, pelletdem::test::builtin_registry());
   options.quiet = true;
-  options.overwrite = true;
-  options.interrupt_at_step = interrupt_at;
   return pelletdem::run_simulation(scenario, run, options);
 }
 
-Json resume(const fs::path& dir, int threads = 1) {
-  auto& registry = pelletdem::test::builtin_registry();
-  const auto scenario = pelletdem::load_scenario_file(dir / "scenario.json", registry);
-  auto run = pelletdem::build_run(scenario, registry);
+Json run_in(const fs::path& dir, const Json& doc, std::uint64_t interrupt_at = 0) {
   RunOptions options;
   options.out_dir = dir;
-  options.quiet = true;
+  options.overwrite = true;
+  options.interrupt_at_step = interrupt_at;
+  return run_scenario(pelletdem::load_scenario(doc, kFixtures, pelletdem::test::builtin_registry()),
+                      options);
+}
+
+/// `pelletdem run --resume DIR`: the scenario the first segment wrote, continued.
+Json resume(const fs::path& dir, int threads = 1) {
+  RunOptions options;
+  options.out_dir = dir;
   options.resume = true;
   options.threads = threads;
-  return pelletdem::run_simulation(scenario, run, options);
+  return run_scenario(
+      pelletdem::load_scenario_file(dir / "scenario.json", pelletdem::test::builtin_registry()),
+      options);
 }
 
 std::string bytes_of(const fs::path& file) {
