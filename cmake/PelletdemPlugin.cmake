@@ -31,7 +31,10 @@ function(pelletdem_add_plugin)
   # Installed next to the core as lib/pelletdem/plugins: the core is two levels up.
   set_target_properties(${P_NAME} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
   # A plugin with an unresolved symbol must fail to link, not at dlopen time.
-  target_link_options(${P_NAME} PRIVATE -Wl,--no-undefined)
+  # (Not in a clang sanitizer build: its runtime is linked into the executable only.)
+  if(NOT PELLETDEM_FUZZ)
+    target_link_options(${P_NAME} PRIVATE -Wl,--no-undefined)
+  endif()
   set_target_properties(${P_NAME} PROPERTIES PREFIX "lib"
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   if(PELLETDEM_PLUGIN_OUTPUT_DIR)

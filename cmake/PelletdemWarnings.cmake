@@ -7,4 +7,8 @@ function(pelletdem_target_warnings target)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     target_compile_options(${target} PRIVATE -Wno-error=restrict)
   endif()
+  # A clang fuzzing build (PELLETDEM_FUZZ) reports but does not stop on warnings gcc does not give.
+  if(PELLETDEM_FUZZ)
+    target_compile_options(${target} PRIVATE -Wno-error -Wno-unknown-pragmas)
+  endif()
 endfunction()
