@@ -8,17 +8,9 @@
 namespace pelletdem {
 namespace {
 
-// One field list serves both directions (the order of the list is the format): io() writes with
-// a StateWriter and reads with a StateReader; a column read back must keep the length the
-// rebuilt run has.
-template <class T>
-void io(StateWriter& out, const T& value) {
-  out.put(value);
-}
-template <class T>
-void io(StateReader& in, T& value) {
-  in.get(value);
-}
+// One field list serves both directions (the order of the list is the format): a.io() writes
+// with a StateWriter and reads with a StateReader; a particle column read back must keep the
+// length the rebuilt run has.
 template <class T>
 void io_column(StateWriter& out, const std::vector<T>& column) {
   out.put(column);
@@ -48,16 +40,16 @@ void particle_fields(Archive& a, Store& p) {
 template <class Archive, class Record>  // Record: BreakRecord, const when writing
 void break_fields(Archive& a, Record& r) {
   static_assert(sizeof(r.event.bond) == sizeof(std::uint64_t));
-  io(a, r.event.bond);
-  io(a, r.event.modes);
-  io(a, r.event.measure);
-  io(a, r.event.limit);
-  io(a, r.event.released_energy);
-  io(a, r.time);
-  io(a, r.step);
-  io(a, r.id_first);
-  io(a, r.id_second);
-  io(a, r.midpoint);
+  a.io(r.event.bond);
+  a.io(r.event.modes);
+  a.io(r.event.measure);
+  a.io(r.event.limit);
+  a.io(r.event.released_energy);
+  a.io(r.time);
+  a.io(r.step);
+  a.io(r.id_first);
+  a.io(r.id_second);
+  a.io(r.midpoint);
 }
 
 }  // namespace

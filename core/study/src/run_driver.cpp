@@ -338,20 +338,14 @@ struct DriverState {
 };
 
 // The driver's part of a checkpoint: one field list for both directions (its order is the format).
-void io(StateWriter& out, const auto& value) {
-  out.put(value);
-}
-void io(StateReader& in, auto& value) {
-  in.get(value);
-}
 template <class Archive, class State>  // State: DriverState, const when writing
 void driver_fields(Archive& a, State& d) {
-  io(a, d.planned_steps);
-  io(a, d.vtk_every);
-  io(a, d.force_every);
-  io(a, d.forces_bytes);
-  io(a, d.wall_before);
-  io(a, d.logged_dt);
+  a.io(d.planned_steps);
+  a.io(d.vtk_every);
+  a.io(d.force_every);
+  a.io(d.forces_bytes);
+  a.io(d.wall_before);
+  a.io(d.logged_dt);
 }
 
 std::vector<char> checkpoint_payload(const Simulation& sim, const Protocol& protocol, DriverState d,

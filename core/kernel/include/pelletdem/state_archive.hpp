@@ -35,6 +35,12 @@ class StateWriter {
     put<std::uint64_t>(values.size());
     append(static_cast<const void*>(values.data()), values.size() * sizeof(T));
   }
+  /// The direction-neutral name: one field list (`a.io(x)` for each field) serves a writer and
+  /// a reader alike, so the write and read orders cannot drift apart.
+  template <class T>
+  void io(const T& value) {
+    put(value);
+  }
   void put(const std::string& text) {
     put<std::uint64_t>(text.size());
     append(text.data(), text.size());
@@ -76,6 +82,10 @@ class StateReader {
     if (n > size_ - at_) throw StateFormatError("a string is longer than the data left");
     text.assign(data_ + at_, n);
     at_ += n;
+  }
+  template <class T>
+  void io(T& value) {
+    get(value);
   }
   /// A vector read back must have the length the rebuilt run already has (the same scenario).
   template <RawArchivable T>
