@@ -79,6 +79,7 @@ pelletdem_layer(pelletdem_study_objects
   study/src/calibration_spec.cpp
   study/src/compression_analysis.cpp
   study/src/compression_protocol.cpp
+  study/src/impact_protocol.cpp
   study/src/design.cpp
   study/src/fragments.cpp
   study/src/interruption.cpp

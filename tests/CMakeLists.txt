@@ -27,6 +27,7 @@ add_executable(pelletdem_tests
   study/test_checkpoint.cpp
   study/test_combined_timestep.cpp
   study/test_fragments.cpp
+  study/test_impact.cpp
   plugins/hertz_mindlin/test_hertz_mindlin.cpp
   plugins/hertz_mindlin/test_restitution.cpp
   plugins/hertz_mindlin/test_tangential.cpp

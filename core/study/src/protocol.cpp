@@ -2,6 +2,7 @@
 #include "pelletdem/protocol.hpp"
 
 #include "pelletdem/compression_protocol.hpp"
+#include "pelletdem/impact_protocol.hpp"
 #include "pelletdem/simulation.hpp"
 
 namespace pelletdem {
@@ -24,7 +25,9 @@ class FreeProtocol final : public Protocol {
 
 }  // namespace
 
-std::unique_ptr<Protocol> make_protocol(const ProtocolDefinition& protocol, Simulation& sim) {
+std::unique_ptr<Protocol> make_protocol(const ProtocolDefinition& protocol, double fines_sieve,
+                                        Simulation& sim) {
+  if (protocol.impact) return std::make_unique<ImpactProtocol>(*protocol.impact, fines_sieve, sim);
   if (!protocol.compression) return std::make_unique<FreeProtocol>();
   return std::make_unique<CompressionProtocol>(*protocol.compression, sim);
 }

@@ -265,8 +265,9 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
   add_materials(def, *sim);
   add_particles(def, scenario.base_dir, registry, *sim);
   add_models(def, registry, *sim);
-  auto protocol = make_protocol(def.protocol, *sim);  // may add plates
   sim->gravity = def.gravity;
+  // May add plates; an impact turns and launches the pellet (before its bonds form).
+  auto protocol = make_protocol(def.protocol, def.analysis.fines_sieve, *sim);
   sim->neighbors.set_skin(def.neighbor_skin_fraction * smallest_radius(sim->particles));
   set_time_step(def.time_step, *sim);
   create_initial_bonds(*sim);

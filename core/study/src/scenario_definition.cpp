@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/scenario_definition.hpp"
 
+#include <cmath>
+
 #include "pelletdem/error.hpp"
 
 namespace pelletdem {
@@ -76,11 +78,59 @@ std::optional<BondDefinition> bond(const Json& b) {
   return def;
 }
 
-ProtocolDefinition protocol(const Json& j) {
+/// Keys of the impact protocol (no schema defaults: their defaults are ImpactSettings').
+constexpr const char* kImpactKeys[] = {
+    "impact_velocity",        "drop_height",  "orientation",
+    "orientation_seed",       "gap",          "max_time",
+    "separation_time",        "sample_every", "rest_energy_fraction",
+    "broken_largest_fraction"};
+
+ImpactSettings impact(const Json& j, std::uint64_t seed, const Vec3& gravity) {
+  ImpactSettings s;
+  s.plate_material = j.at("plate_material").get<std::string>();
+  const bool speed = j.contains("impact_velocity"), drop = j.contains("drop_height");
+  if (speed == drop)
+    throw InputError("/protocol", "an impact needs exactly one of impact_velocity and drop_height");
+  if (drop) {
+    if (gravity.norm() == 0.0)
+      throw InputError("/protocol/drop_height", "needs /gravity (a drop falls under gravity)");
+    s.drop_height = j["drop_height"].get<double>();
+    s.impact_speed = std::sqrt(2.0 * gravity.norm() * *s.drop_height);
+  } else {
+    s.impact_speed = j["impact_velocity"].get<double>();
+  }
+  const std::string orientation = j.value("orientation", "axial");
+  s.orientation = orientation == "lateral"  ? ImpactOrientation::lateral
+                  : orientation == "random" ? ImpactOrientation::random
+                                            : ImpactOrientation::axial;
+  s.orientation_seed = j.value("orientation_seed", seed);
+  s.gap = j.value("gap", s.gap);
+  s.max_time = j.value("max_time", s.max_time);
+  s.separation_time = j.value("separation_time", s.separation_time);
+  s.sample_every = j.value("sample_every", s.sample_every);
+  s.rest_energy_fraction = j.value("rest_energy_fraction", s.rest_energy_fraction);
+  s.broken_largest_fraction = j.value("broken_largest_fraction", s.broken_largest_fraction);
+  if (drop && *s.drop_height <= s.gap)
+    throw InputError("/protocol/drop_height",
+                     "must exceed /protocol/gap (" + std::to_string(s.gap) + " m)");
+  return s;
+}
+
+ProtocolDefinition protocol(const Json& j, std::uint64_t seed, const Vec3& gravity) {
   ProtocolDefinition def;
-  if (j.at("type") == "free") return def;
+  const std::string type = j.at("type").get<std::string>();
+  if (type != "impact") {
+    for (const char* key : kImpactKeys)
+      if (j.contains(key))
+        throw InputError(std::string("/protocol/") + key, "is a key of the impact protocol only");
+  }
+  if (type == "free") return def;
   if (!j.contains("plate_material"))
-    throw InputError("/protocol/plate_material", "is required for a compression protocol");
+    throw InputError("/protocol/plate_material", "is required for a " + type + " protocol");
+  if (type == "impact") {
+    def.impact = impact(j, seed, gravity);
+    return def;
+  }
   CompressionSettings s;
   s.diametrical = j.at("type") == "diametrical";
   s.closing_speed = j.at("closing_speed").get<double>();
@@ -162,7 +212,7 @@ ScenarioDefinition read_scenario_definition(const Json& doc) {
         g.at("name").get<std::string>(), g.at("material").get<std::string>(), model_reference(g)});
   }
   def.gravity = vec3(doc.at("gravity"));
-  def.protocol = protocol(doc.at("protocol"));
+  def.protocol = protocol(doc.at("protocol"), def.seed, def.gravity);
   def.time_step = time_step(doc.at("time_step"));
   def.neighbor_skin_fraction = doc.at("neighbor").at("skin_fraction").get<double>();
   def.domain = domain(doc);

@@ -35,6 +35,15 @@ constexpr KpiColumn kKpiColumns[] = {
     {"steps", "/steps"},
     {"dt_s", "/dt_s"},
     {"max_kinetic_to_bond_energy", "/max_kinetic_to_bond_energy_10pct_to_peak"},
+    {"impact_velocity_m_per_s", "/impact_velocity_m_per_s"},
+    {"mass_specific_impact_energy_J_per_kg", "/mass_specific_impact_energy_J_per_kg"},
+    {"max_contact_force_N", "/max_contact_force_N"},
+    {"contact_duration_s", "/contact_duration_s"},
+    {"restitution_largest_fragment", "/restitution_largest_fragment"},
+    {"fragments", "/fragments/count"},
+    {"largest_fragment_mass_fraction", "/fragments/largest_mass_fraction"},
+    {"fines_mass_fraction", "/fragments/fines_mass_fraction"},
+    {"damage_fraction", "/fragments/damage_fraction"},
     {"wall_time_s", "/wall_time_s"},
 };
 

@@ -3,7 +3,8 @@
 /// Loading protocols: what drives a run and decides when it is over. `free`
 /// only runs to the stop criteria; `uniaxial` and `diametrical` (docs/theory.md §7) place
 /// two plates, close them, sample the plate forces into a stress–strain curve
-/// and stop when the specimen has failed.
+/// and stop when the specimen has failed; `impact` (§7.8) launches the pellet at a fixed plate
+/// and stops when the fragments rebound or come to rest.
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -45,8 +46,10 @@ class Protocol {
   virtual nlohmann::json finish(OutputDirectory& out, const Simulation& sim) = 0;
 };
 
-/// Makes the scenario's protocol; compression protocols add their kernel-owned plates to `sim`
-/// (Simulation::add_plate, before initialize()).
-std::unique_ptr<Protocol> make_protocol(const ProtocolDefinition& protocol, Simulation& sim);
+/// Makes the scenario's protocol; compression and impact protocols add their kernel-owned plates
+/// to `sim` (Simulation::add_plate, before initialize()); an impact also turns, places and
+/// launches the pellet. `fines_sieve` (m): the sieve of the impact's breakage check.
+std::unique_ptr<Protocol> make_protocol(const ProtocolDefinition& protocol, double fines_sieve,
+                                        Simulation& sim);
 
 }  // namespace pelletdem

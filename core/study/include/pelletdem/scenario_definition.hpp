@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "pelletdem/compression_settings.hpp"
+#include "pelletdem/impact_settings.hpp"
 #include "pelletdem/types.hpp"
 
 namespace pelletdem {
@@ -108,9 +109,10 @@ struct LimitsDefinition {
   double max_output = 50.0 * 1024 * 1024 * 1024;  ///< bytes
 };
 
-/// `/protocol`: free (no compression) or a compression with its settings.
+/// `/protocol`: free (neither), a compression or an impact, with its settings.
 struct ProtocolDefinition {
   std::optional<CompressionSettings> compression;
+  std::optional<ImpactSettings> impact;
 };
 
 /// `/analysis`: the end-of-run analyses of every run.

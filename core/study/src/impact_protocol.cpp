@@ -1,0 +1,338 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/impact_protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "pelletdem/error.hpp"
+#include "pelletdem/format.hpp"
+#include "pelletdem/random.hpp"
+#include "pelletdem/safe_text.hpp"
+#include "pelletdem/simulation.hpp"
+
+namespace pelletdem {
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr std::uint64_t kOrientationStream = 0x6f7269656e74ULL;  // "orient"
+
+const char* orientation_name(ImpactOrientation o) {
+  switch (o) {
+    case ImpactOrientation::axial:
+      return "axial";
+    case ImpactOrientation::lateral:
+      return "lateral";
+    case ImpactOrientation::random:
+      return "random";
+  }
+  return "axial";
+}
+
+/// The rotation that turns the pellet's axis (z) to its orientation against direction d.
+Eigen::Quaterniond orientation_rotation(const ImpactSettings& s, const Vec3& d) {
+  const Vec3 axis = Vec3::UnitZ();
+  switch (s.orientation) {
+    case ImpactOrientation::axial:
+      return Eigen::Quaterniond::FromTwoVectors(axis, d);
+    case ImpactOrientation::lateral: {
+      Vec3 across = d.cross(Vec3::UnitX());
+      if (across.norm() < 0.1) across = d.cross(Vec3::UnitY());
+      return Eigen::Quaterniond::FromTwoVectors(axis, across.normalized());
+    }
+    case ImpactOrientation::random: {
+      KeyedRng rng(hash_combine(s.orientation_seed, kOrientationStream));
+      const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
+      return uniform_rotation(u1, u2, u3);
+    }
+  }
+  return Eigen::Quaterniond::Identity();
+}
+
+FragmentInput fragment_input_of(const Simulation& sim) {
+  FragmentInput in{sim.particles.position, sim.particles.radius, sim.particles.mass, {}, {}, {}, 0};
+  if (sim.bonds_created()) {
+    in.first = sim.bonds.first;
+    in.second = sim.bonds.second;
+    in.intact = sim.bonds.intact();
+    in.bonds_initial = sim.bonds_initial();
+  }
+  return in;
+}
+
+}  // namespace
+
+Eigen::Quaterniond uniform_rotation(double u1, double u2, double u3) {
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  const double t2 = 2.0 * kPi * u2, t3 = 2.0 * kPi * u3;
+  return Eigen::Quaterniond(b * std::cos(t3), a * std::sin(t2), a * std::cos(t2), b * std::sin(t3))
+      .normalized();
+}
+
+ImpactProtocol::ImpactProtocol(ImpactSettings settings, double fines_sieve, Simulation& sim)
+    : s_(std::move(settings)), fines_sieve_(fines_sieve) {
+  const double g = sim.gravity.norm();
+  direction_ = g > 0.0 ? Vec3(sim.gravity / g) : Vec3(-Vec3::UnitZ());
+  auto& p = sim.particles;
+  Vec3 centre = Vec3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    centre += p.mass[i] * p.position[i];
+    total_mass_ += p.mass[i];
+  }
+  centre /= total_mass_;
+  const Eigen::Matrix3d turn = orientation_rotation(s_, direction_).toRotationMatrix();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.position[i] = centre + turn * (p.position[i] - centre);
+  // The plate: normal −d, `gap` beyond the sphere reaching furthest along d.
+  double front = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    front = std::max(front, p.position[i].dot(direction_) + p.radius[i]);
+  const Index material = *sim.materials.find(s_.plate_material);
+  plate_ = sim.add_plate("target", material,
+                         Plane{(front + s_.gap) * direction_, -direction_, Vec3::Zero()});
+  // Speed at t = 0 such that it is the impact speed at the first touch (gravity along d).
+  const double g_along = sim.gravity.dot(direction_);
+  const double v2 = s_.impact_speed * s_.impact_speed - 2.0 * g_along * s_.gap;
+  if (v2 < 0.0)
+    throw InputError("/protocol/gap", "the pellet cannot reach the impact speed over this gap");
+  const Vec3 v0 = std::sqrt(v2) * direction_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kinematic[i]) continue;
+    p.velocity[i] = v0;
+    p.angular_velocity[i] = Vec3::Zero();
+  }
+  next_sample_ = s_.sample_every;
+}
+
+FragmentAnalysis ImpactProtocol::fragments(const Simulation& sim) const {
+  return analyze_fragments(fragment_input_of(sim), fines_sieve_);
+}
+
+RunStatus ImpactProtocol::status() const {
+  if (finished_ || last_sim_ == nullptr) return status_;
+  // Stopped from outside (end_time, max_steps): broken or not by the state reached.
+  return fragments(*last_sim_).largest_mass_fraction < s_.broken_largest_fraction
+             ? RunStatus::failure
+             : RunStatus::no_failure;
+}
+
+void ImpactProtocol::after_step(const Simulation& sim) {
+  last_sim_ = &sim;
+  const GeometryEntry& plate = sim.geometry[plate_];
+  const double force = -plate.reaction_force.dot(plate.plate->normal);
+  force_sum_ += force;
+  ++accumulated_;
+  if (plate.contacts > 0) {
+    if (first_contact_ < 0.0) first_contact_ = sim.time();
+    last_contact_ = sim.time();
+  }
+  if (force > max_force_) {
+    max_force_ = force;
+    time_of_max_force_ = sim.time();
+  }
+  if (sim.time() + 1e-12 * s_.sample_every >= next_sample_) {
+    take_sample(sim);
+    next_sample_ += s_.sample_every;
+  }
+}
+
+bool ImpactProtocol::fragments_separating(const Simulation& sim) const {
+  const FragmentAnalysis a = fragments(sim);
+  std::vector<Vec3> momentum(a.fragments.size(), Vec3::Zero());
+  for (std::size_t i = 0; i < sim.particles.size(); ++i)
+    momentum[a.fragment_of[i]] += sim.particles.mass[i] * sim.particles.velocity[i];
+  // Away from the plate is −d; a fragment at rest counts as separated.
+  return std::all_of(momentum.begin(), momentum.end(),
+                     [&](const Vec3& m) { return m.dot(direction_) <= 0.0; });
+}
+
+namespace {
+
+void write_impact_header(std::ostream& out) {
+  out << "time_s,plate_force_N,plate_contacts,kinetic_energy_J,bond_energy_J,bonds_broken,"
+         "velocity_towards_plate_m_per_s\n";
+}
+
+void write_impact_row(std::ostream& out, const ImpactSample& c) {
+  out << c.time << ',' << c.force << ',' << c.contacts << ',' << c.kinetic_energy << ','
+      << c.bond_energy << ',' << c.broken << ',' << c.normal_velocity << '\n';
+}
+
+}  // namespace
+
+void ImpactProtocol::take_sample(const Simulation& sim) {
+  ImpactSample c{};
+  c.time = sim.time();
+  c.force = force_sum_ / static_cast<double>(std::max<std::size_t>(accumulated_, 1));
+  c.contacts = sim.geometry[plate_].contacts;
+  c.kinetic_energy = sim.kinetic_energy();
+  c.bond_energy = sim.bond_energy();
+  c.broken = sim.breaks.size();
+  c.normal_velocity = sim.linear_momentum().dot(direction_) / total_mass_;
+  samples_.push_back(c);
+  if (csv_) {
+    write_impact_row(*csv_, c);
+    csv_->flush();
+    if (!*csv_) throw IoError(csv_file_);
+  }
+  force_sum_ = 0.0;
+  accumulated_ = 0;
+
+  // At rest: below the energy share for separation_time (a sphere is nearly at rest for a moment
+  // at its deepest overlap, too).
+  if (c.kinetic_energy > s_.rest_energy_fraction * impact_energy())
+    resting_since_ = -1.0;
+  else if (resting_since_ < 0.0)
+    resting_since_ = c.time;
+  if (first_contact_ >= 0.0 && !finished_) {
+    if (resting_since_ >= 0.0 && c.time - resting_since_ >= s_.separation_time) {
+      finished_ = true;
+      stop_reason_ = "at_rest";
+    } else if (c.contacts == 0 && c.time - last_contact_ >= s_.separation_time &&
+               fragments_separating(sim)) {
+      finished_ = true;
+      stop_reason_ = "rebound";
+    }
+  }
+  if (!finished_ && c.time >= s_.max_time) {
+    finished_ = true;
+    stop_reason_ = "max_time";
+  }
+  if (finished_)
+    status_ = fragments(sim).largest_mass_fraction < s_.broken_largest_fraction
+                  ? RunStatus::failure
+                  : RunStatus::no_failure;
+}
+
+double ImpactProtocol::planned_steps(const Simulation& sim) const {
+  return s_.max_time / sim.dt;
+}
+
+double ImpactProtocol::progress(const Simulation& sim) const {
+  return std::min(1.0, sim.time() / s_.max_time);
+}
+
+void ImpactProtocol::open_outputs(OutputDirectory& out, const Simulation&) {
+  csv_file_ = out.file("impact.csv").string();
+  csv_ = std::make_unique<std::ofstream>(csv_file_);
+  csv_->precision(12);
+  write_impact_header(*csv_);
+  for (const auto& c : samples_) write_impact_row(*csv_, c);
+  csv_->flush();
+  if (!*csv_) throw IoError(csv_file_);
+}
+
+void ImpactProtocol::save_state(StateWriter& out) const {
+  for (double v : {next_sample_, force_sum_, max_force_, time_of_max_force_, first_contact_,
+                   last_contact_, resting_since_})
+    out.put(v);
+  out.put<std::uint64_t>(accumulated_);
+  out.put<std::uint8_t>(finished_ ? 1 : 0);
+  out.put(status_);
+  out.put(stop_reason_);
+  out.put<std::uint64_t>(samples_.size());
+  for (const ImpactSample& c : samples_) {
+    for (double v : {c.time, c.force, c.kinetic_energy, c.bond_energy, c.normal_velocity})
+      out.put(v);
+    out.put<std::uint64_t>(c.contacts);
+    out.put<std::uint64_t>(c.broken);
+  }
+}
+
+void ImpactProtocol::restore_state(StateReader& in) {
+  for (double* v : {&next_sample_, &force_sum_, &max_force_, &time_of_max_force_, &first_contact_,
+                    &last_contact_, &resting_since_})
+    in.get(*v);
+  accumulated_ = in.get<std::uint64_t>();
+  finished_ = in.get<std::uint8_t>() != 0;
+  in.get(status_);
+  in.get(stop_reason_);
+  const auto n = in.get<std::uint64_t>();
+  samples_.clear();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    ImpactSample c{};
+    for (double* v : {&c.time, &c.force, &c.kinetic_energy, &c.bond_energy, &c.normal_velocity})
+      in.get(*v);
+    c.contacts = in.get<std::uint64_t>();
+    c.broken = in.get<std::uint64_t>();
+    samples_.push_back(c);
+  }
+}
+
+namespace {
+
+/// impact_force.png: plate force and kinetic energy against time; false without gnuplot.
+bool plot_impact(const fs::path& csv, const fs::path& png, const std::string& title) {
+  std::string png_literal, title_literal, csv_literal;
+  if (!gnuplot_file_literal(png, png_literal) || !gnuplot_single_quoted(title, title_literal) ||
+      !gnuplot_file_literal(csv, csv_literal))
+    return false;
+  FILE* gp = popen("gnuplot 2>/dev/null", "w");
+  if (!gp) return false;
+  std::fprintf(gp,
+               "set terminal pngcairo size 900,600 noenhanced\n"
+               "set output %s\nset datafile separator ','\nset title %s\n"
+               "set xlabel 'time (ms)'\nset ylabel 'plate force (N)'\n"
+               "set y2label 'kinetic energy (mJ)'\nset y2tics\nset ytics nomirror\nset grid\n"
+               "set key top right\n"
+               "plot %s every ::1 using ($1*1e3):2 with lines lw 2 title 'plate force', "
+               "'' every ::1 using ($1*1e3):($4*1e3) axes x1y2 with lines lw 2 dt 2 "
+               "title 'kinetic energy'\n",
+               png_literal.c_str(), title_literal.c_str(), csv_literal.c_str());
+  const int rc = pclose(gp);
+  return rc == 0 && fs::exists(png);
+}
+
+}  // namespace
+
+Json ImpactProtocol::finish(OutputDirectory& out_dir, const Simulation& sim) {
+  if (!csv_) open_outputs(out_dir, sim);
+  csv_->close();
+  const FragmentAnalysis a = fragments(sim);
+  // The largest fragment's centre-of-mass velocity away from the plate (−d).
+  Vec3 momentum = Vec3::Zero();
+  double mass = 0.0;
+  for (std::size_t i = 0; i < sim.particles.size(); ++i) {
+    if (a.fragment_of[i] != 0) continue;
+    momentum += sim.particles.mass[i] * sim.particles.velocity[i];
+    mass += sim.particles.mass[i];
+  }
+  const double rebound = mass > 0.0 ? -momentum.dot(direction_) / mass : 0.0;
+  const double w = impact_energy();
+  Json result = {
+      {"protocol", "impact"},
+      {"orientation", orientation_name(s_.orientation)},
+      {"impact_direction", {direction_.x(), direction_.y(), direction_.z()}},
+      {"impact_velocity_m_per_s", s_.impact_speed},
+      {"impact_energy_J", w},
+      {"mass_specific_impact_energy_J_per_kg", 0.5 * s_.impact_speed * s_.impact_speed},
+      {"pellet_mass_kg", total_mass_},
+      {"max_contact_force_N", max_force_},
+      {"time_of_max_contact_force_s", time_of_max_force_},
+      {"first_contact_time_s", first_contact_ >= 0.0 ? Json(first_contact_) : Json(nullptr)},
+      {"contact_duration_s",
+       first_contact_ >= 0.0 ? Json(last_contact_ - first_contact_) : Json(nullptr)},
+      {"restitution_largest_fragment", s_.impact_speed > 0.0 ? rebound / s_.impact_speed : 0.0},
+      {"kinetic_energy_end_to_impact", w > 0.0 ? sim.kinetic_energy() / w : 0.0},
+      {"largest_fragment_mass_fraction", a.largest_mass_fraction},
+      {"broken", a.largest_mass_fraction < s_.broken_largest_fraction},
+      {"broken_largest_fraction", s_.broken_largest_fraction},
+      {"samples", samples_.size()},
+      {"file", "impact.csv"}};
+  if (s_.drop_height) result["drop_height_m"] = *s_.drop_height;
+  if (first_contact_ < 0.0)
+    throw RunError(sim.steps(), "the pellet never reached the plate (stopped at t = " +
+                                    format_number(sim.time()) + " s); raise /protocol/max_time");
+  const bool plotted =
+      !samples_.empty() && plot_impact(csv_file_, out_dir.file("impact_force.png"),
+                                       std::string("impact at ") + format_number(s_.impact_speed) +
+                                           " m/s, " + orientation_name(s_.orientation) + ", " +
+                                           std::to_string(sim.particles.size()) + " spheres");
+  result["plot"] = plotted ? Json("impact_force.png") : Json(nullptr);
+  return result;
+}
+
+}  // namespace pelletdem
