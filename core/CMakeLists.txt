@@ -101,6 +101,7 @@ pelletdem_layer(pelletdem_study_objects
   study/src/sweep_execution.cpp
   study/src/sweep_spec.cpp
   study/src/sweep_tables.cpp
+  study/src/vtk_reader.cpp
   study/src/vtk_writer.cpp
   ${scenario_schema_src}
   ${packing_schema_src}

@@ -448,4 +448,44 @@ expect_refused "compare into a directory of user files" "--out" \
   "$pelletdem" compare "$src/scenarios/comparison/fast.json" --out "$work/mine" --overwrite
 [[ $(cat "$work/mine/comparison.md") == "my notes" ]] || fail "compare replaced a user's comparison.md"
 
+# (q) analyze-fragments recomputes a finished run's fragments from its VTK frames: the last frame
+# gives exactly the summary's figures, --time an earlier state; --csv never replaces a file unless
+# asked; a run without frames is refused with the reason.
+frag=$work/fragments
+"$pelletdem" run "$src/tests/fixtures/impact/impact_block.json" --out "$frag" --quiet >/dev/null ||
+  fail "the impact block run failed"
+[[ -f $frag/fragments.csv && -f $frag/impact.csv ]] || fail "impact run outputs missing"
+"$pelletdem" analyze-fragments "$frag" >"$work/frag_end.json" || fail "analyze-fragments failed"
+"$pelletdem" analyze-fragments "$frag" --time 0 --csv "$work/frag0.csv" >"$work/frag_0.json" ||
+  fail "analyze-fragments --time 0 failed"
+python3 - "$frag/summary.json" "$work/frag_end.json" "$work/frag_0.json" <<'EOF' || fail "analyze-fragments check"
+import json, sys
+summary = json.load(open(sys.argv[1]))["fragments"]
+end, start = json.load(open(sys.argv[2])), json.load(open(sys.argv[3]))
+errors = []
+for key in ("count", "single_spheres", "largest_spheres", "largest_mass_fraction",
+            "fines_mass_fraction", "damage_fraction", "largest_sieve_size_m", "fines_sieve_m"):
+    if end[key] != summary[key]:
+        errors.append(f"{key}: analyze-fragments {end[key]!r}, summary {summary[key]!r}")
+if not summary["damage_fraction"] > 0:
+    errors.append("the fixture run broke no bond")
+if start["time_s"] != 0 or start["damage_fraction"] != 0 or start["count"] >= end["count"]:
+    errors.append(f"the t = 0 frame: {start}")
+if errors:
+    print("\n".join(errors)); sys.exit(1)
+EOF
+[[ -f $work/frag0.csv ]] || fail "--csv wrote no file"
+set +e
+"$pelletdem" analyze-fragments "$frag" --csv "$work/frag0.csv" >/dev/null 2>"$work/frag.err"
+code=$?
+set -e
+[[ $code -eq 2 ]] && grep -q -- "--overwrite" "$work/frag.err" || fail "an existing --csv was replaced (exit $code)"
+"$pelletdem" analyze-fragments "$frag" --csv "$work/frag0.csv" --overwrite >/dev/null ||
+  fail "--overwrite was refused"
+set +e
+"$pelletdem" analyze-fragments "$work/mine" >/dev/null 2>"$work/frag.err"
+code=$?
+set -e
+[[ $code -eq 2 ]] && grep -q "no particles.pvd" "$work/frag.err" || fail "a directory without frames: exit $code"
+
 echo "cli_end_to_end: all checks passed"

@@ -21,6 +21,7 @@
 #include <pelletdem/safe_text.hpp>
 #include <pelletdem/scenario.hpp>
 
+#include "analyze_fragments_command.hpp"
 #include "bench.hpp"
 #include "model_comparison.hpp"
 #include "mpi_session.hpp"
@@ -386,6 +387,22 @@ int main(int argc, char** argv) {
   analyze->add_option("--length", length, "Specimen length, m (required)")->check(positive_length);
   bool analyze_overwrite = false;
   analyze->add_flag("--overwrite", analyze_overwrite, "Replace an existing <curve>_kpis.json");
+  auto* fragments = app.add_subcommand("analyze-fragments",
+                                       "Fragments and fines of a finished run from its VTK frames "
+                                       "(the last, or at --time/--strain)");
+  pelletdem::cli::AnalyzeFragmentsOptions fragment_options;
+  fragments->add_option("run_dir", fragment_options.run_dir, "Run output directory")->required();
+  fragments->add_option("--time", fragment_options.time, "Frame nearest this time, s");
+  fragments->add_option("--strain", fragment_options.strain,
+                        "Frame nearest the first curve sample at this strain (compression runs)");
+  fragments
+      ->add_option("--sieve", fragment_options.sieve,
+                   "Fines sieve, m (default: the run's /analysis/fines_sieve, else 3.15e-3)")
+      ->check(positive_length);
+  fragments->add_option("--csv", fragment_options.csv,
+                        "Write the fragment table here, and its cumulative plot beside it (.png)");
+  fragments->add_flag("--overwrite", fragment_options.overwrite,
+                      "Replace existing --csv/.png files");
   auto* compare = app.add_subcommand(
       "compare", "Run the model-comparison suite and write Markdown and CSV tables");
   compare->add_option("suite", file, "Suite JSON file")->required();
@@ -454,6 +471,7 @@ int main(int argc, char** argv) {
     if (*compare) return command_compare(file, out, compare_overwrite);
     if (*bench) return pelletdem::cli::run_bench(bench_options);
     if (*analyze) return command_analyze(file, protocol, diameter, length, analyze_overwrite);
+    if (*fragments) return pelletdem::cli::analyze_fragments_command(fragment_options);
     if (*plugins) return command_plugins(schema_name, plugins->count("--schema") > 0);
     if (*sweep) return pelletdem::cli::run_sweep(sweep_options);
     if (*calibrate) return pelletdem::cli::run_calibrate(sweep_options);

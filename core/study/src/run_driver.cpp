@@ -574,6 +574,13 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         analyze_fragments(fragment_input(sim), scenario.definition.analysis.fines_sieve);
     write_fragments_csv(out.file("fragments.csv"), fragments);
     summary["fragments"] = fragment_summary(fragments);
+    summary["fragments"]["plot"] =
+        plot_fragment_distribution(out.file("fragments.csv"), out.file("fragments.png"),
+                                   fragments.sieve,
+                                   "fragments at t = " + format_number(sim.time()) + " s, " +
+                                       std::to_string(fragments.fragments.size()) + " pieces")
+            ? nlohmann::json("fragments.png")
+            : nlohmann::json(nullptr);
     // A KPI that is not a finite number is an error, never a null in a summary that looks done.
     for (const auto& [key, value] : protocol_results.items()) {
       if (value.is_number_float() && !std::isfinite(value.get<double>()))

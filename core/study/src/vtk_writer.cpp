@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/fragments.hpp"
 
 namespace pelletdem {
 namespace {
@@ -19,9 +20,10 @@ void vector_array(std::ofstream& out, const char* name, const std::vector<Vec3>&
 
 }  // namespace
 
-void write_particles_vtp(const std::filesystem::path& file, const ParticleStore& p) {
+void write_particles_vtp(const std::filesystem::path& file, const ParticleStore& p,
+                         const std::vector<std::size_t>* fragment_of) {
   std::ofstream out(file);
-  out.precision(9);
+  out.precision(17);
   const std::size_t n = p.size();
   out << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
@@ -37,7 +39,15 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
   out << "        </DataArray>\n"
       << "        <DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
   for (double r : p.radius) out << "          " << r << '\n';
+  out << "        </DataArray>\n"
+      << "        <DataArray type=\"Float64\" Name=\"mass\" format=\"ascii\">\n";
+  for (double m : p.mass) out << "          " << m << '\n';
   out << "        </DataArray>\n";
+  if (fragment_of != nullptr) {
+    out << "        <DataArray type=\"Int64\" Name=\"fragment\" format=\"ascii\">\n";
+    for (std::size_t f : *fragment_of) out << "          " << f << '\n';
+    out << "        </DataArray>\n";
+  }
   vector_array(out, "velocity", p.velocity);
   vector_array(out, "angular_velocity", p.angular_velocity);
   vector_array(out, "force", p.force);
@@ -59,7 +69,7 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
                      const BondStore& bonds, const std::vector<FailureMode>& modes) {
   std::ofstream out(file);
-  out.precision(9);
+  out.precision(17);
   const std::size_t n = bonds.size();
   out << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
@@ -118,7 +128,18 @@ void write_pvd(const std::filesystem::path& file,
 void VtkSeries::write_frame(double time, const ParticleStore& particles, const BondStore* bonds) {
   char name[64];
   std::snprintf(name, sizeof name, "particles_%06zu.vtp", entries_.size());
-  write_particles_vtp(dir_.file(name), particles);
+  std::vector<std::size_t> fragment_of;
+  if (bonds != nullptr) {
+    FragmentInput in{particles.position,
+                     particles.radius,
+                     particles.mass,
+                     bonds->first,
+                     bonds->second,
+                     bonds->intact(),
+                     0};
+    fragment_of = analyze_fragments(in, 0.0).fragment_of;
+  }
+  write_particles_vtp(dir_.file(name), particles, bonds != nullptr ? &fragment_of : nullptr);
   entries_.emplace_back(time, name);
   write_pvd(dir_.file("particles.pvd"), entries_);
   if (bonds != nullptr) {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 #include <vector>
 
 #include "pelletdem/types.hpp"
@@ -55,5 +56,10 @@ nlohmann::json fragment_summary(const FragmentAnalysis& analysis);
 /// fragments.csv: one row per fragment (largest first) with the cumulative mass fraction
 /// passing, i.e. the mass-weighted size distribution by sieve size.
 void write_fragments_csv(const std::filesystem::path& file, const FragmentAnalysis& analysis);
+
+/// fragments.png from a fragments.csv: the cumulative mass fraction passing against sieve size
+/// (log scale, as the paper's Fig. 5), the fines sieve marked; false without gnuplot.
+bool plot_fragment_distribution(const std::filesystem::path& csv, const std::filesystem::path& png,
+                                double sieve, const std::string& title);
 
 }  // namespace pelletdem

@@ -12,9 +12,11 @@
 
 namespace pelletdem {
 
-/// Writes one frame: points at the centres; point data id, radius, velocity, angular_velocity,
-/// force.
-void write_particles_vtp(const std::filesystem::path& file, const ParticleStore& particles);
+/// Writes one frame: points at the centres; point data id, radius, mass, the fragment index
+/// (docs/theory.md §7.7: 0 the largest; when `fragment_of` is given), velocity,
+/// angular_velocity, force. Full precision (%.17g): a frame is the state an analysis reads.
+void write_particles_vtp(const std::filesystem::path& file, const ParticleStore& particles,
+                         const std::vector<std::size_t>* fragment_of = nullptr);
 
 /// Writes the bond network: one line per bond between the current centres; cell data
 /// state (1 intact, 0 broken) and the measure/limit ratio of each declared failure mode
@@ -27,8 +29,8 @@ class VtkSeries {
   /// `modes`: the bond model's failure modes (Simulation::failure_modes()), for the bond frames.
   explicit VtkSeries(OutputDirectory& directory, std::vector<FailureMode> modes = {})
       : dir_(directory), modes_(std::move(modes)) {}
-  /// Writes particles_<frame>.vtp (and bonds_<frame>.vtp if bonds are given) and rewrites the
-  /// .pvd series files listing every frame so far.
+  /// Writes particles_<frame>.vtp (and bonds_<frame>.vtp with each sphere's fragment if bonds
+  /// are given) and rewrites the .pvd series files listing every frame so far.
   void write_frame(double time, const ParticleStore& particles, const BondStore* bonds = nullptr);
   std::size_t frames() const { return entries_.size(); }
   /// Checkpoints: the frames so far; restore_state() also rewrites the .pvd files to list

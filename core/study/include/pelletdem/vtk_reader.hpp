@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Reads back the VTK series a run wrote (vtk_writer.hpp): the .pvd time list and the arrays of
+/// one particles/bonds frame, for analyses of a finished run (`pelletdem analyze-fragments`).
+/// Only pelletdem's own ASCII frames are read; anything else is an InputError naming the file.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pelletdem/fragments.hpp"
+
+namespace pelletdem {
+
+struct VtkSeriesEntry {
+  double time = 0.0;           ///< s
+  std::filesystem::path file;  ///< absolute, beside the .pvd
+};
+
+/// The frames listed in a .pvd collection, in file order.
+std::vector<VtkSeriesEntry> read_pvd(const std::filesystem::path& pvd);
+
+/// The numbers of the DataArray called `name` in a .vtp file's text (`components` per tuple,
+/// checked); throws InputError(file, …) when it is missing or malformed.
+std::vector<double> vtk_data_array(const std::string& text, const std::string& name,
+                                   std::size_t components, const std::filesystem::path& file);
+
+/// The spheres (position, radius, mass) of a particles frame and, if `bonds_vtp` is not empty,
+/// the bonds (ends and state) of the bonds frame of the same time.
+FragmentInput read_fragment_frame(const std::filesystem::path& particles_vtp,
+                                  const std::filesystem::path& bonds_vtp);
+
+}  // namespace pelletdem

@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/vtk_reader.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "pelletdem/error.hpp"
+
+namespace pelletdem {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "cannot be read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The value of attribute `key` inside one XML tag, or empty.
+std::string attribute(const std::string& tag, const std::string& key) {
+  const std::string pattern = " " + key + "=\"";
+  const std::size_t at = tag.find(pattern);
+  if (at == std::string::npos) return {};
+  const std::size_t begin = at + pattern.size(), end = tag.find('"', begin);
+  return end == std::string::npos ? std::string() : tag.substr(begin, end - begin);
+}
+
+}  // namespace
+
+std::vector<VtkSeriesEntry> read_pvd(const fs::path& pvd) {
+  const std::string text = read_text(pvd);
+  if (text.find("<VTKFile type=\"Collection\"") == std::string::npos)
+    throw InputError(pvd.string(), "is not a VTK collection (.pvd) file");
+  std::vector<VtkSeriesEntry> entries;
+  for (std::size_t at = text.find("<DataSet"); at != std::string::npos;
+       at = text.find("<DataSet", at + 1)) {
+    const std::size_t end = text.find('>', at);
+    if (end == std::string::npos) throw InputError(pvd.string(), "has an unterminated DataSet");
+    const std::string tag = text.substr(at, end - at);
+    const std::string time = attribute(tag, "timestep"), file = attribute(tag, "file");
+    char* stop = nullptr;
+    const double t = std::strtod(time.c_str(), &stop);
+    if (time.empty() || *stop != '\0' || !std::isfinite(t) || file.empty() ||
+        file.find('/') != std::string::npos)
+      throw InputError(pvd.string(), "has a DataSet without a time or a plain file name");
+    entries.push_back({t, pvd.parent_path() / file});
+  }
+  if (entries.empty()) throw InputError(pvd.string(), "lists no frames");
+  return entries;
+}
+
+std::vector<double> vtk_data_array(const std::string& text, const std::string& name,
+                                   std::size_t components, const fs::path& file) {
+  const std::string key = "Name=\"" + name + "\"";
+  std::size_t at = text.find(key);
+  if (at == std::string::npos) throw InputError(file.string(), "has no DataArray '" + name + "'");
+  const std::size_t open = text.rfind("<DataArray", at), begin = text.find('>', at);
+  const std::size_t close = text.find("</DataArray>", at);
+  if (open == std::string::npos || begin == std::string::npos || close == std::string::npos ||
+      close < begin)
+    throw InputError(file.string(), "has a malformed DataArray '" + name + "'");
+  const std::string tag = text.substr(open, begin - open);
+  if (attribute(tag, "format") != "ascii")
+    throw InputError(file.string(), "DataArray '" + name + "' is not ASCII");
+  const std::string declared = attribute(tag, "NumberOfComponents");
+  if (std::to_string(components) != (declared.empty() ? "1" : declared))
+    throw InputError(file.string(), "DataArray '" + name + "' has " +
+                                        (declared.empty() ? "1" : declared) +
+                                        " components, expected " + std::to_string(components));
+  std::vector<double> values;
+  const char* p = text.c_str() + begin + 1;
+  const char* const end = text.c_str() + close;
+  while (p < end) {
+    while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
+    if (p >= end) break;
+    char* stop = nullptr;
+    errno = 0;
+    const double v = std::strtod(p, &stop);
+    if (stop == p || stop > end || errno == ERANGE || !std::isfinite(v))
+      throw InputError(file.string(), "DataArray '" + name +
+                                          "' holds a value that is not a "
+                                          "finite number");
+    values.push_back(v);
+    p = stop;
+  }
+  if (values.size() % components != 0)
+    throw InputError(file.string(), "DataArray '" + name + "' ends inside a tuple");
+  return values;
+}
+
+FragmentInput read_fragment_frame(const fs::path& particles_vtp, const fs::path& bonds_vtp) {
+  FragmentInput in;
+  const std::string text = read_text(particles_vtp);
+  const std::vector<double> x = vtk_data_array(text, "position", 3, particles_vtp);
+  const std::vector<double> r = vtk_data_array(text, "radius", 1, particles_vtp);
+  const std::vector<double> m = vtk_data_array(text, "mass", 1, particles_vtp);
+  const std::size_t n = r.size();
+  if (x.size() != 3 * n || m.size() != n)
+    throw InputError(particles_vtp.string(),
+                     "its position, radius and mass arrays differ in length");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(r[i] > 0.0) || !(m[i] > 0.0))
+      throw InputError(particles_vtp.string(),
+                       "sphere " + std::to_string(i) + " has a radius or mass that is not > 0");
+    in.position.emplace_back(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  }
+  in.radius = r;
+  in.mass = m;
+  if (bonds_vtp.empty()) return in;
+  const std::string bonds = read_text(bonds_vtp);
+  const std::vector<double> ends = vtk_data_array(bonds, "connectivity", 1, bonds_vtp);
+  const std::vector<double> state = vtk_data_array(bonds, "state", 1, bonds_vtp);
+  if (ends.size() != 2 * state.size())
+    throw InputError(bonds_vtp.string(), "has not two ends per bond state");
+  for (std::size_t b = 0; b < state.size(); ++b) {
+    for (double e : {ends[2 * b], ends[2 * b + 1]}) {
+      if (e < 0.0 || e >= static_cast<double>(n) || e != std::floor(e))
+        throw InputError(bonds_vtp.string(), "bond " + std::to_string(b) +
+                                                 " has an end that is not a sphere of " +
+                                                 particles_vtp.filename().string());
+    }
+    if (state[b] != 0.0 && state[b] != 1.0)
+      throw InputError(bonds_vtp.string(), "bond " + std::to_string(b) + " has a state not 0/1");
+    in.first.push_back(static_cast<Index>(ends[2 * b]));
+    in.second.push_back(static_cast<Index>(ends[2 * b + 1]));
+    in.intact.push_back(static_cast<std::uint8_t>(state[b]));
+  }
+  return in;
+}
+
+}  // namespace pelletdem
