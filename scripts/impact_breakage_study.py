@@ -50,10 +50,7 @@ def best_f(runs, w_min, xk):
     """The f maximising the (concave in f) log-likelihood at this W_min: golden section in log f."""
     if not any(b for _, b in runs):
         return 0.0, 0.0
-    if all(b for w, b in runs if w > w_min) and all(w > w_min for w, _ in runs):
-        lo, hi = math.log(1e-12), math.log(1e3)
-    else:
-        lo, hi = math.log(1e-12), math.log(1e3)
+    lo, hi = math.log(1e-12), math.log(1e3)  # kg/(J m): far beyond any material's f_Mat
     g = (math.sqrt(5) - 1) / 2
     a, b = lo, hi
     c, d = b - g * (b - a), a + g * (b - a)
@@ -173,20 +170,20 @@ def plot(out_dir, table, fits, orientations, xk):
     series, curves = [], []
     styles = {"axial": 7, "lateral": 5, "random": 9}
     for o in orientations:
-        series.append(f"'{table}' using ($1 eq '{o}' ? $3 : 1/0):6 with points pt {styles.get(o, 7)} "
+        series.append(f"'{table}' using (strcol(1) eq '{o}' ? $3 : 1/0):6 with points pt {styles.get(o, 7)} "
                       f"ps 1.6 title '{o} (runs)'")
     for o, (fr, _) in fits.items():
         if fr is None:
             continue
         f, w, *_ = fr
         curves.append(f"(x > {w} ? 1 - exp(-{f} * {xk} * (x - {w})) : 0) with lines lw 2 "
-                      f"title 'fit {o}: f_Mat = {f:.3g}, W_min = {w:.4g} J/kg'")
+                      f"title 'fit {o} ({f:.3g} kg/(J m), {w:.0f} J/kg)'")
     script = (
         "set terminal pngcairo size 900,600 noenhanced\n"
         f"set output '{png}'\nset datafile separator ','\n"
         "set xlabel 'mass-specific impact energy W_m,kin (J/kg)'\n"
         "set ylabel 'breakage probability'\nset yrange [-0.05:1.05]\nset grid\n"
-        "set key outside right top\nset samples 500\n"
+        "set key bottom right box opaque\nset samples 500\n"
         "plot " + ", ".join(series + curves) + "\n")
     try:
         subprocess.run(["gnuplot"], input=script.encode(), check=True)
