@@ -81,6 +81,7 @@ pelletdem_layer(pelletdem_study_objects
   study/src/compression_protocol.cpp
   study/src/impact_protocol.cpp
   study/src/design.cpp
+  study/src/fragment_input.cpp
   study/src/fragments.cpp
   study/src/interruption.cpp
   study/src/json_file.cpp

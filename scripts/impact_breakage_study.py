@@ -68,7 +68,7 @@ def best_f(runs, w_min, xk):
     return f, log_likelihood(runs, f, w_min, xk)
 
 
-def fit(runs, xk, grid=400):
+def fit(runs, xk, grid=200):
     """ML fit: (f, w_min, logL, f_interval, w_min_interval) or None if it cannot be fitted."""
     broken_w = [w for w, b in runs if b]
     if not broken_w or all(b for _, b in runs):
@@ -85,8 +85,8 @@ def fit(runs, xk, grid=400):
     w_interval = (min(p[0] for p in inside), max(p[0] for p in inside))
     # f's profile: maximise over W_min for each f on a log grid around the optimum.
     f_inside = []
-    for k in range(-200, 201):
-        fk = f * math.exp(k * 0.01 * 3)
+    for k in range(-100, 101):
+        fk = f * math.exp(k * 0.03)  # 0.05-20 times the optimum
         ll_k = max(log_likelihood(runs, fk, wm, xk) for wm in w_grid)
         if ll_k >= cut:
             f_inside.append(fk)
@@ -169,14 +169,17 @@ def plot(out_dir, table, fits, orientations, xk):
     png = os.path.join(out_dir, "breakage_curve.png")
     series, curves = [], []
     styles = {"axial": 7, "lateral": 5, "random": 9}
+    colours = {"axial": "#1f77b4", "lateral": "#2ca02c", "random": "#d62728", "all": "#000000"}
     for o in orientations:
         series.append(f"'{table}' using (strcol(1) eq '{o}' ? $3 : 1/0):6 with points pt {styles.get(o, 7)} "
-                      f"ps 1.6 title '{o} (runs)'")
+                      f"ps 1.6 lc rgb '{colours.get(o, '#7f7f7f')}' title '{o} (runs)'")
     for o, (fr, _) in fits.items():
         if fr is None:
             continue
         f, w, *_ = fr
-        curves.append(f"(x > {w} ? 1 - exp(-{f} * {xk} * (x - {w})) : 0) with lines lw 2 "
+        dash = "dt 2 " if o == "all" else ""
+        curves.append(f"(x > {w} ? 1 - exp(-{f} * {xk} * (x - {w})) : 0) with lines lw 2 {dash}"
+                      f"lc rgb '{colours.get(o, '#7f7f7f')}' "
                       f"title 'fit {o} ({f:.3g} kg/(J m), {w:.0f} J/kg)'")
     script = (
         "set terminal pngcairo size 900,600 noenhanced\n"

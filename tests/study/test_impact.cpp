@@ -7,9 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <pelletdem/error.hpp>
+#include <pelletdem/fragments.hpp>
 #include <pelletdem/impact_protocol.hpp>
+#include <pelletdem/json_file.hpp>
 #include <pelletdem/run_driver.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "test_support.hpp"
 
@@ -233,4 +236,59 @@ TEST_CASE("Impact: a drop under gravity touches at sqrt(2 g h)", "[impact]") {
   // The rebound speed measured at the end includes the deceleration by gravity since the
   // contact (at most separation_time + a sample: 21 µs × 9.81 m/s², 2e-4 m/s).
   CHECK(s["restitution_largest_fragment"].get<double>() == Approx(0.5).epsilon(0.02));
+}
+
+TEST_CASE("Impact chain: the largest fragment goes again, the rest stays whole as debris",
+          "[impact]") {
+  const auto fixtures = std::filesystem::path(PELLETDEM_SOURCE_DIR) / "tests/fixtures/impact";
+  auto doc = read_json_file(fixtures / "impact_block.json");
+  doc["protocol"]["impacts"] = 3;
+  doc["protocol"]["max_time"] = 1e-3;
+  doc["output"]["vtk_frames"] = 0;
+  const auto s = run_impact(doc, "chain");
+  const auto& chain = s["impacts"];
+  REQUIRE(chain.size() == 3);
+  const double pellet = s["pellet_mass_kg"].get<double>();
+  CHECK(chain[0]["launched_mass_kg"].get<double>() == Approx(pellet).epsilon(1e-12));
+  CHECK(chain[0]["bonds_broken"].get<int>() > 0);  // the first impact breaks the block
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    INFO("impact " << k);
+    // What goes again is the largest piece the impact before left.
+    CHECK(chain[k]["launched_mass_kg"].get<double>() ==
+          Approx(chain[k - 1]["launched_mass_kg"].get<double>() *
+                 chain[k - 1]["largest_fragment_of_launched_mass"].get<double>())
+              .epsilon(1e-12));
+    CHECK(chain[k]["first_contact_time_s"].get<double>() >
+          chain[k - 1]["first_contact_time_s"].get<double>() +
+              chain[k - 1]["contact_duration_s"].get<double>());
+    CHECK(chain[k]["impact_energy_J"].get<double>() <
+          chain[k - 1]["impact_energy_J"].get<double>() * (1.0 + 1e-12));
+  }
+  // Every sphere is in the end-state fragments, the debris whole: the breaks of the chain are
+  // the only damage.
+  const auto& f = s["fragments"];
+  CHECK(f["damage_fraction"].get<double>() ==
+        Approx(s["bonds_broken"].get<double>() / s["bonds_initial"].get<double>()));
+  int broken = 0;
+  for (const auto& r : chain) broken += r["bonds_broken"].get<int>();
+  CHECK(broken == s["bonds_broken"].get<int>());
+}
+
+TEST_CASE("Removed debris keeps its bonds for the fragment analysis, not as breaks",
+          "[impact][fragments]") {
+  // A straight chain of four bonded spheres; the last two are removed as debris.
+  const double r = 0.2e-3;
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int k = 0; k < 4; ++k) spheres.push_back(sphere(Vec3(2.0 * r * k, 0, 0), r));
+  auto sim = test::build(test::bonded_scenario(spheres));
+  REQUIRE(sim->bonds_initial() == 3);
+  CHECK(sim->remove_particles({2, 3}) == 2);
+  CHECK(sim->remove_particles({3}) == 0);  // already removed
+  CHECK(sim->bonds_removed() == 2);
+  CHECK(sim->bonds_intact() == 1);
+  CHECK(sim->breaks.empty());
+  const FragmentAnalysis a = analyze_fragments(fragment_input(*sim), 3.15e-3);
+  CHECK(a.fragments.size() == 1);  // still one piece: removal is not breakage
+  CHECK(a.damage_fraction == 0.0);
+  CHECK_THROWS_AS(sim->remove_particles({4}), std::out_of_range);
 }

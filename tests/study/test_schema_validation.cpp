@@ -441,3 +441,20 @@ TEST_CASE("Repeated JSON keys and CSV columns are errors, never last-one-wins",
   CHECK_THROWS_WITH(pelletdem::read_measured_curve(dir / "c.csv", {false, 6e-3, 20e-3}),
                     Catch::Contains("duplicate column 'force_N'"));
 }
+
+TEST_CASE("A number beyond the double range is invalid input and not an internal error",
+          "[schema]") {
+  // Found by the scenario fuzzer (tests/fuzz/corpus/scenario/number_overflow.json): nlohmann
+  // reports the overflow as out_of_range, which escaped as an internal error (exit 4).
+  for (const char* text : {R"({"seed": 1e999})", R"({"a": [-2e400]})"}) {
+    INFO(text);
+    try {
+      (void)pelletdem::parse_json_strict(text, "case.json");
+      FAIL("no error");
+    } catch (const pelletdem::InputError& e) {
+      CHECK(e.pointer() == "/");
+      CHECK(e.rule().find("case.json is not valid JSON") == 0);
+      CHECK(e.rule().find("overflow") != std::string::npos);
+    }
+  }
+}

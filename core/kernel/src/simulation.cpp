@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "pelletdem/bond_creation.hpp"
 #include "pelletdem/error.hpp"
@@ -348,21 +349,36 @@ void Simulation::scatter() {
 
 std::size_t Simulation::remove_escaped_particles() {
   if (!remove_escaped) return 0;
+  std::vector<Index> outside;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    if (!is_removed(static_cast<Index>(i)) && outside_domain(i))
+      outside.push_back(static_cast<Index>(i));
+  }
+  // Outside the domain debris meets nothing again.
+  return outside.empty() ? 0 : remove_particles(outside);
+}
+
+std::size_t Simulation::remove_particles(const std::vector<Index>& which) {
   auto& p = particles;
   removed_flag_.resize(p.size(), 0);
   std::size_t now = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (removed_flag_[i] || !outside_domain(i)) continue;
-    // Debris: freeze it where it left; outside the domain it meets nothing again. Its remaining
-    // bonds go with it, counted apart from the bonds that broke.
+  for (const Index i : which) {
+    if (i >= p.size())
+      throw std::out_of_range("remove_particles: no particle " + std::to_string(i));
+    if (removed_flag_[i]) continue;
     removed_flag_[i] = 1;
     ++removed_;
     ++now;
+    // Its remaining bonds go with it, counted apart from the bonds that broke.
     const bool has_bonds = i + 1 < bond_offsets_.size();  // the list exists once bonds do
     for (std::size_t k = has_bonds ? bond_offsets_[i] : 0; has_bonds && k < bond_offsets_[i + 1];
          ++k) {
       const std::size_t b = bond_entries_[k] >> 1;
-      if (bonds.mark_broken(b)) ++bonds_removed_;
+      if (bonds.mark_broken(b)) {
+        ++bonds_removed_;
+        bond_debris_.resize(bonds.size(), 0);
+        bond_debris_[b] = 1;
+      }
     }
     p.inv_mass[i] = p.inv_inertia[i] = 0.0;
     p.kinematic[i] = 1;

@@ -2,6 +2,7 @@
 // Simulation::save_state / restore_state: the kernel's part of a checkpoint (docs/theory.md §1.4).
 // The order of the writes is the format: a change here changes kCheckpointFormat (study).
 #include <algorithm>
+#include <cmath>
 
 #include "pelletdem/simulation.hpp"
 
@@ -50,6 +51,24 @@ void break_fields(Archive& a, Record& r) {
   a.io(r.id_first);
   a.io(r.id_second);
   a.io(r.midpoint);
+}
+
+/// A restored particle store must be one the kernel could have made: a material it knows, sizes
+/// and masses that are positive and finite, a finite state (a nonsense checkpoint is refused here,
+/// before any loop indexes by it).
+void check_restored_particles(const ParticleStore& p, std::size_t materials) {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::string who = "particle " + std::to_string(i);
+    if (p.material[i] >= materials) throw StateFormatError(who + " has an unknown material");
+    if (!positive(p.radius[i]) || !positive(p.mass[i]) || !positive(p.inertia[i]) ||
+        !non_negative(p.inv_mass[i]) || !non_negative(p.inv_inertia[i]) || p.kinematic[i] > 1)
+      throw StateFormatError(who + " has a radius, mass or inertia that is not positive");
+    if (!p.position[i].allFinite() || !p.velocity[i].allFinite() ||
+        !p.angular_velocity[i].allFinite() || !p.force[i].allFinite() || !p.torque[i].allFinite())
+      throw StateFormatError(who + " has a non-finite state");
+  }
 }
 
 }  // namespace
@@ -106,6 +125,7 @@ void Simulation::save_state(StateWriter& out) const {
     out.put(bond_entries_);
     out.put<std::uint64_t>(bonds_initial_);
     out.put<std::uint64_t>(bonds_removed_);
+    out.put(bond_debris_);
     out.put<std::uint64_t>(breaks.size());
     for (const BreakRecord& r : breaks) break_fields(out, r);
   }
@@ -120,9 +140,12 @@ void Simulation::restore_state(StateReader& in) {
   in.get(dt_contact_limit_);
   in.get(dt_combined_limit_);
   in.get(dt_initial_);
+  if (!std::isfinite(time_) || !(std::isfinite(dt) && dt > 0.0))
+    throw StateFormatError("the time or the time step is not a finite, positive number");
   removed_ = in.get<std::uint64_t>();
   in.get(removed_flag_);
   particle_fields(in, particles);
+  check_restored_particles(particles, materials.size());
 
   if (in.get<std::uint64_t>() != geometry.size())
     throw StateFormatError("the checkpoint has another number of geometries");
@@ -134,6 +157,11 @@ void Simulation::restore_state(StateReader& in) {
       in.get(g.plate->point);
       in.get(g.plate->normal);
       in.get(g.plate->velocity);
+      if (!g.plate->point.allFinite() || !g.plate->velocity.allFinite() ||
+          !(std::abs(g.plate->normal.norm() - 1.0) < 1e-9))
+        throw StateFormatError("plate '" + g.name +
+                               "' has a non-finite position or velocity, or "
+                               "a normal that is not a unit vector");
     } else {
       std::vector<double> state;
       in.get(state);
@@ -201,6 +229,8 @@ void Simulation::restore_state(StateReader& in) {
   if (!lists_valid) throw StateFormatError("the per-particle bond lists are inconsistent");
   bonds_initial_ = in.get<std::uint64_t>();
   bonds_removed_ = in.get<std::uint64_t>();
+  in.get(bond_debris_);
+  if (bond_debris_.size() > n) throw StateFormatError("more debris bond flags than bonds");
   const auto n_breaks = in.get<std::uint64_t>();
   if (n_breaks > n) throw StateFormatError("more breaks than bonds");
   breaks.clear();

@@ -52,17 +52,6 @@ Eigen::Quaterniond orientation_rotation(const ImpactSettings& s, const Vec3& d) 
   return Eigen::Quaterniond::Identity();
 }
 
-FragmentInput fragment_input_of(const Simulation& sim) {
-  FragmentInput in{sim.particles.position, sim.particles.radius, sim.particles.mass, {}, {}, {}, 0};
-  if (sim.bonds_created()) {
-    in.first = sim.bonds.first;
-    in.second = sim.bonds.second;
-    in.intact = sim.bonds.intact();
-    in.bonds_initial = sim.bonds_initial();
-  }
-  return in;
-}
-
 }  // namespace
 
 Eigen::Quaterniond uniform_rotation(double u1, double u2, double u3) {
@@ -90,25 +79,60 @@ ImpactProtocol::ImpactProtocol(ImpactSettings settings, double fines_sieve, Simu
   double front = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.size(); ++i)
     front = std::max(front, p.position[i].dot(direction_) + p.radius[i]);
+  plate_offset_ = front + s_.gap;
   const Index material = *sim.materials.find(s_.plate_material);
   plate_ = sim.add_plate("target", material,
-                         Plane{(front + s_.gap) * direction_, -direction_, Vec3::Zero()});
-  // Speed at t = 0 such that it is the impact speed at the first touch (gravity along d).
-  const double g_along = sim.gravity.dot(direction_);
-  const double v2 = s_.impact_speed * s_.impact_speed - 2.0 * g_along * s_.gap;
-  if (v2 < 0.0)
+                         Plane{plate_offset_ * direction_, -direction_, Vec3::Zero()});
+  if (s_.impact_speed * s_.impact_speed - 2.0 * sim.gravity.dot(direction_) * s_.gap < 0.0)
     throw InputError("/protocol/gap", "the pellet cannot reach the impact speed over this gap");
-  const Vec3 v0 = std::sqrt(v2) * direction_;
+  launch(sim, std::vector<std::uint8_t>(p.size(), 1));
+}
+
+void ImpactProtocol::launch(Simulation& sim, const std::vector<std::uint8_t>& keep) {
+  auto& p = sim.particles;
+  std::vector<Index> debris;
+  double front = -std::numeric_limits<double>::infinity();
+  launched_mass_ = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kinematic[i]) continue;
+    if (!keep[i]) {
+      debris.push_back(static_cast<Index>(i));
+      continue;
+    }
+    front = std::max(front, p.position[i].dot(direction_) + p.radius[i]);
+    launched_mass_ += p.mass[i];
+  }
+  if (!debris.empty()) sim.remove_particles(debris);
+  // Back to `gap` from the plate, at the speed that makes the touch the impact speed.
+  const Vec3 shift = (plate_offset_ - s_.gap - front) * direction_;
+  const double v2 = s_.impact_speed * s_.impact_speed - 2.0 * sim.gravity.dot(direction_) * s_.gap;
+  const Vec3 v0 = std::sqrt(std::max(v2, 0.0)) * direction_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!keep[i] || p.kinematic[i]) continue;
+    p.position[i] += shift;
     p.velocity[i] = v0;
     p.angular_velocity[i] = Vec3::Zero();
   }
-  next_sample_ = s_.sample_every;
+  breaks_at_launch_ = sim.breaks.size();
+  max_force_ = time_of_max_force_ = 0.0;
+  first_contact_ = last_contact_ = resting_since_ = -1.0;
+}
+
+void ImpactProtocol::before_step(Simulation& sim) {
+  if (!relaunch_) return;
+  relaunch_ = false;
+  const FragmentAnalysis a = fragments(sim);
+  std::vector<std::uint8_t> keep(sim.particles.size(), 0);
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    const std::size_t f = a.fragment_of[i];
+    const bool removed = sim.particles.kinematic[i] != 0;  // debris of earlier impacts
+    keep[i] = !removed &&
+              (s_.relaunch_all_above_sieve ? a.fragments[f].sieve_size >= fines_sieve_ : f == 0);
+  }
+  launch(sim, keep);
 }
 
 FragmentAnalysis ImpactProtocol::fragments(const Simulation& sim) const {
-  return analyze_fragments(fragment_input_of(sim), fines_sieve_);
+  return analyze_fragments(fragment_input(sim), fines_sieve_);
 }
 
 RunStatus ImpactProtocol::status() const {
@@ -187,17 +211,17 @@ void ImpactProtocol::take_sample(const Simulation& sim) {
     resting_since_ = -1.0;
   else if (resting_since_ < 0.0)
     resting_since_ = c.time;
-  if (first_contact_ >= 0.0 && !finished_) {
-    if (resting_since_ >= 0.0 && c.time - resting_since_ >= s_.separation_time) {
-      finished_ = true;
-      stop_reason_ = "at_rest";
-    } else if (c.contacts == 0 && c.time - last_contact_ >= s_.separation_time &&
-               fragments_separating(sim)) {
-      finished_ = true;
-      stop_reason_ = "rebound";
-    }
+  if (first_contact_ >= 0.0 && !finished_ && !relaunch_) {
+    if (resting_since_ >= 0.0 && c.time - resting_since_ >= s_.separation_time)
+      end_impact(sim, "at_rest");
+    else if (c.contacts == 0 && c.time - last_contact_ >= s_.separation_time &&
+             fragments_separating(sim))
+      end_impact(sim, "rebound");
   }
   if (!finished_ && c.time >= s_.max_time) {
+    // The impact in progress, if it touched, ends here with the run.
+    if (!relaunch_ && first_contact_ >= 0.0) end_impact(sim, "max_time");
+    relaunch_ = false;
     finished_ = true;
     stop_reason_ = "max_time";
   }
@@ -205,6 +229,42 @@ void ImpactProtocol::take_sample(const Simulation& sim) {
     status_ = fragments(sim).largest_mass_fraction < s_.broken_largest_fraction
                   ? RunStatus::failure
                   : RunStatus::no_failure;
+}
+
+void ImpactProtocol::end_impact(const Simulation& sim, const std::string& reason) {
+  const FragmentAnalysis a = fragments(sim);
+  ImpactResult r;
+  r.launched_mass = launched_mass_;
+  r.max_force = max_force_;
+  r.time_of_max_force = time_of_max_force_;
+  r.first_contact = first_contact_;
+  r.last_contact = last_contact_;
+  // The largest fragment among the launched spheres (not the debris of earlier impacts).
+  Vec3 momentum = Vec3::Zero();
+  double mass = 0.0;
+  std::vector<double> launched(a.fragments.size(), 0.0);
+  for (std::size_t i = 0; i < sim.particles.size(); ++i)
+    if (!sim.particles.kinematic[i]) launched[a.fragment_of[i]] += sim.particles.mass[i];
+  const std::size_t largest = static_cast<std::size_t>(
+      std::max_element(launched.begin(), launched.end()) - launched.begin());
+  for (std::size_t i = 0; i < sim.particles.size(); ++i) {
+    if (a.fragment_of[i] != largest || sim.particles.kinematic[i]) continue;
+    momentum += sim.particles.mass[i] * sim.particles.velocity[i];
+    mass += sim.particles.mass[i];
+  }
+  r.restitution = mass > 0.0 && s_.impact_speed > 0.0
+                      ? -momentum.dot(direction_) / mass / s_.impact_speed
+                      : 0.0;
+  r.largest_fraction = launched_mass_ > 0.0 ? launched[largest] / launched_mass_ : 0.0;
+  r.broken_bonds = sim.breaks.size() - breaks_at_launch_;
+  r.stop_reason = reason;
+  impacts_.push_back(r);
+  if (impacts_.size() < static_cast<std::size_t>(s_.impacts) && reason != "max_time") {
+    relaunch_ = true;  // the next before_step() launches the survivors again
+  } else {
+    finished_ = true;
+    stop_reason_ = reason;
+  }
 }
 
 double ImpactProtocol::planned_steps(const Simulation& sim) const {
@@ -227,8 +287,18 @@ void ImpactProtocol::open_outputs(OutputDirectory& out, const Simulation&) {
 
 void ImpactProtocol::save_state(StateWriter& out) const {
   for (double v : {next_sample_, force_sum_, max_force_, time_of_max_force_, first_contact_,
-                   last_contact_, resting_since_})
+                   last_contact_, resting_since_, launched_mass_})
     out.put(v);
+  out.put<std::uint64_t>(breaks_at_launch_);
+  out.put<std::uint8_t>(relaunch_ ? 1 : 0);
+  out.put<std::uint64_t>(impacts_.size());
+  for (const ImpactResult& r : impacts_) {
+    for (double v : {r.launched_mass, r.max_force, r.time_of_max_force, r.first_contact,
+                     r.last_contact, r.restitution, r.largest_fraction})
+      out.put(v);
+    out.put<std::uint64_t>(r.broken_bonds);
+    out.put(r.stop_reason);
+  }
   out.put<std::uint64_t>(accumulated_);
   out.put<std::uint8_t>(finished_ ? 1 : 0);
   out.put(status_);
@@ -244,8 +314,21 @@ void ImpactProtocol::save_state(StateWriter& out) const {
 
 void ImpactProtocol::restore_state(StateReader& in) {
   for (double* v : {&next_sample_, &force_sum_, &max_force_, &time_of_max_force_, &first_contact_,
-                    &last_contact_, &resting_since_})
+                    &last_contact_, &resting_since_, &launched_mass_})
     in.get(*v);
+  breaks_at_launch_ = in.get<std::uint64_t>();
+  relaunch_ = in.get<std::uint8_t>() != 0;
+  const auto n_impacts = in.get<std::uint64_t>();
+  impacts_.clear();
+  for (std::uint64_t k = 0; k < n_impacts; ++k) {
+    ImpactResult r;
+    for (double* v : {&r.launched_mass, &r.max_force, &r.time_of_max_force, &r.first_contact,
+                      &r.last_contact, &r.restitution, &r.largest_fraction})
+      in.get(*v);
+    r.broken_bonds = in.get<std::uint64_t>();
+    in.get(r.stop_reason);
+    impacts_.push_back(std::move(r));
+  }
   accumulated_ = in.get<std::uint64_t>();
   finished_ = in.get<std::uint8_t>() != 0;
   in.get(status_);
@@ -291,41 +374,52 @@ bool plot_impact(const fs::path& csv, const fs::path& png, const std::string& ti
 Json ImpactProtocol::finish(OutputDirectory& out_dir, const Simulation& sim) {
   if (!csv_) open_outputs(out_dir, sim);
   csv_->close();
+  // A run stopped from outside (end_time, max_steps, wall time) ends its impact in progress.
+  if (!relaunch_ && first_contact_ >= 0.0 &&
+      (impacts_.empty() || impacts_.back().first_contact != first_contact_))
+    end_impact(sim, "stopped");
+  if (impacts_.empty())
+    throw RunError(sim.steps(), "the pellet never reached the plate (stopped at t = " +
+                                    format_number(sim.time()) + " s); raise /protocol/max_time");
   const FragmentAnalysis a = fragments(sim);
-  // The largest fragment's centre-of-mass velocity away from the plate (−d).
-  Vec3 momentum = Vec3::Zero();
-  double mass = 0.0;
-  for (std::size_t i = 0; i < sim.particles.size(); ++i) {
-    if (a.fragment_of[i] != 0) continue;
-    momentum += sim.particles.mass[i] * sim.particles.velocity[i];
-    mass += sim.particles.mass[i];
-  }
-  const double rebound = mass > 0.0 ? -momentum.dot(direction_) / mass : 0.0;
-  const double w = impact_energy();
+  const auto impact_json = [&](const ImpactResult& r) {
+    return Json{{"launched_mass_kg", r.launched_mass},
+                {"impact_energy_J", 0.5 * r.launched_mass * s_.impact_speed * s_.impact_speed},
+                {"max_contact_force_N", r.max_force},
+                {"time_of_max_contact_force_s", r.time_of_max_force},
+                {"first_contact_time_s", r.first_contact},
+                {"contact_duration_s", r.last_contact - r.first_contact},
+                {"restitution_largest_fragment", r.restitution},
+                {"largest_fragment_of_launched_mass", r.largest_fraction},
+                {"bonds_broken", r.broken_bonds},
+                {"stop_reason", r.stop_reason}};
+  };
+  const ImpactResult& first = impacts_.front();
+  Json chain = Json::array();
+  for (const ImpactResult& r : impacts_) chain.push_back(impact_json(r));
   Json result = {
       {"protocol", "impact"},
       {"orientation", orientation_name(s_.orientation)},
       {"impact_direction", {direction_.x(), direction_.y(), direction_.z()}},
       {"impact_velocity_m_per_s", s_.impact_speed},
-      {"impact_energy_J", w},
+      {"impact_energy_J", 0.5 * total_mass_ * s_.impact_speed * s_.impact_speed},
       {"mass_specific_impact_energy_J_per_kg", 0.5 * s_.impact_speed * s_.impact_speed},
       {"pellet_mass_kg", total_mass_},
-      {"max_contact_force_N", max_force_},
-      {"time_of_max_contact_force_s", time_of_max_force_},
-      {"first_contact_time_s", first_contact_ >= 0.0 ? Json(first_contact_) : Json(nullptr)},
-      {"contact_duration_s",
-       first_contact_ >= 0.0 ? Json(last_contact_ - first_contact_) : Json(nullptr)},
-      {"restitution_largest_fragment", s_.impact_speed > 0.0 ? rebound / s_.impact_speed : 0.0},
-      {"kinetic_energy_end_to_impact", w > 0.0 ? sim.kinetic_energy() / w : 0.0},
+      {"max_contact_force_N", first.max_force},
+      {"time_of_max_contact_force_s", first.time_of_max_force},
+      {"first_contact_time_s", first.first_contact},
+      {"contact_duration_s", first.last_contact - first.first_contact},
+      {"restitution_largest_fragment", first.restitution},
+      {"kinetic_energy_end_to_impact",
+       sim.kinetic_energy() / (0.5 * launched_mass_ * s_.impact_speed * s_.impact_speed)},
       {"largest_fragment_mass_fraction", a.largest_mass_fraction},
       {"broken", a.largest_mass_fraction < s_.broken_largest_fraction},
       {"broken_largest_fraction", s_.broken_largest_fraction},
+      {"impacts_requested", s_.impacts},
+      {"impacts", chain},
       {"samples", samples_.size()},
       {"file", "impact.csv"}};
   if (s_.drop_height) result["drop_height_m"] = *s_.drop_height;
-  if (first_contact_ < 0.0)
-    throw RunError(sim.steps(), "the pellet never reached the plate (stopped at t = " +
-                                    format_number(sim.time()) + " s); raise /protocol/max_time");
   const bool plotted =
       !samples_.empty() && plot_impact(csv_file_, out_dir.file("impact_force.png"),
                                        std::string("impact at ") + format_number(s_.impact_speed) +

@@ -66,7 +66,8 @@ Json parse_json_strict(const std::string& text, const std::string& source) {
     return Json::parse(text, [&](int depth, Json::parse_event_t event, Json& parsed) {
       return check(depth, event, parsed);
     });
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
+    // A syntax error, or a number beyond the double range (out_of_range 406): invalid input.
     throw InputError("/", source + " is not valid JSON: " + e.what());
   }
 }

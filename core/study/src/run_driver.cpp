@@ -358,19 +358,6 @@ std::vector<char> checkpoint_payload(const Simulation& sim, const Protocol& prot
   return out.bytes();
 }
 
-/// The end state's spheres and bonds for the fragment analysis (debris that left the domain
-/// included: its spheres stay in the store).
-FragmentInput fragment_input(const Simulation& sim) {
-  FragmentInput in{sim.particles.position, sim.particles.radius, sim.particles.mass, {}, {}, {}, 0};
-  if (sim.bonds_created()) {
-    in.first = sim.bonds.first;
-    in.second = sim.bonds.second;
-    in.intact = sim.bonds.intact();
-    in.bonds_initial = sim.bonds_initial();
-  }
-  return in;
-}
-
 /// FNV-1a of the kernel state: equal for two runs exactly when their states are bit-identical.
 std::string state_hash(const Simulation& sim) {
   StateWriter out;
@@ -445,9 +432,6 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   std::optional<BreakLog> break_log;  // rewritten whole from the breaks so far on a resume
   if (sim.bond_model) break_log.emplace(out.file("breaks.csv"), sim.failure_modes());
   protocol.open_outputs(out, sim);
-  const auto bond_frame = [&]() -> const BondStore* {
-    return sim.bonds_created() ? &sim.bonds : nullptr;
-  };
   const bool vtk_on = scenario.definition.output.vtk_frames > 0;
 
   if (!options.quiet) {
@@ -474,7 +458,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
     last_checkpoint = Clock::now();
   };
   if (!options.resume) {
-    if (vtk_on) vtk.write_frame(sim.time(), sim.particles, bond_frame());
+    if (vtk_on) vtk.write_frame(sim);
     forces->write(sim);
   }
   if (break_log) break_log->write_new(sim);
@@ -494,6 +478,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         stop_reason = "max_steps";
         break;
       }
+      protocol.before_step(sim);
       sim.step();
       protocol.after_step(sim);
       const std::uint64_t n = sim.steps();
@@ -504,7 +489,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
       }
       if (n % d.force_every == 0) forces->write(sim);
       if (break_log) break_log->write_new(sim);
-      if (n % d.vtk_every == 0) vtk.write_frame(sim.time(), sim.particles, bond_frame());
+      if (n % d.vtk_every == 0) vtk.write_frame(sim);
       int signal = interrupt_signal();
       if (signal == 0 && options.interrupt_at_step > 0 && n == options.interrupt_at_step)
         signal = SIGTERM;  // a test's stand-in for a signal after this step
@@ -558,8 +543,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
     // The last state (after an interruption: after the checkpoint, which a resume cuts back to).
     forces->write(sim);
     if (break_log) break_log->write_new(sim);
-    if (vtk_on && sim.steps() % d.vtk_every != 0)
-      vtk.write_frame(sim.time(), sim.particles, bond_frame());
+    if (vtk_on && sim.steps() % d.vtk_every != 0) vtk.write_frame(sim);
     Json summary = make(status, stop_reason);
     summary["vtk_frames"] = vtk.frames();
     if (status == RunStatus::interrupted) {

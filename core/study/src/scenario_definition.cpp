@@ -80,10 +80,10 @@ std::optional<BondDefinition> bond(const Json& b) {
 
 /// Keys of the impact protocol (no schema defaults: their defaults are ImpactSettings').
 constexpr const char* kImpactKeys[] = {
-    "impact_velocity",        "drop_height",  "orientation",
-    "orientation_seed",       "gap",          "max_time",
-    "separation_time",        "sample_every", "rest_energy_fraction",
-    "broken_largest_fraction"};
+    "impact_velocity",         "drop_height",  "orientation",
+    "orientation_seed",        "gap",          "max_time",
+    "separation_time",         "sample_every", "rest_energy_fraction",
+    "broken_largest_fraction", "impacts",      "relaunch"};
 
 ImpactSettings impact(const Json& j, std::uint64_t seed, const Vec3& gravity) {
   ImpactSettings s;
@@ -110,6 +110,8 @@ ImpactSettings impact(const Json& j, std::uint64_t seed, const Vec3& gravity) {
   s.sample_every = j.value("sample_every", s.sample_every);
   s.rest_energy_fraction = j.value("rest_energy_fraction", s.rest_energy_fraction);
   s.broken_largest_fraction = j.value("broken_largest_fraction", s.broken_largest_fraction);
+  s.impacts = j.value("impacts", s.impacts);
+  s.relaunch_all_above_sieve = j.value("relaunch", "largest") == "above_sieve";
   if (drop && *s.drop_height <= s.gap)
     throw InputError("/protocol/drop_height",
                      "must exceed /protocol/gap (" + std::to_string(s.gap) + " m)");

@@ -125,11 +125,13 @@ FragmentInput read_fragment_frame(const fs::path& particles_vtp, const fs::path&
                                                  " has an end that is not a sphere of " +
                                                  particles_vtp.filename().string());
     }
-    if (state[b] != 0.0 && state[b] != 1.0)
-      throw InputError(bonds_vtp.string(), "bond " + std::to_string(b) + " has a state not 0/1");
+    if (state[b] != 0.0 && state[b] != 1.0 && state[b] != 2.0)
+      throw InputError(bonds_vtp.string(),
+                       "bond " + std::to_string(b) + " has a state not 0, 1 or 2");
     in.first.push_back(static_cast<Index>(ends[2 * b]));
     in.second.push_back(static_cast<Index>(ends[2 * b + 1]));
-    in.intact.push_back(static_cast<std::uint8_t>(state[b]));
+    // 2: removed whole with debris, which stays one piece.
+    in.intact.push_back(state[b] != 0.0 ? 1 : 0);
   }
   return in;
 }

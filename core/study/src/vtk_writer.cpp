@@ -7,6 +7,7 @@
 
 #include "pelletdem/error.hpp"
 #include "pelletdem/fragments.hpp"
+#include "pelletdem/simulation.hpp"
 
 namespace pelletdem {
 namespace {
@@ -67,7 +68,8 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
 }
 
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
-                     const BondStore& bonds, const std::vector<FailureMode>& modes) {
+                     const BondStore& bonds, const std::vector<FailureMode>& modes,
+                     const std::vector<std::uint8_t>& debris) {
   std::ofstream out(file);
   out.precision(17);
   const std::size_t n = bonds.size();
@@ -81,8 +83,10 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
   out << "      </Points>\n"
       << "      <CellData Scalars=\"state\">\n"
       << "        <DataArray type=\"Int32\" Name=\"state\" format=\"ascii\">\n";
-  for (std::size_t b = 0; b < n; ++b)
-    out << "          " << static_cast<int>(bonds.intact()[b]) << '\n';
+  for (std::size_t b = 0; b < n; ++b) {
+    const bool removed = b < debris.size() && debris[b] != 0;
+    out << "          " << (removed ? 2 : static_cast<int>(bonds.intact()[b])) << '\n';
+  }
   out << "        </DataArray>\n";
   for (std::size_t m = 0; m < modes.size() && m < bonds.failure_modes(); ++m) {
     out << "        <DataArray type=\"Float64\" Name=\"ratio_" << modes[m].name
@@ -125,26 +129,19 @@ void write_pvd(const std::filesystem::path& file,
 
 }  // namespace
 
-void VtkSeries::write_frame(double time, const ParticleStore& particles, const BondStore* bonds) {
+void VtkSeries::write_frame(const Simulation& sim) {
+  const double time = sim.time();
+  const std::vector<std::size_t> fragment_of =
+      analyze_fragments(fragment_input(sim), 0.0).fragment_of;
   char name[64];
   std::snprintf(name, sizeof name, "particles_%06zu.vtp", entries_.size());
-  std::vector<std::size_t> fragment_of;
-  if (bonds != nullptr) {
-    FragmentInput in{particles.position,
-                     particles.radius,
-                     particles.mass,
-                     bonds->first,
-                     bonds->second,
-                     bonds->intact(),
-                     0};
-    fragment_of = analyze_fragments(in, 0.0).fragment_of;
-  }
-  write_particles_vtp(dir_.file(name), particles, bonds != nullptr ? &fragment_of : nullptr);
+  write_particles_vtp(dir_.file(name), sim.particles, &fragment_of);
   entries_.emplace_back(time, name);
   write_pvd(dir_.file("particles.pvd"), entries_);
-  if (bonds != nullptr) {
+  if (sim.bonds_created()) {
     std::snprintf(name, sizeof name, "bonds_%06zu.vtp", bond_entries_.size());
-    write_bonds_vtp(dir_.file(name), particles, *bonds, modes_);
+    write_bonds_vtp(dir_.file(name), sim.particles, sim.bonds, modes_,
+                    sim.bond_removed_with_debris());
     bond_entries_.emplace_back(time, name);
     write_pvd(dir_.file("bonds.pvd"), bond_entries_);
   }

@@ -214,6 +214,7 @@ double TimoshenkoBeam::critical_timestep(const ParticleStore&, const BondStore&)
 
 void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
                               std::vector<BreakEvent>& breaks) {
+  if (bonds.size() == 0) return;  // nothing to load (and no arrays to point into)
   const ParticleStore& p = ctx.particles;
   broke_now_.resize(bonds.size());
   live_mask_.resize(bonds.size());

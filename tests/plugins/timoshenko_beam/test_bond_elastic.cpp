@@ -144,3 +144,15 @@ TEST_CASE("T12 objectivity: a rigid rotation about an oblique axis loads nothing
   CHECK(worst_force < 1e-5);
   CHECK(worst_moment < 1e-5);
 }
+
+TEST_CASE("A bond model with no bond formed steps without touching its empty arrays",
+          "[bond][timoshenko]") {
+  // Found by the scenario fuzzer under UBSan: the beam took pointers into empty bond arrays
+  // (a member call on a null pointer). Two spheres far apart: no bond forms.
+  auto sim = test::build(test::bonded_scenario(
+      {sphere(Vec3::Zero(), Chain::r), sphere(Vec3(10.0 * Chain::r, 0, 0), Chain::r)}));
+  REQUIRE(sim->bonds_initial() == 0);
+  for (int k = 0; k < 3; ++k) sim->step();
+  CHECK(sim->bonds.size() == 0);
+  CHECK(sim->particles.force[0].norm() == 0.0);
+}

@@ -123,10 +123,16 @@ class Simulation {
   /// Throws RunError naming the step and particle if a state is non-finite, outside the domain,
   /// or moving more than half its radius per step. Changes nothing.
   void check_health() const;
-  /// With remove_escaped: freezes every particle outside the domain as debris and takes its
-  /// intact bonds with it (counted apart from breaks); returns how many it removed now.
-  /// step() calls it before each health check.
+  /// With remove_escaped: removes every particle outside the domain as debris (remove_particles);
+  /// returns how many it removed now. step() calls it before each health check.
   std::size_t remove_escaped_particles();
+  /// Removes these particles as debris: frozen where they are, seen by no contact from now on,
+  /// their intact bonds taken with them (counted apart from breaks, and flagged in
+  /// bond_removed_with_debris(), so a fragment analysis still sees the debris whole). Returns
+  /// how many were removed now (an index already removed counts nothing).
+  std::size_t remove_particles(const std::vector<Index>& which);
+  /// Per bond: 1 if it was intact when its particle was removed as debris (empty: none yet).
+  const std::vector<std::uint8_t>& bond_removed_with_debris() const { return bond_debris_; }
   std::size_t particles_removed() const { return removed_; }
 
   double time() const { return time_; }
@@ -194,6 +200,7 @@ class Simulation {
   std::size_t removed_ = 0;
   std::size_t bonds_removed_ = 0;
   std::vector<std::uint8_t> removed_flag_;
+  std::vector<std::uint8_t> bond_debris_;  // per bond, see bond_removed_with_debris()
   double dt_bond_limit_ = std::numeric_limits<double>::infinity();
   double dt_contact_limit_ = std::numeric_limits<double>::infinity();
   double dt_combined_limit_ = std::numeric_limits<double>::infinity();

@@ -19,7 +19,8 @@
 
 namespace pelletdem {
 
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+/// 2: the kernel state adds the bonds removed with debris (1 is refused).
+inline constexpr std::uint32_t kCheckpointFormat = 2;
 inline constexpr const char* kCheckpointName = "checkpoint.bin";
 
 /// FNV-1a, 64 bit.

@@ -46,6 +46,12 @@ struct FragmentAnalysis {
   double damage_fraction = 0.0;      ///< broken / initial bonds
 };
 
+class Simulation;
+
+/// The simulation's spheres and bonds now: a bond counts as intact if it is, or if it was
+/// intact when its particles were removed as debris (removed debris stays whole, in place).
+FragmentInput fragment_input(const Simulation& sim);
+
 /// Fragments of `input`; `sieve` (m) sets the fines fraction. Throws std::invalid_argument on
 /// inconsistent input (column lengths, a bond end out of range).
 FragmentAnalysis analyze_fragments(const FragmentInput& input, double sieve);

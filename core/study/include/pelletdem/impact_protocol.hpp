@@ -17,6 +17,12 @@
 /// contact), the restitution of the largest fragment (its centre-of-mass speed away from the
 /// plate over v), and the fragments; the run is "failure" (broken) when the largest fragment
 /// holds less than `broken_largest_fraction` of the mass.
+///
+/// A chain of `impacts` > 1: when an impact ends (rebound or at rest), the largest fragment (or
+/// every fragment whose sieve size is at least the fines sieve) is moved back along −d to `gap`
+/// from the plate and launched again at v as it is (its bonds keep their state, its spin is
+/// zeroed); every other sphere is removed as debris where it lies. Each impact's KPIs are listed
+/// in `impacts`; the top-level ones are the first impact's, the fragments the end state's.
 #include <fstream>
 #include <memory>
 #include <vector>
@@ -27,6 +33,16 @@
 #include "pelletdem/types.hpp"
 
 namespace pelletdem {
+
+/// What one impact of a chain gave.
+struct ImpactResult {
+  double launched_mass = 0.0;  ///< kg
+  double max_force = 0.0, time_of_max_force = 0.0, first_contact = -1.0, last_contact = -1.0;
+  double restitution = 0.0;       ///< largest fragment, at the end of the impact
+  double largest_fraction = 0.0;  ///< of the launched mass
+  std::size_t broken_bonds = 0;   ///< in this impact
+  std::string stop_reason;
+};
 
 struct ImpactSample {
   double time, force, kinetic_energy, bond_energy, normal_velocity;
@@ -39,6 +55,7 @@ class ImpactProtocol final : public Protocol {
   /// bonds are created and before initialize()).
   ImpactProtocol(ImpactSettings settings, double fines_sieve, Simulation& sim);
   void after_step(const Simulation& sim) override;
+  void before_step(Simulation& sim) override;
   bool finished() const override { return finished_; }
   RunStatus status() const override;
   std::string stop_reason() const override { return stop_reason_; }
@@ -50,19 +67,29 @@ class ImpactProtocol final : public Protocol {
   nlohmann::json finish(OutputDirectory& out, const Simulation& sim) override;
 
   const Vec3& direction() const { return direction_; }
-  double impact_energy() const { return 0.5 * total_mass_ * s_.impact_speed * s_.impact_speed; }
+  /// ½ M v² of the current impact (M: the launched mass), J.
+  double impact_energy() const { return 0.5 * launched_mass_ * s_.impact_speed * s_.impact_speed; }
   const std::vector<ImpactSample>& samples() const { return samples_; }
+  const std::vector<ImpactResult>& impacts() const { return impacts_; }
 
  private:
   void take_sample(const Simulation& sim);
   bool fragments_separating(const Simulation& sim) const;
   FragmentAnalysis fragments(const Simulation& sim) const;
+  /// Ends the current impact (its result into impacts_); the run ends too unless the chain goes on.
+  void end_impact(const Simulation& sim, const std::string& reason);
+  void launch(Simulation& sim, const std::vector<std::uint8_t>& keep);
 
   ImpactSettings s_;
   double fines_sieve_ = 3.15e-3;
   Vec3 direction_ = -Vec3::UnitZ();  ///< d, the impact direction (the plate normal is −d)
   std::size_t plate_ = 0;            ///< geometry index
-  double total_mass_ = 0.0;
+  double total_mass_ = 0.0;          ///< the pellet's, kg
+  double launched_mass_ = 0.0;       ///< of the current impact, kg
+  double plate_offset_ = 0.0;        ///< the plate's position along d, m
+  std::size_t breaks_at_launch_ = 0;
+  bool relaunch_ = false;  ///< the next before_step() relaunches
+  std::vector<ImpactResult> impacts_;
   double next_sample_ = 0.0;
   double force_sum_ = 0.0;
   std::size_t accumulated_ = 0;

@@ -27,6 +27,9 @@ struct ImpactSettings {
   double max_time = 5e-3;         ///< s, stop (whatever the state)
   double sample_every = 1e-6;     ///< s between the rows of impact.csv
   double broken_largest_fraction = 0.9;  ///< broken when the largest fragment holds less mass
+  int impacts = 1;  ///< impacts in the chain: after each, the surviving fragments go again
+  bool relaunch_all_above_sieve =
+      false;  ///< relaunch every fragment above the sieve, not the largest
 };
 
 }  // namespace pelletdem

@@ -25,6 +25,9 @@ class Protocol {
   /// Called after every step, with a read-only view of the kernel (plate reactions and
   /// positions, particles, bonds, energies): a protocol observes, it does not change the state.
   virtual void after_step(const Simulation& sim) = 0;
+  /// Called before every step: the one place a protocol changes the state, explicitly (a
+  /// repeated impact relaunches its fragment here). Default: nothing.
+  virtual void before_step(Simulation& sim) { (void)sim; }
   virtual bool finished() const = 0;
   /// completed (free runs), failure or no_failure (compression).
   virtual RunStatus status() const = 0;

@@ -12,6 +12,8 @@
 
 namespace pelletdem {
 
+class Simulation;
+
 /// Writes one frame: points at the centres; point data id, radius, mass, the fragment index
 /// (docs/theory.md §7.7: 0 the largest; when `fragment_of` is given), velocity,
 /// angular_velocity, force. Full precision (%.17g): a frame is the state an analysis reads.
@@ -19,19 +21,20 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
                          const std::vector<std::size_t>* fragment_of = nullptr);
 
 /// Writes the bond network: one line per bond between the current centres; cell data
-/// state (1 intact, 0 broken) and the measure/limit ratio of each declared failure mode
-/// (`ratio_<mode>`).
+/// state (1 intact, 0 broken, 2 removed whole with debris: `debris`, per bond, may be empty)
+/// and the measure/limit ratio of each declared failure mode (`ratio_<mode>`).
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& particles,
-                     const BondStore& bonds, const std::vector<FailureMode>& modes);
+                     const BondStore& bonds, const std::vector<FailureMode>& modes,
+                     const std::vector<std::uint8_t>& debris = {});
 
 class VtkSeries {
  public:
   /// `modes`: the bond model's failure modes (Simulation::failure_modes()), for the bond frames.
   explicit VtkSeries(OutputDirectory& directory, std::vector<FailureMode> modes = {})
       : dir_(directory), modes_(std::move(modes)) {}
-  /// Writes particles_<frame>.vtp (and bonds_<frame>.vtp with each sphere's fragment if bonds
-  /// are given) and rewrites the .pvd series files listing every frame so far.
-  void write_frame(double time, const ParticleStore& particles, const BondStore* bonds = nullptr);
+  /// Writes particles_<frame>.vtp with each sphere's fragment (and bonds_<frame>.vtp once bonds
+  /// exist) of the simulation now, and rewrites the .pvd series files listing every frame so far.
+  void write_frame(const Simulation& sim);
   std::size_t frames() const { return entries_.size(); }
   /// Checkpoints: the frames so far; restore_state() also rewrites the .pvd files to list
   /// exactly them (a frame written after the checkpoint is written again when it comes).
