@@ -83,6 +83,7 @@ pelletdem_layer(pelletdem_study_objects
   study/src/design.cpp
   study/src/fragment_input.cpp
   study/src/fragments.cpp
+  study/src/gnuplot_plot.cpp
   study/src/interruption.cpp
   study/src/json_file.cpp
   study/src/measured_curve.cpp

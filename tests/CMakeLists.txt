@@ -72,6 +72,9 @@ add_test(NAME cli_end_to_end
 add_test(NAME sweep_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli.sh $<TARGET_FILE:pelletdem> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)
+add_test(NAME validate_shipped_scenarios
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_shipped_scenarios.sh $<TARGET_FILE:pelletdem>
+          ${PROJECT_SOURCE_DIR})
 add_test(NAME impact_breakage_fit
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/impact_breakage_fit.py
           ${PROJECT_SOURCE_DIR}/scripts/impact_breakage_study.py)

@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "pelletdem/error.hpp"
-#include "pelletdem/safe_text.hpp"
+#include "pelletdem/gnuplot_plot.hpp"
 #include "pelletdem/simulation.hpp"
 
 namespace pelletdem {
@@ -240,22 +240,11 @@ Json CompressionProtocol::finish(OutputDirectory& out_dir, const Simulation& sim
 
 bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const CurveAnalysis& a,
                         const std::string& title) {
-  // Paths and title enter the script as gnuplot string literals, quotes doubled; text that no
-  // literal can carry (control characters) means no plot, never a broken script.
-  std::string png_literal, title_literal, curve_literal;
-  if (!gnuplot_file_literal(png, png_literal) || !gnuplot_single_quoted(title, title_literal) ||
-      !gnuplot_file_literal(curve_csv, curve_literal)) {
-    return false;
-  }
-  FILE* gp = popen("gnuplot 2>/dev/null", "w");
-  if (!gp) return false;
+  GnuplotPlot plot(png, title, curve_csv);
+  if (!plot.ok()) return false;
   const double e_mpa = a.youngs_modulus * 1e-6, c_mpa = a.modulus_intercept * 1e-6;
   std::fprintf(
-      gp,
-      "set terminal pngcairo size 900,600 noenhanced\n"
-      "set output %s\n"
-      "set datafile separator ','\n"
-      "set title %s\n"
+      plot.script(),
       "set xlabel 'strain (-)'\nset ylabel 'stress (MPa)'\nset grid\nset key top left\n"
       "E=%.10g; C=%.10g; x0=%.10g; x1=%.10g\n"
       "line(x) = (x >= x0 && x <= x1) ? C + E*x : 1/0\n"
@@ -264,12 +253,11 @@ bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const Cu
       "point pt 7 ps 1.5 offset -12, 1.2\n"
       "plot %s every ::1 using 7:($8/1e6) with lines lw 2 title 'simulated', "
       "line(x) with lines lw 2 dt 2 title sprintf('E = %%.0f MPa', E)\n",
-      png_literal.c_str(), title_literal.c_str(), e_mpa, c_mpa, a.window_strain_begin,
+      e_mpa, c_mpa, a.window_strain_begin,
       a.window_strain_begin + 1.5 * (a.window_strain_end - a.window_strain_begin),
       a.peak_stress * 1e-6, a.strain_at_peak, a.strain_at_peak, a.peak_stress * 1e-6,
-      curve_literal.c_str());
-  const int rc = pclose(gp);
-  return rc == 0 && fs::exists(png);
+      plot.data().c_str());
+  return plot.finish();
 }
 
 }  // namespace pelletdem

@@ -24,7 +24,7 @@
 #include <stdexcept>
 
 #include "pelletdem/error.hpp"
-#include "pelletdem/safe_text.hpp"
+#include "pelletdem/gnuplot_plot.hpp"
 
 namespace pelletdem {
 namespace {
@@ -171,16 +171,10 @@ void write_fragments_csv(const std::filesystem::path& file, const FragmentAnalys
 
 bool plot_fragment_distribution(const std::filesystem::path& csv, const std::filesystem::path& png,
                                 double sieve, const std::string& title) {
-  std::string png_literal, title_literal, csv_literal;
-  if (!gnuplot_file_literal(png, png_literal) || !gnuplot_single_quoted(title, title_literal) ||
-      !gnuplot_file_literal(csv, csv_literal))
-    return false;
-  FILE* gp = popen("gnuplot 2>/dev/null", "w");
-  if (!gp) return false;
+  GnuplotPlot plot(png, title, csv);
+  if (!plot.ok()) return false;
   // Column 11: sieve size, 12: mass fraction; "smooth cumulative" sorts by size and sums.
-  std::fprintf(gp,
-               "set terminal pngcairo size 900,600 noenhanced\n"
-               "set output %s\nset datafile separator ','\nset title %s\n"
+  std::fprintf(plot.script(),
                "set xlabel 'sieve size (mm)'\nset ylabel 'cumulative mass fraction passing'\n"
                "set logscale x\nset yrange [0:1.05]\nset grid\nset key top left\n"
                "set arrow 1 from %.10g, graph 0 to %.10g, graph 1 nohead dt 2\n"
@@ -188,10 +182,8 @@ bool plot_fragment_distribution(const std::filesystem::path& csv, const std::fil
                "offset 0.5, 0\n"
                "plot %s every ::1 using ($11*1e3):12 smooth cumulative with steps lw 2 "
                "title 'fragments'\n",
-               png_literal.c_str(), title_literal.c_str(), sieve * 1e3, sieve * 1e3, sieve * 1e3,
-               sieve * 1e3, csv_literal.c_str());
-  const int rc = pclose(gp);
-  return rc == 0 && std::filesystem::exists(png);
+               sieve * 1e3, sieve * 1e3, sieve * 1e3, sieve * 1e3, plot.data().c_str());
+  return plot.finish();
 }
 
 }  // namespace pelletdem

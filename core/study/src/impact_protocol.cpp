@@ -9,7 +9,7 @@
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
 #include "pelletdem/random.hpp"
-#include "pelletdem/safe_text.hpp"
+#include "pelletdem/gnuplot_plot.hpp"
 #include "pelletdem/simulation.hpp"
 
 namespace pelletdem {
@@ -349,24 +349,17 @@ namespace {
 
 /// impact_force.png: plate force and kinetic energy against time; false without gnuplot.
 bool plot_impact(const fs::path& csv, const fs::path& png, const std::string& title) {
-  std::string png_literal, title_literal, csv_literal;
-  if (!gnuplot_file_literal(png, png_literal) || !gnuplot_single_quoted(title, title_literal) ||
-      !gnuplot_file_literal(csv, csv_literal))
-    return false;
-  FILE* gp = popen("gnuplot 2>/dev/null", "w");
-  if (!gp) return false;
-  std::fprintf(gp,
-               "set terminal pngcairo size 900,600 noenhanced\n"
-               "set output %s\nset datafile separator ','\nset title %s\n"
+  GnuplotPlot plot(png, title, csv);
+  if (!plot.ok()) return false;
+  std::fprintf(plot.script(),
                "set xlabel 'time (ms)'\nset ylabel 'plate force (N)'\n"
                "set y2label 'kinetic energy (mJ)'\nset y2tics\nset ytics nomirror\nset grid\n"
                "set key top right\n"
                "plot %s every ::1 using ($1*1e3):2 with lines lw 2 title 'plate force', "
                "'' every ::1 using ($1*1e3):($4*1e3) axes x1y2 with lines lw 2 dt 2 "
                "title 'kinetic energy'\n",
-               png_literal.c_str(), title_literal.c_str(), csv_literal.c_str());
-  const int rc = pclose(gp);
-  return rc == 0 && fs::exists(png);
+               plot.data().c_str());
+  return plot.finish();
 }
 
 }  // namespace
