@@ -2,6 +2,7 @@
 #include "analyze_fragments_command.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -38,8 +39,13 @@ double time_at_strain(const fs::path& curve, double strain) {
     double t = 0.0, e = 0.0;
     col = 0;
     for (std::string cell; std::getline(row, cell, ','); ++col) {
-      if (col == time_col) t = std::stod(cell);
-      if (col == strain_col) e = std::stod(cell);
+      if (col != time_col && col != strain_col) continue;
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (end == cell.c_str() || *end != '\0' || !std::isfinite(v))
+        throw InputError(curve.string(),
+                         "has a time or strain that is not a number: '" + cell + "'");
+      (col == time_col ? t : e) = v;
     }
     if (e >= strain) return t;
   }

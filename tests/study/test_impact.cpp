@@ -223,6 +223,12 @@ TEST_CASE("Impact: bad protocol settings are errors naming the key", "[impact][i
   auto orientation = doc;
   orientation["protocol"]["orientation"] = "upside_down";
   CHECK(error_of(orientation).rfind("/protocol/orientation", 0) == 0);
+  auto unknown_plate = doc;
+  unknown_plate["protocol"]["plate_material"] = "granite";
+  CHECK(error_of(unknown_plate).rfind("/protocol/plate_material:", 0) == 0);
+  auto no_interaction = doc;
+  no_interaction["interactions"].erase(1);  // grain–plate
+  CHECK(error_of(no_interaction).rfind("/interactions:", 0) == 0);
 }
 
 TEST_CASE("Impact: a drop under gravity touches at sqrt(2 g h)", "[impact]") {
@@ -291,4 +297,18 @@ TEST_CASE("Removed debris keeps its bonds for the fragment analysis, not as brea
   CHECK(a.fragments.size() == 1);  // still one piece: removal is not breakage
   CHECK(a.damage_fraction == 0.0);
   CHECK_THROWS_AS(sim->remove_particles({4}), std::out_of_range);
+}
+
+TEST_CASE("Impact chain: when every piece is below the sieve nothing goes again", "[impact]") {
+  // The 1.2 × 1.2 × 2.4 mm block is below the 3.15 mm sieve whole: with relaunch above_sieve
+  // the chain ends after the first impact.
+  const auto fixtures = std::filesystem::path(PELLETDEM_SOURCE_DIR) / "tests/fixtures/impact";
+  auto doc = read_json_file(fixtures / "impact_block.json");
+  doc["protocol"]["impacts"] = 3;
+  doc["protocol"]["relaunch"] = "above_sieve";
+  doc["output"]["vtk_frames"] = 0;
+  const auto s = run_impact(doc, "nothing_left");
+  CHECK(s["stop_reason"] == "nothing_to_relaunch");
+  CHECK(s["impacts"].size() == 1);
+  CHECK(std::isfinite(s["kinetic_energy_end_to_impact"].get<double>()));
 }

@@ -8,8 +8,8 @@
 
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
-#include "pelletdem/random.hpp"
 #include "pelletdem/gnuplot_plot.hpp"
+#include "pelletdem/random.hpp"
 #include "pelletdem/simulation.hpp"
 
 namespace pelletdem {
@@ -121,12 +121,27 @@ void ImpactProtocol::before_step(Simulation& sim) {
   if (!relaunch_) return;
   relaunch_ = false;
   const FragmentAnalysis a = fragments(sim);
+  // The live spheres' fragments (debris of earlier impacts is kinematic and stays where it lies).
+  std::vector<double> live_mass(a.fragments.size(), 0.0);
+  for (std::size_t i = 0; i < sim.particles.size(); ++i)
+    if (!sim.particles.kinematic[i]) live_mass[a.fragment_of[i]] += sim.particles.mass[i];
+  const std::size_t largest = static_cast<std::size_t>(
+      std::max_element(live_mass.begin(), live_mass.end()) - live_mass.begin());
   std::vector<std::uint8_t> keep(sim.particles.size(), 0);
+  bool any = false;
   for (std::size_t i = 0; i < keep.size(); ++i) {
     const std::size_t f = a.fragment_of[i];
-    const bool removed = sim.particles.kinematic[i] != 0;  // debris of earlier impacts
-    keep[i] = !removed &&
-              (s_.relaunch_all_above_sieve ? a.fragments[f].sieve_size >= fines_sieve_ : f == 0);
+    keep[i] =
+        !sim.particles.kinematic[i] &&
+        (s_.relaunch_all_above_sieve ? a.fragments[f].sieve_size >= fines_sieve_ : f == largest);
+    any = any || keep[i];
+  }
+  if (!any) {  // all fines: nothing goes again, and the chain ends here
+    finished_ = true;
+    stop_reason_ = "nothing_to_relaunch";
+    status_ = a.largest_mass_fraction < s_.broken_largest_fraction ? RunStatus::failure
+                                                                   : RunStatus::no_failure;
+    return;
   }
   launch(sim, keep);
 }
@@ -159,7 +174,8 @@ void ImpactProtocol::after_step(const Simulation& sim) {
   }
   if (sim.time() + 1e-12 * s_.sample_every >= next_sample_) {
     take_sample(sim);
-    next_sample_ += s_.sample_every;
+    // The next sample time after now (a step longer than sample_every samples every step).
+    while (next_sample_ <= sim.time() + 1e-12 * s_.sample_every) next_sample_ += s_.sample_every;
   }
 }
 
@@ -195,7 +211,8 @@ void ImpactProtocol::take_sample(const Simulation& sim) {
   c.kinetic_energy = sim.kinetic_energy();
   c.bond_energy = sim.bond_energy();
   c.broken = sim.breaks.size();
-  c.normal_velocity = sim.linear_momentum().dot(direction_) / total_mass_;
+  // The launched spheres only (removed debris is at rest): their centre-of-mass velocity.
+  c.normal_velocity = sim.linear_momentum().dot(direction_) / launched_mass_;
   samples_.push_back(c);
   if (csv_) {
     write_impact_row(*csv_, c);
@@ -390,28 +407,27 @@ Json ImpactProtocol::finish(OutputDirectory& out_dir, const Simulation& sim) {
   const ImpactResult& first = impacts_.front();
   Json chain = Json::array();
   for (const ImpactResult& r : impacts_) chain.push_back(impact_json(r));
-  Json result = {
-      {"protocol", "impact"},
-      {"orientation", orientation_name(s_.orientation)},
-      {"impact_direction", {direction_.x(), direction_.y(), direction_.z()}},
-      {"impact_velocity_m_per_s", s_.impact_speed},
-      {"impact_energy_J", 0.5 * total_mass_ * s_.impact_speed * s_.impact_speed},
-      {"mass_specific_impact_energy_J_per_kg", 0.5 * s_.impact_speed * s_.impact_speed},
-      {"pellet_mass_kg", total_mass_},
-      {"max_contact_force_N", first.max_force},
-      {"time_of_max_contact_force_s", first.time_of_max_force},
-      {"first_contact_time_s", first.first_contact},
-      {"contact_duration_s", first.last_contact - first.first_contact},
-      {"restitution_largest_fragment", first.restitution},
-      {"kinetic_energy_end_to_impact",
-       sim.kinetic_energy() / (0.5 * launched_mass_ * s_.impact_speed * s_.impact_speed)},
-      {"largest_fragment_mass_fraction", a.largest_mass_fraction},
-      {"broken", a.largest_mass_fraction < s_.broken_largest_fraction},
-      {"broken_largest_fraction", s_.broken_largest_fraction},
-      {"impacts_requested", s_.impacts},
-      {"impacts", chain},
-      {"samples", samples_.size()},
-      {"file", "impact.csv"}};
+  Json result = {{"protocol", "impact"},
+                 {"orientation", orientation_name(s_.orientation)},
+                 {"impact_direction", {direction_.x(), direction_.y(), direction_.z()}},
+                 {"impact_velocity_m_per_s", s_.impact_speed},
+                 {"impact_energy_J", 0.5 * total_mass_ * s_.impact_speed * s_.impact_speed},
+                 {"mass_specific_impact_energy_J_per_kg", 0.5 * s_.impact_speed * s_.impact_speed},
+                 {"pellet_mass_kg", total_mass_},
+                 {"max_contact_force_N", first.max_force},
+                 {"time_of_max_contact_force_s", first.time_of_max_force},
+                 {"first_contact_time_s", first.first_contact},
+                 {"contact_duration_s", first.last_contact - first.first_contact},
+                 {"restitution_largest_fragment", first.restitution},
+                 {"kinetic_energy_end_to_impact",  // over the impact energy of the last launch
+                  impact_energy() > 0.0 ? sim.kinetic_energy() / impact_energy() : 0.0},
+                 {"largest_fragment_mass_fraction", a.largest_mass_fraction},
+                 {"broken", a.largest_mass_fraction < s_.broken_largest_fraction},
+                 {"broken_largest_fraction", s_.broken_largest_fraction},
+                 {"impacts_requested", s_.impacts},
+                 {"impacts", chain},
+                 {"samples", samples_.size()},
+                 {"file", "impact.csv"}};
   if (s_.drop_height) result["drop_height_m"] = *s_.drop_height;
   const bool plotted =
       !samples_.empty() && plot_impact(csv_file_, out_dir.file("impact_force.png"),

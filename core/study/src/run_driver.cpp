@@ -518,8 +518,10 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
                 options.checkpoint_every_seconds)
           write_checkpoint();
         if (elapsed() > stop.max_wall_time) {
+          // A free run hit its wall-time limit; a compression or an impact reports what it
+          // reached (a compression not yet failed: no_failure; an impact: broken or not).
           status = protocol.status() == RunStatus::completed ? RunStatus::wall_time_limit
-                                                             : RunStatus::no_failure;
+                                                             : protocol.status();
           stop_reason = "max_wall_time";
           break;
         }

@@ -79,6 +79,8 @@ void check_material_references(const ScenarioDefinition& def) {
     require_material(def, def.geometry[k].material, "/geometry/" + std::to_string(k) + "/material");
   if (def.protocol.compression)
     require_material(def, def.protocol.compression->plate_material, "/protocol/plate_material");
+  if (def.protocol.impact)
+    require_material(def, def.protocol.impact->plate_material, "/protocol/plate_material");
   for (std::size_t k = 0; k < def.interactions.size(); ++k) {
     const std::string ptr = "/interactions/" + std::to_string(k) + "/materials";
     require_material(def, def.interactions[k].first, ptr + "/0");
@@ -132,6 +134,7 @@ void check_interactions(const ScenarioDefinition& def) {
   std::set<std::string> geometry_materials;
   for (const GeometryDefinition& g : def.geometry) geometry_materials.insert(g.material);
   if (def.protocol.compression) geometry_materials.insert(def.protocol.compression->plate_material);
+  if (def.protocol.impact) geometry_materials.insert(def.protocol.impact->plate_material);
   const auto require_pair = [&](const std::string& a, const std::string& b) {
     if (!defined.count(std::minmax(a, b))) {
       throw InputError("/interactions",

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/format.hpp"
 
 namespace pelletdem {
 namespace {
@@ -114,7 +115,7 @@ ImpactSettings impact(const Json& j, std::uint64_t seed, const Vec3& gravity) {
   s.relaunch_all_above_sieve = j.value("relaunch", "largest") == "above_sieve";
   if (drop && *s.drop_height <= s.gap)
     throw InputError("/protocol/drop_height",
-                     "must exceed /protocol/gap (" + std::to_string(s.gap) + " m)");
+                     "must exceed /protocol/gap (" + format_number(s.gap) + " m)");
   return s;
 }
 

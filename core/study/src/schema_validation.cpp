@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/schema_validation.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
@@ -153,10 +154,34 @@ std::pair<std::string, std::string> describe(const Json& schema, std::vector<std
   return {to_pointer(tokens), d};
 }
 
+/// JSON Schema counts a number with a zero fractional part as an integer (2.0 is valid where an
+/// integer is asked); valijson does not. The validator sees a copy with such numbers made
+/// integers (a number-typed key accepts them too); the document itself is left as written.
+Json integral_numbers_as_integers(const Json& v) {
+  if (v.is_number_float()) {
+    const double x = v.get<double>();
+    if (std::isfinite(x) && std::floor(x) == x && std::abs(x) < 9.0e15)
+      return Json(static_cast<std::int64_t>(x));
+    return v;
+  }
+  if (v.is_object()) {
+    Json out = Json::object();
+    for (const auto& [key, value] : v.items()) out[key] = integral_numbers_as_integers(value);
+    return out;
+  }
+  if (v.is_array()) {
+    Json out = Json::array();
+    for (const auto& value : v) out.push_back(integral_numbers_as_integers(value));
+    return out;
+  }
+  return v;
+}
+
 }  // namespace
 
-void validate_against_schema(const Json& schema, const Json& instance,
+void validate_against_schema(const Json& schema, const Json& instance_as_written,
                              const std::string& pointer_prefix) {
+  const Json instance = integral_numbers_as_integers(instance_as_written);
   valijson::Schema compiled;
   valijson::SchemaParser parser;
   valijson::adapters::NlohmannJsonAdapter schema_adapter(schema);
