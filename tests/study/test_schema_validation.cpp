@@ -458,3 +458,22 @@ TEST_CASE("A number beyond the double range is invalid input and not an internal
     }
   }
 }
+
+TEST_CASE("Integers follow JSON Schema and a $schema key is accepted", "[schema]") {
+  auto& registry = pelletdem::test::builtin_registry();
+  auto doc = pelletdem::test::minimal_scenario();
+  doc["$schema"] = "../schemas/scenario.schema.json";
+  doc["stop"]["max_steps"] = 10;
+  doc["output"] = {{"vtk_frames", 2.0}};  // a number with a zero fraction is an integer
+  doc["seed"] = 7.0;
+  const auto scenario = pelletdem::load_scenario(doc, ".", registry);
+  CHECK(scenario.definition.output.vtk_frames == 2);
+  CHECK(scenario.definition.seed == 7);
+  doc["output"]["vtk_frames"] = 2.5;
+  try {
+    (void)pelletdem::load_scenario(doc, ".", registry);
+    FAIL("2.5 was taken as an integer");
+  } catch (const pelletdem::InputError& e) {
+    CHECK(e.pointer() == "/output/vtk_frames");
+  }
+}
