@@ -352,7 +352,12 @@ int main(int argc, char** argv) {
                   "Write checkpoint.bin every N steps (200000) or wall seconds (600s); an "
                   "interrupted run always writes one");
   run->add_option("--out", out, "Output directory (default out/<scenario name>)");
-  run->add_option("--threads", threads, "Worker threads")->check(CLI::Range(1, 1024));
+  run->add_option("--threads", threads,
+                  "Worker threads. Default 1, not all cores: results are bit-identical for any "
+                  "count, and on a machine busy with other work more threads than free cores run "
+                  "slower (docs/performance.md)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
   run->add_flag("--quiet", quiet, "No progress output");
   run->add_flag("--overwrite", overwrite,
                 "Replace the outputs of an earlier run in the output directory (only the files "
@@ -414,6 +419,7 @@ int main(int argc, char** argv) {
       "bench", "Benchmark the fixed workloads (a: 7965 bonded, b: 961 bonded, c: 7965 unbonded)");
   pelletdem::cli::BenchOptions bench_options;
   bench->add_option("--threads", bench_options.threads, "Worker threads")
+      ->capture_default_str()
       ->check(CLI::Range(1, 1024));
   bench->add_option("--steps", bench_options.steps, "Timed steps per repeat")
       ->check(CLI::Range(1, 100000000));
@@ -433,8 +439,10 @@ int main(int argc, char** argv) {
         ->required();
     sub->add_option("--out", sweep_options.out, "Output directory (default out/<name>)");
     sub->add_option("--jobs", sweep_options.jobs, "Runs at once (ignored under mpirun: one a rank)")
+        ->capture_default_str()
         ->check(CLI::Range(1, 1024));
     sub->add_option("--threads", sweep_options.threads, "Threads per run")
+        ->capture_default_str()
         ->check(CLI::Range(1, 1024));
     sub->add_flag("--quiet", sweep_options.quiet, "No progress output");
     sub->add_option("--reuse", sweep_options.reuse,
