@@ -121,12 +121,7 @@ void ImpactProtocol::before_step(Simulation& sim) {
   if (!relaunch_) return;
   relaunch_ = false;
   const FragmentAnalysis a = fragments(sim);
-  // The live spheres' fragments (debris of earlier impacts is kinematic and stays where it lies).
-  std::vector<double> live_mass(a.fragments.size(), 0.0);
-  for (std::size_t i = 0; i < sim.particles.size(); ++i)
-    if (!sim.particles.kinematic[i]) live_mass[a.fragment_of[i]] += sim.particles.mass[i];
-  const std::size_t largest = static_cast<std::size_t>(
-      std::max_element(live_mass.begin(), live_mass.end()) - live_mass.begin());
+  const std::size_t largest = largest_live_fragment(a, sim).first;
   std::vector<std::uint8_t> keep(sim.particles.size(), 0);
   bool any = false;
   for (std::size_t i = 0; i < keep.size(); ++i) {
@@ -139,8 +134,7 @@ void ImpactProtocol::before_step(Simulation& sim) {
   if (!any) {  // all fines: nothing goes again, and the chain ends here
     finished_ = true;
     stop_reason_ = "nothing_to_relaunch";
-    status_ = a.largest_mass_fraction < s_.broken_largest_fraction ? RunStatus::failure
-                                                                   : RunStatus::no_failure;
+    status_ = breakage_status(a);
     return;
   }
   launch(sim, keep);
@@ -153,9 +147,22 @@ FragmentAnalysis ImpactProtocol::fragments(const Simulation& sim) const {
 RunStatus ImpactProtocol::status() const {
   if (finished_ || last_sim_ == nullptr) return status_;
   // Stopped from outside (end_time, max_steps): broken or not by the state reached.
-  return fragments(*last_sim_).largest_mass_fraction < s_.broken_largest_fraction
-             ? RunStatus::failure
-             : RunStatus::no_failure;
+  return breakage_status(fragments(*last_sim_));
+}
+
+RunStatus ImpactProtocol::breakage_status(const FragmentAnalysis& a) const {
+  return a.largest_mass_fraction < s_.broken_largest_fraction ? RunStatus::failure
+                                                              : RunStatus::no_failure;
+}
+
+std::pair<std::size_t, double> ImpactProtocol::largest_live_fragment(const FragmentAnalysis& a,
+                                                                     const Simulation& sim) {
+  // Debris removed after an earlier impact is kinematic and lies where it stopped.
+  std::vector<double> live_mass(a.fragments.size(), 0.0);
+  for (std::size_t i = 0; i < sim.particles.size(); ++i)
+    if (!sim.particles.kinematic[i]) live_mass[a.fragment_of[i]] += sim.particles.mass[i];
+  const auto largest = std::max_element(live_mass.begin(), live_mass.end());
+  return {static_cast<std::size_t>(largest - live_mass.begin()), *largest};
 }
 
 void ImpactProtocol::after_step(const Simulation& sim) {
@@ -242,10 +249,7 @@ void ImpactProtocol::take_sample(const Simulation& sim) {
     finished_ = true;
     stop_reason_ = "max_time";
   }
-  if (finished_)
-    status_ = fragments(sim).largest_mass_fraction < s_.broken_largest_fraction
-                  ? RunStatus::failure
-                  : RunStatus::no_failure;
+  if (finished_) status_ = breakage_status(fragments(sim));
 }
 
 void ImpactProtocol::end_impact(const Simulation& sim, const std::string& reason) {
@@ -257,22 +261,16 @@ void ImpactProtocol::end_impact(const Simulation& sim, const std::string& reason
   r.first_contact = first_contact_;
   r.last_contact = last_contact_;
   // The largest fragment among the launched spheres (not the debris of earlier impacts).
+  const auto [largest, mass] = largest_live_fragment(a, sim);
   Vec3 momentum = Vec3::Zero();
-  double mass = 0.0;
-  std::vector<double> launched(a.fragments.size(), 0.0);
-  for (std::size_t i = 0; i < sim.particles.size(); ++i)
-    if (!sim.particles.kinematic[i]) launched[a.fragment_of[i]] += sim.particles.mass[i];
-  const std::size_t largest = static_cast<std::size_t>(
-      std::max_element(launched.begin(), launched.end()) - launched.begin());
   for (std::size_t i = 0; i < sim.particles.size(); ++i) {
-    if (a.fragment_of[i] != largest || sim.particles.kinematic[i]) continue;
-    momentum += sim.particles.mass[i] * sim.particles.velocity[i];
-    mass += sim.particles.mass[i];
+    if (a.fragment_of[i] == largest && !sim.particles.kinematic[i])
+      momentum += sim.particles.mass[i] * sim.particles.velocity[i];
   }
   r.restitution = mass > 0.0 && s_.impact_speed > 0.0
                       ? -momentum.dot(direction_) / mass / s_.impact_speed
                       : 0.0;
-  r.largest_fraction = launched_mass_ > 0.0 ? launched[largest] / launched_mass_ : 0.0;
+  r.largest_fraction = launched_mass_ > 0.0 ? mass / launched_mass_ : 0.0;
   r.broken_bonds = sim.breaks.size() - breaks_at_launch_;
   r.stop_reason = reason;
   impacts_.push_back(r);
@@ -422,7 +420,7 @@ Json ImpactProtocol::finish(OutputDirectory& out_dir, const Simulation& sim) {
                  {"kinetic_energy_end_to_impact",  // over the impact energy of the last launch
                   impact_energy() > 0.0 ? sim.kinetic_energy() / impact_energy() : 0.0},
                  {"largest_fragment_mass_fraction", a.largest_mass_fraction},
-                 {"broken", a.largest_mass_fraction < s_.broken_largest_fraction},
+                 {"broken", breakage_status(a) == RunStatus::failure},
                  {"broken_largest_fraction", s_.broken_largest_fraction},
                  {"impacts_requested", s_.impacts},
                  {"impacts", chain},

@@ -25,6 +25,7 @@
 /// in `impacts`; the top-level ones are the first impact's, the fragments the end state's.
 #include <fstream>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "pelletdem/fragments.hpp"
@@ -76,6 +77,11 @@ class ImpactProtocol final : public Protocol {
   void take_sample(const Simulation& sim);
   bool fragments_separating(const Simulation& sim) const;
   FragmentAnalysis fragments(const Simulation& sim) const;
+  /// failure when the largest fragment holds less than broken_largest_fraction of the mass.
+  RunStatus breakage_status(const FragmentAnalysis& a) const;
+  /// The heaviest fragment of the spheres still in play (not removed debris): index and mass.
+  static std::pair<std::size_t, double> largest_live_fragment(const FragmentAnalysis& a,
+                                                              const Simulation& sim);
   /// Ends the current impact (its result into impacts_); the run ends too unless the chain goes on.
   void end_impact(const Simulation& sim, const std::string& reason);
   void launch(Simulation& sim, const std::vector<std::uint8_t>& keep);
