@@ -144,9 +144,33 @@ for test in tests:
                      f"{s / m:.3f} | {sd_exp:g} | {s / sd_exp:.2f} |")
 lines.append("")
 
+# Section 4: spread on the 2202 packing, the same parameters and seeds.
+lines += ["## Realisation spread on the 2202 packing (section 4)", "",
+          "Five strength seeds (1–5) at the calibrated parameters of "
+          "`docs/calibration/tmw_961.json` (the converged-step calibration) on the 2202-sphere "
+          "packing of Table 3 at CRM 1.2 (`scripts/run_tmw_2202_studies.sh`); only finished runs "
+          "count.", "",
+          "| test | n | KPI | mean | sd | CoV | σ_exp (Table 4) | sd/σ_exp | z |",
+          "|" + "---|" * 9]
+for test in tests:
+    rows = load(f"tmw_2202_spread_{test}")
+    if not rows:
+        lines.append(f"| {test} | not run yet | | | | | | | |")
+        continue
+    for key, label, scale, digits, tkey in KPIS:
+        values = [v * scale for v in column(rows, key)]
+        m, s = mean_sd(values)
+        sd_exp = tmw[test][tkey][1]
+        sd_cells = (f"{s:.{digits}f} | {s / m:.3f} | {sd_exp:g} | {s / sd_exp:.2f}"
+                    if not math.isnan(s) else f"– | – | {sd_exp:g} | –")
+        lines.append(f"| {test} | {len(values)} | {label} | {m:.{digits}f} | {sd_cells} | "
+                     f"{z(column(rows, key), test, tkey, scale):+.2f} |")
+lines.append("")
+
 # Section 4: time step, paired by seed with the dt×1 runs of the same sweep.
 lines += ["## Time-step convergence (section 4)", "",
-          "dt/2 (all three time-step fractions scaled) against the default dt, seeds 1–3; Δ is "
+          "dt/2 and dt/4 (all three time-step fractions scaled; dt/4 from the "
+          "`tmw_961_timestep_quarter_*` sweeps) against the default dt, seeds 1–3; Δ is "
           "the mean of the per-seed differences from the dt run of the same seed ± their "
           "standard deviation, and |Δ|/sd_seed compares it with the seed scatter at dt (the "
           "spread sweep's five seeds where it has run, else the dt runs here). The dt column is "
@@ -158,6 +182,7 @@ for test in tests:
     if rows is None:
         lines.append(f"| {test} | not run yet | | | | | | |")
         continue
+    rows += load(f"tmw_961_timestep_quarter_{test}") or []
     base = [r for r in rows if float(r["dt_factor"]) == 1.0]
     scatter = spread_rows.get(test, base)
     by_seed = {r["seed"]: r for r in base}
