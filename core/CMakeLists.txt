@@ -87,11 +87,13 @@ pelletdem_layer(pelletdem_study_objects
   study/src/interruption.cpp
   study/src/json_file.cpp
   study/src/measured_curve.cpp
+  study/src/output_cadence.cpp
   study/src/output_directory.cpp
   study/src/packing_csv.cpp
   study/src/packing_report.cpp
   study/src/packing_spec.cpp
   study/src/plugin_registry.cpp
+  study/src/progress_display.cpp
   study/src/protocol.cpp
   study/src/run_driver.cpp
   study/src/run_status.cpp

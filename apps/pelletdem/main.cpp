@@ -3,6 +3,7 @@
 // Exit codes: 0 success, 2 invalid input, 3 unstable run, 4 plugin or other error, 5 an output
 // could not be written, 128 + signal (130 SIGINT, 143 SIGTERM) interrupted.
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -23,6 +24,7 @@
 
 #include "analyze_fragments_command.hpp"
 #include "bench.hpp"
+#include "log_format.hpp"
 #include "model_comparison.hpp"
 #include "mpi_session.hpp"
 #include "sweep_command.hpp"
@@ -98,7 +100,8 @@ void parse_checkpoint_every(const std::string& text, pelletdem::RunOptions& opti
 }
 
 int command_run(const std::string& file, const std::string& out, int threads, bool quiet,
-                bool overwrite, const std::string& resume, const std::string& checkpoint_every) {
+                bool overwrite, const std::string& resume, const std::string& checkpoint_every,
+                bool progress_bar) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
   for (const auto& f : registry.load_failures()) spdlog::warn("plugin: {}", f);
@@ -122,6 +125,7 @@ int command_run(const std::string& file, const std::string& out, int threads, bo
                                     : fs::path(out);
   options.threads = threads;
   options.quiet = quiet;
+  options.progress_bar = progress_bar;
   options.overwrite = overwrite;
   options.resume = !resume.empty();
   parse_checkpoint_every(checkpoint_every, options);
@@ -340,6 +344,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pelletdem ") + pelletdem::version() + " (commit " +
                                         pelletdem::source_commit() + ")");
   std::string file, out, schema_name;
+  std::string log_format = "text";
+  app.add_option("--log-format", log_format,
+                 "text: human lines, and a progress bar redrawn in place when stderr is a "
+                 "terminal; json: one JSON object per line (time, level, message) for batch "
+                 "systems, never a bar")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"text", "json"}));
+  app.fallthrough();  // --log-format also after the command
   int threads = 1;
   bool quiet = false;
   bool overwrite = false;
@@ -473,7 +485,10 @@ int main(int argc, char** argv) {
   if (*run || *sweep || *calibrate) pelletdem::install_interrupt_handlers();
   const auto dispatch = [&]() -> int {
     if (quiet || sweep_options.quiet) spdlog::set_level(spdlog::level::warn);
-    if (*run) return command_run(file, out, threads, quiet, overwrite, resume, checkpoint_every);
+    pelletdem::cli::set_log_format(log_format);
+    if (*run)
+      return command_run(file, out, threads, quiet, overwrite, resume, checkpoint_every,
+                         log_format == "text" && ::isatty(STDERR_FILENO) == 1);
     if (*validate) return command_validate(file);
     if (*pack) return command_pack(file, out, pack_overwrite);
     if (*compare) return command_compare(file, out, compare_overwrite);

@@ -180,6 +180,60 @@ TEST_CASE("A short uniaxial compression fails, stops on the force drop and write
   CHECK(line.rfind("time_s,plate_gap_m,force_top_N,force_bottom_N,force_N", 0) == 0);
 }
 
+TEST_CASE("A compression that fails early still writes the frames and force rows asked for",
+          "[compression][output]") {
+  // The run stops at the force drop, a small part of its max_strain: outputs spaced over
+  // max_strain would come out far fewer than asked (README "Outputs over the real run").
+  auto doc = small_pellet();
+  const std::uint64_t frames = 10, rows = 40;
+  doc["output"] = {{"vtk_frames", frames}, {"force_samples", rows}};
+  auto scenario = load_scenario(doc, ".", test::builtin_registry());
+  auto run = build_run(scenario, test::builtin_registry());
+  const double bound_steps = planned_run_steps(scenario, run);
+  RunOptions options;
+  options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_cadence_uniaxial";
+  options.quiet = true;
+  options.overwrite = true;
+  const auto summary = run_simulation(scenario, run, options);
+  REQUIRE(summary["status"] == "failure");
+  const auto steps = summary["steps"].get<double>();
+  INFO("ran " << steps << " of at most " << bound_steps << " steps");
+  REQUIRE(steps < 0.5 * bound_steps);  // the case this test is about
+  // Frames: count+1 to 2·count evenly spaced (the first at step 0), plus the final state.
+  const auto listed = summary["vtk_frames"].get<std::uint64_t>();
+  CHECK(listed >= frames + 1);
+  CHECK(listed <= 2 * frames + 1);
+  std::ifstream pvd(options.out_dir / "particles.pvd");
+  std::string line;
+  std::uint64_t in_pvd = 0;
+  while (std::getline(pvd, line)) {
+    const auto at = line.find("file=\"");
+    if (at == std::string::npos) continue;
+    ++in_pvd;
+    const std::string name = line.substr(at + 6, line.find('"', at + 6) - at - 6);
+    CHECK(std::filesystem::exists(options.out_dir / name));
+  }
+  CHECK(in_pvd == listed);
+  std::uint64_t on_disk = 0;  // the thinned frames are gone, not left beside the series
+  for (const auto& e : std::filesystem::directory_iterator(options.out_dir))
+    on_disk += e.path().filename().string().rfind("particles_", 0) == 0 ? 1 : 0;
+  CHECK(on_disk == listed);
+  // Force rows: evenly spaced in steps, count+1 to 2·count, then the final row at the stop.
+  std::ifstream forces(options.out_dir / "forces.csv");
+  std::getline(forces, line);
+  std::vector<std::uint64_t> step_of_row;
+  while (std::getline(forces, line)) {
+    const auto comma = line.find(',');
+    step_of_row.push_back(std::stoull(line.substr(comma + 1, line.find(',', comma + 1))));
+  }
+  REQUIRE(step_of_row.size() >= rows + 2);
+  CHECK(step_of_row.size() <= 2 * rows + 1);
+  CHECK(step_of_row.back() == summary["steps"].get<std::uint64_t>());
+  const std::uint64_t spacing = step_of_row[1] - step_of_row[0];
+  for (std::size_t k = 1; k + 1 < step_of_row.size(); ++k)
+    CHECK(step_of_row[k] - step_of_row[k - 1] == spacing);
+}
+
 TEST_CASE("Halving the time step changes the peak stress by less than 1 %",
           "[.long][compression]") {
   std::vector<double> peaks;

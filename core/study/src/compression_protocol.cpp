@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/format.hpp"
 #include "pelletdem/gnuplot_plot.hpp"
 #include "pelletdem/simulation.hpp"
 
@@ -128,6 +129,26 @@ double CompressionProtocol::planned_steps(const Simulation& sim) const {
 
 double CompressionProtocol::progress(const Simulation&) const {
   return samples_.empty() ? 0.0 : samples_.back().strain / s_.max_strain;
+}
+
+std::string CompressionProtocol::progress_note(const Simulation&) const {
+  if (samples_.empty()) return "strain 0";
+  const CompressionSample& now = samples_.back();
+  std::size_t peak = 0;
+  for (std::size_t k = 1; k < samples_.size(); ++k)
+    if (samples_[k].force > samples_[peak].force) peak = k;
+  const double of_peak = peak_force_ > 0.0 ? now.force / peak_force_ : 0.0;
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "strain %.4f | peak so far %.4g MPa at strain %.4f, force now %.0f %% of it "
+                "(stops below %.0f %%)",
+                now.strain, 1e-6 * samples_[peak].stress, samples_[peak].strain, 100.0 * of_peak,
+                100.0 * (1.0 - s_.drop_fraction));
+  return text;
+}
+
+std::string CompressionProtocol::progress_bound() const {
+  return "max_strain " + format_number(s_.max_strain) + "; a failure stops it earlier";
 }
 
 void CompressionProtocol::open_outputs(OutputDirectory& out, const Simulation& sim) {

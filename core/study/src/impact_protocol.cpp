@@ -290,6 +290,18 @@ double ImpactProtocol::progress(const Simulation& sim) const {
   return std::min(1.0, sim.time() / s_.max_time);
 }
 
+std::string ImpactProtocol::progress_note(const Simulation&) const {
+  std::string note =
+      "impact " + std::to_string(impacts_.size() + 1) + " of " + std::to_string(s_.impacts);
+  note += first_contact_ >= 0.0 ? ", in contact since t = " + format_number(first_contact_) + " s"
+                                : ", in flight";
+  return note;
+}
+
+std::string ImpactProtocol::progress_bound() const {
+  return "max_time " + format_number(s_.max_time) + " s; separation or rest stops it earlier";
+}
+
 void ImpactProtocol::open_outputs(OutputDirectory& out, const Simulation&) {
   csv_file_ = out.file("impact.csv").string();
   csv_ = std::make_unique<std::ofstream>(csv_file_);

@@ -19,7 +19,9 @@
 #include "pelletdem/format.hpp"
 #include "pelletdem/fragments.hpp"
 #include "pelletdem/interruption.hpp"
+#include "pelletdem/output_cadence.hpp"
 #include "pelletdem/output_directory.hpp"
+#include "pelletdem/progress_display.hpp"
 #include "pelletdem/safe_text.hpp"
 #include "pelletdem/timestep.hpp"
 #include "pelletdem/vtk_writer.hpp"
@@ -46,14 +48,16 @@ class ForceSeries {
     out_.precision(12);
     write_header(sim);
   }
-  /// A resumed run: the file cut back to `size` bytes (its length at the checkpoint), then
-  /// continued.
-  ForceSeries(const fs::path& file, std::uint64_t size) : file_(file.string()) {
+  /// A resumed run: the file cut back to `size` bytes (its length at the checkpoint, when it
+  /// held the header and `rows` rows), then continued.
+  ForceSeries(const fs::path& file, std::uint64_t size, std::uint64_t rows) : file_(file.string()) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec) || fs::file_size(file, ec) < size)
       throw InputError("--resume", "'" + file_ + "' is shorter than at the checkpoint");
     fs::resize_file(file, size, ec);
     if (ec) throw IoError(file_);
+    if (count_lines(file) != rows + 1)  // thinned after the checkpoint (ThinningCadence)
+      throw InputError("--resume", "'" + file_ + "' no longer holds the rows of the checkpoint");
     out_.open(file, std::ios::app);
     out_.precision(12);
     if (!out_) throw IoError(file_);
@@ -77,6 +81,7 @@ class ForceSeries {
     out_ << '\n';
   }
   void write(const Simulation& sim) {
+    last_step_ = sim.steps();
     out_ << sim.time() << ',' << sim.steps();
     for (const auto& g : sim.geometry) {
       const Vec3 a = g.anchor();
@@ -91,10 +96,42 @@ class ForceSeries {
     out_.flush();
     if (!out_) throw IoError(file_);
   }
+  /// The step of the last row written by this series (none yet: the largest count).
+  std::uint64_t last_step() const { return last_step_; }
+  /// Keeps the header and the even rows (0, 2, 4, …; ThinningCadence), through
+  /// `<file>.tmp` and a rename.
+  void drop_odd_rows() {
+    flush();
+    out_.close();
+    const std::string tmp = file_ + ".tmp";
+    {
+      std::ifstream in(file_);
+      std::ofstream kept(tmp);
+      std::string line;
+      std::getline(in, line);
+      kept << line << '\n';
+      for (std::uint64_t k = 0; std::getline(in, line); ++k)
+        if (k % 2 == 0) kept << line << '\n';
+      kept.flush();
+      if (!in.eof() || !kept) throw IoError(tmp);
+    }
+    std::error_code ec;
+    fs::rename(tmp, file_, ec);
+    if (ec) throw IoError(file_);
+    out_.open(file_, std::ios::app);
+    if (!out_) throw IoError(file_);
+  }
 
  private:
+  static std::uint64_t count_lines(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::uint64_t n = 0;
+    for (char c; in.get(c);) n += c == '\n' ? 1 : 0;
+    return n;
+  }
   std::string file_;
   std::ofstream out_;
+  std::uint64_t last_step_ = std::numeric_limits<std::uint64_t>::max();
 };
 
 /// breaks.csv: one row per broken bond, appended as bonds break.
@@ -264,6 +301,11 @@ double planned_run_steps(const Scenario& scenario, const Run& run) {
   return planned;
 }
 
+bool run_ends_on_protocol(const Scenario& scenario, const Run& run) {
+  const double protocol_steps = run.protocol->planned_steps(*run.simulation);
+  return protocol_steps > 0.0 && protocol_steps <= planned_run_steps(scenario, run) * (1.0 + 1e-12);
+}
+
 RunPlan check_run_plan(const Scenario& scenario, const Run& run) {
   const Simulation& sim = *run.simulation;
   const LimitsDefinition& limits = scenario.definition.limits;
@@ -277,8 +319,10 @@ RunPlan check_run_plan(const Scenario& scenario, const Run& run) {
   plan.memory_bytes = n * (400.0 + 6.0 * 200.0) + bonds * 500.0;
   plan.vtk_frames = std::min<std::uint64_t>(output.vtk_frames,
                                             static_cast<std::uint64_t>(std::min(plan.steps, 1e18)));
-  const auto frames = static_cast<double>(plan.vtk_frames);
-  const auto rows = std::min(plan.steps, static_cast<double>(output.force_samples));
+  // A thinning cadence (a run that ends before its bound) keeps up to twice the count at once.
+  const double kept = run_ends_on_protocol(scenario, run) ? 2.0 : 1.0;
+  const auto frames = kept * static_cast<double>(plan.vtk_frames);
+  const auto rows = kept * std::min(plan.steps, static_cast<double>(output.force_samples));
   // ASCII VTK: about 0.25 kB per particle and 0.1 kB per bond in each frame; 0.2 kB per force
   // row and geometry; 0.15 kB per break record (every bond at most once).
   plan.output_bytes =
@@ -330,7 +374,7 @@ namespace {
 /// cadence fixed at the start, the position in forces.csv, the VTK frames, the wall time.
 struct DriverState {
   double planned_steps = 0.0;
-  std::uint64_t vtk_every = 0, force_every = 0;
+  ThinningCadence vtk, forces;     ///< when frames and force rows are due
   std::uint64_t forces_bytes = 0;  ///< length of forces.csv at the checkpoint
   double wall_before = 0.0;        ///< s spent by earlier segments of a resumed run
   double logged_dt = 0.0;
@@ -341,8 +385,8 @@ struct DriverState {
 template <class Archive, class State>  // State: DriverState, const when writing
 void driver_fields(Archive& a, State& d) {
   a.io(d.planned_steps);
-  a.io(d.vtk_every);
-  a.io(d.force_every);
+  ThinningCadence::fields(a, d.vtk);
+  ThinningCadence::fields(a, d.forces);
   a.io(d.forces_bytes);
   a.io(d.wall_before);
   a.io(d.logged_dt);
@@ -417,18 +461,16 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
                                        "' does not match this scenario: " + e.what());
     }
     d.resumed_from = sim.steps();
-    forces.emplace(out.file("forces.csv"), d.forces_bytes);
+    forces.emplace(out.file("forces.csv"), d.forces_bytes, d.forces.items());
   } else {
     forces.emplace(out.file("forces.csv"), sim);
-    const auto every = [&](std::uint64_t count) {
-      return count == 0
-                 ? std::numeric_limits<std::uint64_t>::max()
-                 : std::max<std::uint64_t>(1, static_cast<std::uint64_t>(d.planned_steps) / count);
-    };
-    d.vtk_every = every(scenario.definition.output.vtk_frames);
-    d.force_every = every(scenario.definition.output.force_samples);
+    // A protocol that stops on its own (force drop, rebound) ends before its bound: thinning.
+    const bool exact = !run_ends_on_protocol(scenario, run);
+    d.vtk = ThinningCadence(scenario.definition.output.vtk_frames, d.planned_steps, exact);
+    d.forces = ThinningCadence(scenario.definition.output.force_samples, d.planned_steps, exact);
     d.logged_dt = sim.dt;
   }
+  out.file("forces.csv.tmp");
   std::optional<BreakLog> break_log;  // rewritten whole from the breaks so far on a resume
   if (sim.bond_model) break_log.emplace(out.file("breaks.csv"), sim.failure_modes());
   protocol.open_outputs(out, sim);
@@ -441,6 +483,10 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         rayleigh_timestep(sim.particles, sim.materials), d.planned_steps,
         options.resume ? fmt::format(", resumed at step {}", sim.steps()) : std::string());
   }
+  const bool ends_on_protocol = run_ends_on_protocol(scenario, run);
+  ProgressDisplay display(options.progress_bar && !options.quiet);
+  const double first_fraction =
+      std::min(1.0, std::max(stop_fraction(stop, sim), protocol.progress(sim)));
   const auto t0 = Clock::now();
   auto last_report = t0, last_checkpoint = t0;
   std::uint64_t last_steps = sim.steps();
@@ -457,9 +503,15 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
                           checkpoint_payload(sim, protocol, now, vtk));
     last_checkpoint = Clock::now();
   };
+  const bool checkpointing =
+      options.checkpoint_every_steps > 0 || options.checkpoint_every_seconds > 0.0;
   if (!options.resume) {
-    if (vtk_on) vtk.write_frame(sim);
+    if (vtk_on) {
+      vtk.write_frame(sim);
+      d.vtk.kept();
+    }
     forces->write(sim);
+    d.forces.kept();
   }
   if (break_log) break_log->write_new(sim);
   const auto make = [&](RunStatus st, const std::string& reason) {
@@ -487,9 +539,24 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         stop_reason = protocol.stop_reason();
         break;
       }
-      if (n % d.force_every == 0) forces->write(sim);
+      bool thinned = false;
+      if (d.forces.due(n)) {
+        forces->write(sim);
+        if (d.forces.kept()) {
+          forces->drop_odd_rows();
+          thinned = true;
+        }
+      }
       if (break_log) break_log->write_new(sim);
-      if (n % d.vtk_every == 0) vtk.write_frame(sim);
+      if (d.vtk.due(n)) {
+        vtk.write_frame(sim);
+        if (d.vtk.kept()) {
+          vtk.drop_odd_frames();
+          thinned = true;
+        }
+      }
+      // A checkpoint always matches the thinned files (a resume checks forces.csv's rows).
+      if (thinned && checkpointing) write_checkpoint();
       int signal = interrupt_signal();
       if (signal == 0 && options.interrupt_at_step > 0 && n == options.interrupt_at_step)
         signal = SIGTERM;  // a test's stand-in for a signal after this step
@@ -504,6 +571,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         write_checkpoint();
       if (n % 256 == 0) {
         if (sim.dt < 0.9 * d.logged_dt) {
+          display.clear();
           if (!options.quiet)
             spdlog::info(
                 "step {}: dt reduced to {:.4g} s (contacts stiffen under load; stability "
@@ -529,23 +597,38 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
           const double rate = static_cast<double>(n - last_steps) / since;
           const double frac =
               std::min(1.0, std::max(stop_fraction(stop, sim), protocol.progress(sim)));
-          const double eta = rate > 0 ? (d.planned_steps - static_cast<double>(n)) / rate : 0.0;
-          spdlog::info("{:5.1f} % | step {} | t = {:.4g} s | {:.0f} steps/s | ETA {:.0f} s",
-                       100.0 * frac, n, sim.time(), rate, eta);
+          // The time left at this segment's mean pace through the fraction (the step count
+          // changes with dt, the fraction does not).
+          const double segment = std::chrono::duration<double>(now - t0).count();
+          const double eta = frac > first_fraction
+                                 ? (1.0 - frac) * segment / (frac - first_fraction)
+                                 : std::numeric_limits<double>::infinity();
+          const std::string note = protocol.progress_note(sim);
+          const std::string eta_text =
+              std::isfinite(eta) ? format_number(std::round(eta)) + " s" : std::string("?");
+          // The fraction and ETA first: a terminal line cut to its width keeps them.
+          std::string text = ends_on_protocol
+                                 ? fmt::format("{:.1f} % | ETA at most {} (to {})", 100.0 * frac,
+                                               eta_text, protocol.progress_bound())
+                                 : fmt::format("{:.1f} % | ETA {}", 100.0 * frac, eta_text);
+          text += fmt::format(" | step {} | t = {:.4g} s | {:.0f} steps/s{}", n, sim.time(), rate,
+                              note.empty() ? "" : " | " + note);
+          display.update(frac, text);
           last_report = now;
           last_steps = n;
         }
       }
     }
+    display.finish();
     sim.remove_escaped_particles();
     sim.check_health();
     // A compression run that ended on a stop criterion before failing did not fail.
     if (status == RunStatus::completed && protocol.status() != RunStatus::completed)
       status = protocol.status();
     // The last state (after an interruption: after the checkpoint, which a resume cuts back to).
-    forces->write(sim);
+    if (forces->last_step() != sim.steps()) forces->write(sim);
     if (break_log) break_log->write_new(sim);
-    if (vtk_on && sim.steps() % d.vtk_every != 0) vtk.write_frame(sim);
+    if (vtk_on && !(vtk.frames() > 0 && vtk.last_time() == sim.time())) vtk.write_frame(sim);
     Json summary = make(status, stop_reason);
     summary["vtk_frames"] = vtk.frames();
     if (status == RunStatus::interrupted) {

@@ -134,17 +134,37 @@ void VtkSeries::write_frame(const Simulation& sim) {
   const std::vector<std::size_t> fragment_of =
       analyze_fragments(fragment_input(sim), 0.0).fragment_of;
   char name[64];
-  std::snprintf(name, sizeof name, "particles_%06zu.vtp", entries_.size());
+  const auto number = static_cast<unsigned long long>(written_++);
+  std::snprintf(name, sizeof name, "particles_%06llu.vtp", number);
   write_particles_vtp(dir_.file(name), sim.particles, &fragment_of);
   entries_.emplace_back(time, name);
   write_pvd(dir_.file("particles.pvd"), entries_);
   if (sim.bonds_created()) {
-    std::snprintf(name, sizeof name, "bonds_%06zu.vtp", bond_entries_.size());
+    std::snprintf(name, sizeof name, "bonds_%06llu.vtp", number);
     write_bonds_vtp(dir_.file(name), sim.particles, sim.bonds, modes_,
                     sim.bond_removed_with_debris());
     bond_entries_.emplace_back(time, name);
     write_pvd(dir_.file("bonds.pvd"), bond_entries_);
   }
+}
+
+void VtkSeries::drop_odd_frames() {
+  const auto thin = [&](std::vector<std::pair<double, std::string>>& list, const char* pvd) {
+    if (list.empty()) return;
+    std::vector<std::pair<double, std::string>> kept;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      if (k % 2 == 0) {
+        kept.push_back(std::move(list[k]));
+      } else {
+        std::error_code ec;  // a frame already gone (a resumed run thinning again) is fine
+        std::filesystem::remove(dir_.path() / list[k].second, ec);
+      }
+    }
+    list = std::move(kept);
+    write_pvd(dir_.file(pvd), list);
+  };
+  thin(entries_, "particles.pvd");
+  thin(bond_entries_, "bonds.pvd");
 }
 
 namespace {
@@ -162,6 +182,7 @@ void save_entries(const std::vector<std::pair<double, std::string>>& entries, St
 void VtkSeries::save_state(StateWriter& out) const {
   save_entries(entries_, out);
   save_entries(bond_entries_, out);
+  out.put(written_);
 }
 
 void VtkSeries::restore_state(StateReader& in) {
@@ -175,6 +196,7 @@ void VtkSeries::restore_state(StateReader& in) {
       list->emplace_back(t, std::move(name));
     }
   }
+  in.get(written_);
   if (!entries_.empty()) write_pvd(dir_.file("particles.pvd"), entries_);
   if (!bond_entries_.empty()) write_pvd(dir_.file("bonds.pvd"), bond_entries_);
 }

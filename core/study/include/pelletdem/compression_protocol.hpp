@@ -37,6 +37,8 @@ class CompressionProtocol final : public Protocol {
   std::string stop_reason() const override { return stop_reason_; }
   double planned_steps(const Simulation& sim) const override;
   double progress(const Simulation& sim) const override;
+  std::string progress_note(const Simulation& sim) const override;
+  std::string progress_bound() const override;
   /// curve.csv, one row per sample, each written whole and flushed as it is taken (the samples
   /// so far first: a resumed run rewrites the curve up to its checkpoint).
   void open_outputs(OutputDirectory& out, const Simulation& sim) override;

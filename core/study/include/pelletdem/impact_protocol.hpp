@@ -62,6 +62,8 @@ class ImpactProtocol final : public Protocol {
   std::string stop_reason() const override { return stop_reason_; }
   double planned_steps(const Simulation& sim) const override;
   double progress(const Simulation& sim) const override;
+  std::string progress_note(const Simulation& sim) const override;
+  std::string progress_bound() const override;
   void open_outputs(OutputDirectory& out, const Simulation& sim) override;
   void save_state(StateWriter& out) const override;
   void restore_state(StateReader& in) override;

@@ -36,6 +36,14 @@ class Protocol {
   virtual double planned_steps(const Simulation& sim) const = 0;
   /// Fraction done by the protocol's own measure (0 if it has none).
   virtual double progress(const Simulation& sim) const = 0;
+  /// What a progress line says of the run so far beyond step and time (a compression's strain
+  /// and peak so far), and the bound its ETA runs to ("max_strain 0.3"; empty: the stop
+  /// criteria, which the run reaches).
+  virtual std::string progress_note(const Simulation& sim) const {
+    (void)sim;
+    return {};
+  }
+  virtual std::string progress_bound() const { return {}; }
   /// Opens the outputs the protocol writes as the run goes (called once, before the first step).
   virtual void open_outputs(OutputDirectory& out, const Simulation& sim) {
     (void)out;

@@ -17,6 +17,7 @@ struct RunOptions {
   bool overwrite = false;  ///< replace an earlier run's outputs in out_dir (see OutputDirectory)
   int threads = 1;
   double progress_interval_s = 2.0;  ///< wall seconds between progress lines
+  bool progress_bar = false;         ///< redraw one progress line in place (stderr is a terminal)
   /// Checkpoints (checkpoint.bin, docs/theory.md §1.4) every this many steps and/or wall
   /// seconds (0: none); an interrupted run (SIGINT, SIGTERM) always writes one.
   std::uint64_t checkpoint_every_steps = 0;
@@ -37,6 +38,10 @@ nlohmann::json run_simulation(const Scenario& scenario, Run& run, const RunOptio
 /// The number of steps the run plans (its stop criteria, or the compression protocol's
 /// max_strain). Throws InputError("/stop", …) when nothing would stop the run.
 double planned_run_steps(const Scenario& scenario, const Run& run);
+
+/// True when the run's length is its protocol's bound (max_strain, max_time) rather than its
+/// stop criteria: it usually ends earlier, and its outputs follow a ThinningCadence.
+bool run_ends_on_protocol(const Scenario& scenario, const Run& run);
 
 /// What a run plans to do, estimated before it starts.
 struct RunPlan {

@@ -36,6 +36,10 @@ class VtkSeries {
   /// exist) of the simulation now, and rewrites the .pvd series files listing every frame so far.
   void write_frame(const Simulation& sim);
   std::size_t frames() const { return entries_.size(); }
+  /// The time of the last frame (frames() > 0).
+  double last_time() const { return entries_.back().first; }
+  /// Removes the odd frames (1, 3, 5, …) from disk and from the series (ThinningCadence).
+  void drop_odd_frames();
   /// Checkpoints: the frames so far; restore_state() also rewrites the .pvd files to list
   /// exactly them (a frame written after the checkpoint is written again when it comes).
   void save_state(StateWriter& out) const;
@@ -46,6 +50,7 @@ class VtkSeries {
   std::vector<FailureMode> modes_;
   std::vector<std::pair<double, std::string>> entries_;
   std::vector<std::pair<double, std::string>> bond_entries_;
+  std::uint64_t written_ = 0;  ///< frames written so far (file names stay unique after thinning)
 };
 
 }  // namespace pelletdem
