@@ -488,4 +488,35 @@ code=$?
 set -e
 [[ $code -eq 2 ]] && grep -q "no particles.pvd" "$work/frag.err" || fail "a directory without frames: exit $code"
 
+# (r) Progress: a log line per report when stderr is not a terminal; --log-format json makes
+# every log line (stdout) one JSON object; on a terminal (script(1) gives the run one) the report is
+# one line redrawn in place with a bar, and its ETA says which bound it is of.
+fixture=$src/tests/fixtures/sweep/small_pellet_uniaxial.json
+"$pelletdem" run "$fixture" --out "$work/progress_json" --log-format json \
+  >"$work/progress.json" 2>&1 || fail "run --log-format json"
+python3 - "$work/progress.json" <<'EOF' || fail "--log-format json lines"
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+assert lines, "no log lines"
+logged = [l for l in lines if l.startswith("{")]  # the results table follows on stdout
+assert logged and lines[0].startswith("{"), lines[:3]
+for line in logged:
+    entry = json.loads(line)  # each log line whole JSON
+    assert set(entry) == {"time", "level", "message"}, entry
+    assert entry["time"].endswith("Z"), entry
+assert any("particles" in json.loads(l)["message"] for l in logged)
+EOF
+set +e
+"$pelletdem" run "$fixture" --out "$work/progress_bad" --log-format yaml >/dev/null 2>"$work/progress.err"
+code=$?
+set -e
+[[ $code -eq 2 ]] && grep -q -- "--log-format" "$work/progress.err" || fail "--log-format yaml: exit $code"
+if command -v script >/dev/null; then
+  script -qec "$pelletdem run '$fixture' --out '$work/progress_tty'" /dev/null \
+    >"$work/progress.tty" 2>&1 || fail "run on a terminal"
+  grep -q $'\r\\[#*-*\\] ' "$work/progress.tty" || fail "no progress bar redrawn in place on a terminal"
+  grep -q "ETA at most [0-9?]* s\{0,1\} *(to max_strain 0.3;" "$work/progress.tty" ||
+    fail "the ETA does not say which bound it is of"
+fi
+
 echo "cli_end_to_end: all checks passed"

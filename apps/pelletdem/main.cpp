@@ -346,7 +346,7 @@ int main(int argc, char** argv) {
   std::string file, out, schema_name;
   std::string log_format = "text";
   app.add_option("--log-format", log_format,
-                 "text: human lines, and a progress bar redrawn in place when stderr is a "
+                 "text: human lines, and a progress bar redrawn in place when stdout is a "
                  "terminal; json: one JSON object per line (time, level, message) for batch "
                  "systems, never a bar")
       ->capture_default_str()
@@ -488,7 +488,7 @@ int main(int argc, char** argv) {
     pelletdem::cli::set_log_format(log_format);
     if (*run)
       return command_run(file, out, threads, quiet, overwrite, resume, checkpoint_every,
-                         log_format == "text" && ::isatty(STDERR_FILENO) == 1);
+                         log_format == "text" && ::isatty(STDOUT_FILENO) == 1);
     if (*validate) return command_validate(file);
     if (*pack) return command_pack(file, out, pack_overwrite);
     if (*compare) return command_compare(file, out, compare_overwrite);

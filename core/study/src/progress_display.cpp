@@ -12,11 +12,11 @@
 namespace pelletdem {
 namespace {
 
-/// Columns of the terminal on stderr (80 when it does not say): a line longer than this would
+/// Columns of the terminal on stdout (80 when it does not say): a line longer than this would
 /// wrap, and the carriage return would redraw only its last part.
 std::size_t terminal_columns() {
   winsize size{};
-  if (::ioctl(STDERR_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0) return size.ws_col;
+  if (::ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0) return size.ws_col;
   return 80;
 }
 
@@ -41,22 +41,22 @@ void ProgressDisplay::update(double fraction, const std::string& text) {
   const std::size_t columns = terminal_columns();
   if (line.size() >= columns) line.resize(columns - 1);  // ASCII: bytes are columns
   // \r: back to the start of the line; ESC[K: erase what a longer earlier line left.
-  std::fprintf(stderr, "\r%s\x1b[K", line.c_str());
-  std::fflush(stderr);
+  std::fprintf(stdout, "\r%s\x1b[K", line.c_str());
+  std::fflush(stdout);
   drawn_ = true;
 }
 
 void ProgressDisplay::clear() {
   if (!drawn_) return;
-  std::fprintf(stderr, "\r\x1b[K");
-  std::fflush(stderr);
+  std::fprintf(stdout, "\r\x1b[K");
+  std::fflush(stdout);
   drawn_ = false;
 }
 
 void ProgressDisplay::finish() {
   if (!drawn_) return;
-  std::fputc('\n', stderr);
-  std::fflush(stderr);
+  std::fputc('\n', stdout);
+  std::fflush(stdout);
   drawn_ = false;
 }
 

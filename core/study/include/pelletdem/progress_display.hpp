@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// How a run shows its progress: on a terminal, one bar redrawn in place on stderr; otherwise
-/// (a pipe, a batch log, `--log-format json`) a log line each time (README "Progress").
+/// How a run shows its progress: on a terminal, one bar redrawn in place on stdout (where the log
+/// goes); otherwise (a pipe, a batch log, `--log-format json`) a log line each time (README
+/// "Progress").
 #include <string>
 
 namespace pelletdem {
 
 class ProgressDisplay {
  public:
-  /// `bar`: redraw one line in place (stderr is a terminal and the log is text).
+  /// `bar`: redraw one line in place (stdout is a terminal and the log is text).
   explicit ProgressDisplay(bool bar) : bar_(bar) {}
   ~ProgressDisplay() { finish(); }
   ProgressDisplay(const ProgressDisplay&) = delete;

@@ -17,7 +17,7 @@ struct RunOptions {
   bool overwrite = false;  ///< replace an earlier run's outputs in out_dir (see OutputDirectory)
   int threads = 1;
   double progress_interval_s = 2.0;  ///< wall seconds between progress lines
-  bool progress_bar = false;         ///< redraw one progress line in place (stderr is a terminal)
+  bool progress_bar = false;         ///< redraw one progress line in place (stdout is a terminal)
   /// Checkpoints (checkpoint.bin, docs/theory.md §1.4) every this many steps and/or wall
   /// seconds (0: none); an interrupted run (SIGINT, SIGTERM) always writes one.
   std::uint64_t checkpoint_every_steps = 0;
