@@ -82,6 +82,8 @@ pelletdem_layer(pelletdem_study_objects
   study/src/impact_protocol.cpp
   study/src/design.cpp
   study/src/fragment_input.cpp
+  study/src/experiment_targets.cpp
+  study/src/experiment_overlay.cpp
   study/src/fragments.cpp
   study/src/gnuplot_plot.cpp
   study/src/interruption.cpp
@@ -102,6 +104,7 @@ pelletdem_layer(pelletdem_study_objects
   study/src/scenario_build.cpp
   study/src/scenario_definition.cpp
   study/src/schema_validation.cpp
+  study/src/stress_strain_plot.cpp
   study/src/sweep_execution.cpp
   study/src/sweep_spec.cpp
   study/src/sweep_tables.cpp

@@ -101,7 +101,8 @@ void parse_checkpoint_every(const std::string& text, pelletdem::RunOptions& opti
 
 int command_run(const std::string& file, const std::string& out, int threads, bool quiet,
                 bool overwrite, const std::string& resume, const std::string& checkpoint_every,
-                bool progress_bar) {
+                bool progress_bar, const std::string& experiment,
+                const std::string& experiment_pellet) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
   for (const auto& f : registry.load_failures()) spdlog::warn("plugin: {}", f);
@@ -119,6 +120,9 @@ int command_run(const std::string& file, const std::string& out, int threads, bo
   const auto scenario = pelletdem::load_scenario_file(scenario_file, registry);
   auto run = pelletdem::build_run(scenario,
                                   registry);  // all input checks happen before outputs exist
+  if (!experiment_pellet.empty() && experiment.empty())
+    throw pelletdem::InputError("--experiment-pellet", "needs --experiment FILE");
+  if (!experiment.empty()) run.protocol->set_experiment(experiment, experiment_pellet);
   pelletdem::RunOptions options;
   options.out_dir = !resume.empty() ? fs::path(resume)
                     : out.empty()   ? fs::path("out") / scenario.name()
@@ -371,6 +375,14 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
   run->add_flag("--quiet", quiet, "No progress output");
+  std::string experiment, experiment_pellet;
+  run->add_option("--experiment", experiment,
+                  "Draw an experiment on stress_strain.png/.svg: a measured curve CSV "
+                  "(displacement_m,force_N; converted with the protocol's pellet size) or a JSON "
+                  "of Table 4 KPIs (one entry, or data/paper_tables.json with "
+                  "--experiment-pellet); the summary gets the z-scores");
+  run->add_option("--experiment-pellet", experiment_pellet,
+                  "The pellet code (TMW, …) in a --experiment file of several pellets");
   run->add_flag("--overwrite", overwrite,
                 "Replace the outputs of an earlier run in the output directory (only the files "
                 "that run wrote; a directory holding other files is always refused)");
@@ -488,7 +500,8 @@ int main(int argc, char** argv) {
     pelletdem::cli::set_log_format(log_format);
     if (*run)
       return command_run(file, out, threads, quiet, overwrite, resume, checkpoint_every,
-                         log_format == "text" && ::isatty(STDOUT_FILENO) == 1);
+                         log_format == "text" && ::isatty(STDOUT_FILENO) == 1, experiment,
+                         experiment_pellet);
     if (*validate) return command_validate(file);
     if (*pack) return command_pack(file, out, pack_overwrite);
     if (*compare) return command_compare(file, out, compare_overwrite);

@@ -11,6 +11,7 @@
 #include <pelletdem/packing_spec.hpp>
 #include <pelletdem/run_driver.hpp>
 #include <pelletdem/safe_text.hpp>
+#include <pelletdem/stress_strain_plot.hpp>
 #include <sstream>
 
 #include "test_support.hpp"
@@ -231,8 +232,11 @@ TEST_CASE("The stress-strain plot is drawn into a path with an apostrophe", "[sa
   std::vector<CurvePoint> points;
   for (int k = 0; k <= 20; ++k) points.push_back({0.001 * k, 1e6 * (k <= 10 ? k : 20 - k)});
   const auto analysis = analyze_curve(points);
-  CHECK(plot_stress_strain(curve, dir / "plot.png", analysis, "title with ' and \" quotes"));
+  StressStrainFigure figure{
+      curve, dir / "plot.png", dir / "plot.svg", {}, "title with ' and \" quotes", 0.01, nullptr};
+  CHECK(plot_stress_strain(figure, analysis));
   CHECK(fs::file_size(dir / "plot.png") > 1000);
+  CHECK(fs::file_size(dir / "plot.svg") > 1000);
 }
 
 TEST_CASE("A manifest that is a link, a busy directory and unwritten names are handled safely",

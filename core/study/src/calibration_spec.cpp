@@ -16,44 +16,7 @@ namespace {
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
-/// The pellet's entry in a targets file: data/paper_tables.json itself, its
-/// table4_experiments array, or one entry.
-Json find_pellet(const Json& file, const std::string& code, const std::string& pointer) {
-  const Json* list = &file;
-  if (file.is_object() && file.contains("table4_experiments")) list = &file["table4_experiments"];
-  if (list->is_object()) {
-    if (list->value("code", "") == code) return *list;
-  } else if (list->is_array()) {
-    for (const auto& e : *list)
-      if (e.is_object() && e.value("code", "") == code) return e;
-  }
-  throw InputError(pointer, "no pellet with code '" + code + "' in the targets file");
-}
-
-std::map<std::string, Target> test_targets(const Json& entry, const std::string& pointer) {
-  std::map<std::string, Target> out;
-  for (const auto& k : compression_kpis()) {
-    if (!entry.contains(k.target_key)) continue;
-    const Json& pair = entry[k.target_key];
-    if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number())
-      throw InputError(pointer + "/" + k.target_key, "must be [mean, standard deviation]");
-    Target t{pair[0].get<double>() * k.target_to_si, pair[1].get<double>() * k.target_to_si};
-    if (!(t.sd > 0.0))
-      throw InputError(pointer + "/" + k.target_key, "needs a standard deviation > 0");
-    out[k.name] = t;
-  }
-  return out;
-}
-
 }  // namespace
-
-const std::vector<KpiDefinition>& compression_kpis() {
-  static const std::vector<KpiDefinition> kpis = {
-      {"peak_stress", "peak_stress_Pa", "stress_MPa", 1e6},
-      {"strain_at_peak", "strain_at_peak", "strain", 1.0},
-      {"youngs_modulus", "youngs_modulus_Pa", "E_MPa", 1e6}};
-  return kpis;
-}
 
 CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& registry) {
   static const Json schema = parse_schema_text(pelletdem_schema_calibration, "calibration");
@@ -79,8 +42,8 @@ CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& regi
   Json entries;
   if (t.contains("file")) {
     if (!t.contains("pellet")) throw InputError("/targets/pellet", "is required with a file");
-    entries = find_pellet(read_json_file(dir / t["file"].get<std::string>(), "/targets/file"),
-                          t["pellet"].get<std::string>(), "/targets/pellet");
+    entries = find_table4_entry(read_json_file(dir / t["file"].get<std::string>(), "/targets/file"),
+                                t["pellet"].get<std::string>(), "/targets/pellet");
   } else {
     entries = t["inline"];
   }
@@ -90,7 +53,7 @@ CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& regi
   for (const auto& [test, base] : spec.tests) {
     if (!entries.contains(test))
       throw InputError("/targets", "has no " + test + " targets for this pellet");
-    spec.targets[test] = test_targets(entries[test], "/targets/" + test);
+    spec.targets[test] = read_test_targets(entries[test], "/targets/" + test);
     for (const auto& k : spec.kpis) {
       if (!spec.targets[test].count(k))
         throw InputError("/targets/" + test, "has no target for " + k);

@@ -10,6 +10,7 @@
 #include "pelletdem/format.hpp"
 #include "pelletdem/gnuplot_plot.hpp"
 #include "pelletdem/simulation.hpp"
+#include "pelletdem/stress_strain_plot.hpp"
 
 namespace pelletdem {
 namespace {
@@ -147,6 +148,12 @@ std::string CompressionProtocol::progress_note(const Simulation&) const {
   return text;
 }
 
+void CompressionProtocol::set_experiment(const fs::path& file, const std::string& pellet) {
+  const SpecimenGeometry g{s_.diametrical, s_.pellet_diameter, s_.pellet_length};
+  experiment_ = read_experiment(file, pellet, s_.diametrical ? "diametrical" : "uniaxial", g);
+  experiment_file_ = file;
+}
+
 std::string CompressionProtocol::progress_bound() const {
   return "max_strain " + format_number(s_.max_strain) + "; a failure stops it earlier";
 }
@@ -250,35 +257,21 @@ Json CompressionProtocol::finish(OutputDirectory& out_dir, const Simulation& sim
     out["bonds_broken_at_peak"] = broken_json(samples_[analysis.peak_index]);
     out["bonds_broken_at_end"] = broken_json(samples_.back());
   }
-  const bool plotted =
-      !samples_.empty() &&
-      plot_stress_strain(curve, out_dir.file("stress_strain.png"), analysis,
-                         std::string(s_.diametrical ? "diametrical" : "uniaxial") +
-                             " compression, " + std::to_string(sim.particles.size()) + " spheres");
+  StressStrainFigure figure;
+  figure.curve_csv = curve;
+  figure.png = out_dir.file("stress_strain.png");
+  figure.svg = out_dir.file("stress_strain.svg");
+  figure.script = out_dir.file("stress_strain.gp");
+  figure.title = std::string(s_.diametrical ? "diametrical" : "uniaxial") + " compression, " +
+                 std::to_string(sim.particles.size()) + " spheres";
+  for (std::size_t k = 0; k < samples_.size() && k <= analysis.peak_index; ++k)
+    figure.peak_plot_strain = std::max(figure.peak_plot_strain, samples_[k].strain);
+  figure.experiment = experiment_ ? &*experiment_ : nullptr;
+  if (experiment_) out["experiment"] = experiment_summary(*experiment_, experiment_file_, analysis);
+  const bool plotted = !samples_.empty() && plot_stress_strain(figure, analysis);
   out["plot"] = plotted ? Json("stress_strain.png") : Json(nullptr);
+  out["plot_svg"] = plotted ? Json("stress_strain.svg") : Json(nullptr);
   return out;
-}
-
-bool plot_stress_strain(const fs::path& curve_csv, const fs::path& png, const CurveAnalysis& a,
-                        const std::string& title) {
-  GnuplotPlot plot(png, title, curve_csv);
-  if (!plot.ok()) return false;
-  const double e_mpa = a.youngs_modulus * 1e-6, c_mpa = a.modulus_intercept * 1e-6;
-  std::fprintf(
-      plot.script(),
-      "set xlabel 'strain (-)'\nset ylabel 'stress (MPa)'\nset grid\nset key top left\n"
-      "E=%.10g; C=%.10g; x0=%.10g; x1=%.10g\n"
-      "line(x) = (x >= x0 && x <= x1) ? C + E*x : 1/0\n"
-      "set samples 400\n"
-      "set label 1 sprintf('peak %%.2f MPa at strain %%.4f', %.10g, %.10g) at %.10g, %.10g "
-      "point pt 7 ps 1.5 offset -12, 1.2\n"
-      "plot %s every ::1 using 7:($8/1e6) with lines lw 2 title 'simulated', "
-      "line(x) with lines lw 2 dt 2 title sprintf('E = %%.0f MPa', E)\n",
-      e_mpa, c_mpa, a.window_strain_begin,
-      a.window_strain_begin + 1.5 * (a.window_strain_end - a.window_strain_begin),
-      a.peak_stress * 1e-6, a.strain_at_peak, a.strain_at_peak, a.peak_stress * 1e-6,
-      plot.data().c_str());
-  return plot.finish();
 }
 
 }  // namespace pelletdem

@@ -170,8 +170,9 @@ void write_fragments_csv(const std::filesystem::path& file, const FragmentAnalys
 }
 
 bool plot_fragment_distribution(const std::filesystem::path& csv, const std::filesystem::path& png,
-                                double sieve, const std::string& title) {
-  GnuplotPlot plot(png, title, csv);
+                                double sieve, const std::string& title,
+                                const std::filesystem::path& svg) {
+  GnuplotPlot plot(png, title, csv, svg);
   if (!plot.ok()) return false;
   // Column 11: sieve size, 12: mass fraction; "smooth cumulative" sorts by size and sums.
   std::fprintf(plot.script(),

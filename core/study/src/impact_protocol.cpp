@@ -374,9 +374,10 @@ void ImpactProtocol::restore_state(StateReader& in) {
 
 namespace {
 
-/// impact_force.png: plate force and kinetic energy against time; false without gnuplot.
-bool plot_impact(const fs::path& csv, const fs::path& png, const std::string& title) {
-  GnuplotPlot plot(png, title, csv);
+/// impact_force.png and .svg: plate force and kinetic energy against time; false without gnuplot.
+bool plot_impact(const fs::path& csv, const fs::path& png, const fs::path& svg,
+                 const std::string& title) {
+  GnuplotPlot plot(png, title, csv, svg);
   if (!plot.ok()) return false;
   std::fprintf(plot.script(),
                "set xlabel 'time (ms)'\nset ylabel 'plate force (N)'\n"
@@ -440,10 +441,11 @@ Json ImpactProtocol::finish(OutputDirectory& out_dir, const Simulation& sim) {
                  {"file", "impact.csv"}};
   if (s_.drop_height) result["drop_height_m"] = *s_.drop_height;
   const bool plotted =
-      !samples_.empty() && plot_impact(csv_file_, out_dir.file("impact_force.png"),
-                                       std::string("impact at ") + format_number(s_.impact_speed) +
-                                           " m/s, " + orientation_name(s_.orientation) + ", " +
-                                           std::to_string(sim.particles.size()) + " spheres");
+      !samples_.empty() &&
+      plot_impact(csv_file_, out_dir.file("impact_force.png"), out_dir.file("impact_force.svg"),
+                  std::string("impact at ") + format_number(s_.impact_speed) + " m/s, " +
+                      orientation_name(s_.orientation) + ", " +
+                      std::to_string(sim.particles.size()) + " spheres");
   result["plot"] = plotted ? Json("impact_force.png") : Json(nullptr);
   return result;
 }

@@ -2,10 +2,17 @@
 #include "pelletdem/protocol.hpp"
 
 #include "pelletdem/compression_protocol.hpp"
+#include "pelletdem/error.hpp"
 #include "pelletdem/impact_protocol.hpp"
 #include "pelletdem/simulation.hpp"
 
 namespace pelletdem {
+
+void Protocol::set_experiment(const std::filesystem::path&, const std::string&) {
+  throw InputError("--experiment",
+                   "draws an experiment on a compression's stress-strain figure; this run has "
+                   "no compression protocol");
+}
 
 namespace {
 

@@ -647,7 +647,8 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         plot_fragment_distribution(out.file("fragments.csv"), out.file("fragments.png"),
                                    fragments.sieve,
                                    "fragments at t = " + format_number(sim.time()) + " s, " +
-                                       std::to_string(fragments.fragments.size()) + " pieces")
+                                       std::to_string(fragments.fragments.size()) + " pieces",
+                                   out.file("fragments.svg"))
             ? nlohmann::json("fragments.png")
             : nlohmann::json(nullptr);
     // A KPI that is not a finite number is an error, never a null in a summary that looks done.

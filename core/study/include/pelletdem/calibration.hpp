@@ -17,23 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "pelletdem/experiment_targets.hpp"
 #include "pelletdem/kpi_statistics.hpp"
 #include "pelletdem/sweep.hpp"
 
 namespace pelletdem {
-
-/// The three compression KPIs: summary key and the targets' key and scale to SI.
-struct KpiDefinition {
-  const char* name;         ///< peak_stress, strain_at_peak, youngs_modulus
-  const char* summary_key;  ///< in summary.json (SI)
-  const char* target_key;   ///< in the targets (stress_MPa, strain, E_MPa)
-  double target_to_si;
-};
-const std::vector<KpiDefinition>& compression_kpis();
-
-struct Target {
-  double mean = 0.0, sd = 0.0;  ///< SI
-};
 
 struct CalibrationSpec {
   std::string name;

@@ -15,6 +15,7 @@
 
 #include "pelletdem/compression_analysis.hpp"
 #include "pelletdem/compression_settings.hpp"
+#include "pelletdem/experiment_overlay.hpp"
 #include "pelletdem/protocol.hpp"
 #include "pelletdem/types.hpp"
 
@@ -39,6 +40,7 @@ class CompressionProtocol final : public Protocol {
   double progress(const Simulation& sim) const override;
   std::string progress_note(const Simulation& sim) const override;
   std::string progress_bound() const override;
+  void set_experiment(const std::filesystem::path& file, const std::string& pellet) override;
   /// curve.csv, one row per sample, each written whole and flushed as it is taken (the samples
   /// so far first: a resumed run rewrites the curve up to its checkpoint).
   void open_outputs(OutputDirectory& out, const Simulation& sim) override;
@@ -70,11 +72,8 @@ class CompressionProtocol final : public Protocol {
   std::vector<std::string> mode_names_;  // the bond model's failure modes (curve columns)
   std::unique_ptr<std::ofstream> curve_;
   std::string curve_file_;
+  std::optional<ExperimentOverlay> experiment_;
+  std::filesystem::path experiment_file_;
 };
-
-/// Writes stress_strain.png with gnuplot (curve, peak, modulus line); false if gnuplot is
-/// unavailable.
-bool plot_stress_strain(const std::filesystem::path& curve_csv, const std::filesystem::path& png,
-                        const CurveAnalysis& analysis, const std::string& title);
 
 }  // namespace pelletdem

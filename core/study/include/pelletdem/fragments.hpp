@@ -64,8 +64,10 @@ nlohmann::json fragment_summary(const FragmentAnalysis& analysis);
 void write_fragments_csv(const std::filesystem::path& file, const FragmentAnalysis& analysis);
 
 /// fragments.png from a fragments.csv: the cumulative mass fraction passing against sieve size
-/// (log scale, as the paper's Fig. 5), the fines sieve marked; false without gnuplot.
+/// (log scale, as the paper's Fig. 5), the fines sieve marked, and the same as `svg` (when not
+/// empty); false without gnuplot.
 bool plot_fragment_distribution(const std::filesystem::path& csv, const std::filesystem::path& png,
-                                double sieve, const std::string& title);
+                                double sieve, const std::string& title,
+                                const std::filesystem::path& svg = {});
 
 }  // namespace pelletdem

@@ -44,6 +44,9 @@ class Protocol {
     return {};
   }
   virtual std::string progress_bound() const { return {}; }
+  /// `--experiment FILE`: the experiment drawn on the protocol's figure (a compression);
+  /// others refuse it, InputError("--experiment", …).
+  virtual void set_experiment(const std::filesystem::path& file, const std::string& pellet);
   /// Opens the outputs the protocol writes as the run goes (called once, before the first step).
   virtual void open_outputs(OutputDirectory& out, const Simulation& sim) {
     (void)out;
