@@ -19,6 +19,7 @@ packages=(
   libnlopt-cxx-dev
   libopenmpi-dev openmpi-bin
   clang-format
+  python3-vtk9 python3-numpy
 )
 # Optional extras named on the command line (e.g. `install-deps.sh clang-tidy` for make tidy).
 packages+=("$@")

@@ -77,6 +77,19 @@ add_test(NAME sweep_cli
 add_test(NAME validate_shipped_scenarios
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_shipped_scenarios.sh $<TARGET_FILE:pelletdem>
           ${PROJECT_SOURCE_DIR})
+# The VTK series read back with Debian's VTK Python reader (python3-vtk9, from install-deps);
+# Debian's own interpreter, where that module lives (a pyenv python3 first in PATH has none).
+find_program(PELLETDEM_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME vtk_series_reader
+  COMMAND ${PELLETDEM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vtk_series_check.py
+          $<TARGET_FILE:pelletdem> ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/sweep/small_pellet_uniaxial.json
+          ${CMAKE_CURRENT_BINARY_DIR}/vtk_check)
+# The ParaView script renders a run headless where ParaView and Xvfb are installed (optional:
+# they are large; skipped, exit 77, elsewhere).
+add_test(NAME paraview_script
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview_script_check.sh $<TARGET_FILE:pelletdem>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paraview_check)
+set_tests_properties(paraview_script PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME impact_breakage_fit
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/impact_breakage_fit.py
           ${PROJECT_SOURCE_DIR}/scripts/impact_breakage_study.py)

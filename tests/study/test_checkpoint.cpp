@@ -108,8 +108,10 @@ TEST_CASE("a run interrupted half-way and resumed equals the uninterrupted run",
       std::size_t compared = 0;
       for (const auto& entry : fs::directory_iterator(root / "straight")) {
         const std::string name = entry.path().filename().string();
-        if (name == "summary.json" || name == "pelletdem_run.manifest" ||
-            name == "stress_strain.png")
+        // Figures are drawn from the compared CSVs; the gnuplot script names its directory.
+        const std::string ext = entry.path().extension().string();
+        if (name == "summary.json" || name == "pelletdem_run.manifest" || ext == ".png" ||
+            ext == ".svg" || ext == ".gp")
           continue;
         INFO(name);
         CHECK(bytes_of(dir / name) == bytes_of(entry.path()));

@@ -107,7 +107,7 @@ TEST_CASE("A measured curve as the experiment is drawn as its own line", "[plot]
   CHECK(gp.find("set terminal svg") == std::string::npos);  // no SVG asked
 }
 
-TEST_CASE("--experiment files: Table 4 entries chosen by code, bad files named", "[plot]") {
+TEST_CASE("Experiment files: Table 4 entries chosen by code, bad files named", "[plot]") {
   const fs::path dir = scratch("files");
   const SpecimenGeometry g{true, 6e-3, 20e-3};
   const fs::path tables = fs::path(PELLETDEM_SOURCE_DIR) / "data" / "paper_tables.json";

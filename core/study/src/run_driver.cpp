@@ -445,7 +445,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   out.file("summary.json.tmp");
   const fs::path checkpoint_file = out.file(kCheckpointName);
   out.file(std::string(kCheckpointName) + ".tmp");
-  VtkSeries vtk(out, sim.failure_modes());
+  VtkSeries vtk(out, sim.failure_modes(), scenario.definition.analysis.fines_sieve);
   std::optional<ForceSeries> forces;
   if (options.resume) {
     const std::vector<char> payload = read_checkpoint_file(checkpoint_file, fingerprint);
