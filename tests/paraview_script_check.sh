@@ -20,8 +20,15 @@ d["output"] = {"vtk_frames": 4}
 json.dump(d, open(sys.argv[2], "w"))
 PY
 "$pelletdem" run "$work/run.json" --out "$work/run" --quiet >/dev/null
-xvfb-run -a pvbatch "$src/scripts/paraview_open_run.py" "$work/run" --screenshot "$work/shot.png" \
-  >"$work/pvbatch.log" 2>&1 || { cat "$work/pvbatch.log"; exit 1; }
+# A busy machine can be slow to bring a virtual X server up: three tries.
+for try in 1 2 3; do
+  if xvfb-run -a pvbatch "$src/scripts/paraview_open_run.py" "$work/run" \
+    --screenshot "$work/shot.png" >"$work/pvbatch.log" 2>&1; then
+    break
+  fi
+  [[ $try -lt 3 ]] || { cat "$work/pvbatch.log"; exit 1; }
+  sleep 2
+done
 grep -q "paraview_open_run: wrote" "$work/pvbatch.log" || { cat "$work/pvbatch.log"; exit 1; }
 # A real picture: a PNG of some size (the spheres, bonds and plates drawn), not an empty frame.
 [[ $(stat -c %s "$work/shot.png") -gt 10000 ]] || { echo "screenshot too small"; exit 1; }

@@ -85,19 +85,22 @@ int analyze_fragments_command(const AnalyzeFragmentsOptions& o) {
   std::size_t k = frames.size() - 1;
   if (o.time) k = nearest_frame(frames, *o.time);
   if (o.strain) k = nearest_frame(frames, time_at_strain(dir / "curve.csv", *o.strain));
-  fs::path bonds_file;
-  if (fs::is_regular_file(dir / "bonds.pvd")) {
-    const auto bond_frames = read_pvd(dir / "bonds.pvd");
-    const std::size_t b = nearest_frame(bond_frames, frames[k].time);
-    if (bond_frames[b].time != frames[k].time)
-      throw InputError((dir / "bonds.pvd").string(),
+  // The bonds and broken-bonds frames of the particle frame's time (each series, if written).
+  const auto frame_of = [&](const char* series) {
+    if (!fs::is_regular_file(dir / series)) return fs::path();
+    const auto list = read_pvd(dir / series);
+    const std::size_t b = nearest_frame(list, frames[k].time);
+    if (list[b].time != frames[k].time)
+      throw InputError((dir / series).string(),
                        "has no frame at t = " + format_number(frames[k].time) + " s");
-    bonds_file = bond_frames[b].file;
-  }
+    return list[b].file;
+  };
+  const fs::path bonds_file = frame_of("bonds.pvd");
+  const fs::path broken_file = bonds_file.empty() ? fs::path() : frame_of("broken_bonds.pvd");
   const double sieve = o.sieve ? *o.sieve : run_sieve(dir);
   if (!(sieve > 0.0) || !std::isfinite(sieve)) throw InputError("--sieve", "must be > 0 m");
   const FragmentAnalysis a =
-      analyze_fragments(read_fragment_frame(frames[k].file, bonds_file), sieve);
+      analyze_fragments(read_fragment_frame(frames[k].file, bonds_file, broken_file), sieve);
   Json result = fragment_summary(a);
   result.erase("file");
   result["frame"] = frames[k].file.filename().string();

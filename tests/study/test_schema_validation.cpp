@@ -477,3 +477,53 @@ TEST_CASE("Integers follow JSON Schema and a $schema key is accepted", "[schema]
     CHECK(e.pointer() == "/output/vtk_frames");
   }
 }
+
+TEST_CASE("The scenario schema itself states the presence rules validate enforces", "[schema]") {
+  // Checked against the schema alone (as an editor would), not through the typed definition:
+  // each rule's failure names the key it is about and says the rule.
+  const Json& schema = pelletdem::scenario_schema();
+  const auto failure = [&](const Json& doc) {
+    try {
+      pelletdem::validate_against_schema(schema, doc);
+    } catch (const pelletdem::InputError& e) {
+      return e.pointer() + ": " + e.rule();
+    }
+    return std::string("valid");
+  };
+  const Json base = pelletdem::test::minimal_scenario();
+  REQUIRE(failure(base) == "valid");
+  Json two_sources = base;
+  two_sources["particles"]["file"] = {{"path", "p.csv"}};
+  CHECK_THAT(failure(two_sources), Contains("/particles: exactly one of 'inline', 'file'"));
+  Json no_source = base;
+  no_source["particles"].erase("inline");
+  CHECK_THAT(failure(no_source), Contains("/particles: exactly one of"));
+  Json fixed = base;
+  fixed["time_step"] = {{"mode", "fixed"}};
+  CHECK_THAT(failure(fixed), Contains("/time_step/value: is required here"));
+  Json auto_value = base;
+  auto_value["time_step"] = {{"value", 1e-8}};
+  CHECK_THAT(failure(auto_value), Contains("/time_step/value: is not allowed here"));
+  Json both = base;
+  both["bond"] = {{"model", "timoshenko_beam"},
+                  {"contact_radius_multiplier", 1.1},
+                  {"target_coordination_number", 3.0}};
+  CHECK_THAT(failure(both), Contains("/bond/target_coordination_number: is not allowed here"));
+  Json one_corner = base;
+  one_corner["domain"] = {{"max", {1, 1, 1}}};
+  CHECK_THAT(failure(one_corner), Contains("/domain/min: is required here"));
+  Json no_plate = base;
+  no_plate["protocol"] = {{"type", "diametrical"}};
+  CHECK_THAT(failure(no_plate), Contains("/protocol/plate_material: is required here"));
+  Json impact = base;
+  impact["protocol"] = {{"type", "impact"}, {"plate_material", "grain"}};
+  CHECK_THAT(failure(impact), Contains("/protocol: a uniaxial, diametrical or impact"));
+  impact["protocol"]["impact_velocity"] = 2.0;
+  CHECK(failure(impact) == "valid");
+  impact["protocol"]["drop_height"] = 0.1;
+  CHECK_THAT(failure(impact), Contains("/protocol: "));
+  // A wrong value inside the object still wins over the object's presence rule.
+  Json deeper = two_sources;
+  deeper["particles"]["inline"][0]["radius"] = -1.0;
+  CHECK_THAT(failure(deeper), Contains("/particles/inline/0/radius"));
+}

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/schema_validation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
@@ -154,6 +157,78 @@ std::pair<std::string, std::string> describe(const Json& schema, std::vector<std
   return {to_pointer(tokens), d};
 }
 
+/// A combinator's own failure (oneOf, if-then-else, not, a property dependency), as opposed to
+/// a failure of a value under it.
+bool is_combinator_failure(const std::string& d) {
+  return d.find("oneOf constraint") != std::string::npos ||
+         d.find("exactly one child schema") != std::string::npos ||
+         d.find("if-then-else") != std::string::npos ||
+         d.find("'not' constraint") != std::string::npos ||
+         d.find("Missing dependency") != std::string::npos;
+}
+
+struct SchemaError {
+  std::vector<std::string> tokens;
+  std::string description;
+};
+
+/// The presence rule that failed, if one did: a schema object with a `$comment` "presence: …"
+/// (the schema's way of stating what `validate` enforces, so editors flag it too) whose
+/// combinator failed. Its pointer names the key the rule is about where one is clear: the one
+/// missing key, the missing dependency, or the key a `not` forbids; else the object itself.
+struct PresenceFailure {
+  std::vector<std::string> object, pointer;  ///< the rule's object; the key it is about
+  std::string rule;
+};
+
+std::optional<PresenceFailure> failed_presence_rule(const Json& schema,
+                                                    const std::vector<SchemaError>& errors) {
+  static const std::string marker = "presence: ";
+  for (const SchemaError& e : errors) {
+    if (!is_combinator_failure(e.description)) continue;
+    const Json* node = resolve(schema, schema_at(schema, e.tokens));
+    if (!node || !node->is_object() || !node->contains("$comment") ||
+        !(*node)["$comment"].is_string())
+      continue;
+    const std::string comment = (*node)["$comment"].get<std::string>();
+    if (comment.rfind(marker, 0) != 0) continue;
+    std::vector<std::string> tokens = e.tokens;
+    std::string prefix;             // what is wrong with the key named, before the rule
+    std::set<std::string> missing;  // keys a branch required, beyond the object's own
+    const Json own = node->value("required", Json::array());
+    for (const SchemaError& other : errors) {
+      if (other.tokens != e.tokens) continue;
+      std::string key;
+      if (other.description.find("Missing required property") != std::string::npos)
+        key = quoted_name(other.description, "property '");
+      else if (other.description.find("Missing dependency") != std::string::npos)
+        key = quoted_name(other.description, "dependency '");
+      if (!key.empty() && std::find(own.begin(), own.end(), key) == own.end()) missing.insert(key);
+    }
+    if (missing.size() == 1) {
+      tokens.push_back(*missing.begin());
+      prefix = "is required here: ";
+    } else if (e.description.find("'not' constraint") != std::string::npos ||
+               e.description.find("if-then-else") != std::string::npos) {
+      // The key a `not` forbids: the last of its required list (directly or in `else`).
+      for (const char* where : {"not", "else"}) {
+        const Json* n = node->contains(where) ? &(*node)[where] : nullptr;
+        if (n && std::string(where) == "else" && n->contains("not")) n = &(*n)["not"];
+        if (n && n->is_object() && n->contains("required") && !(*n)["required"].empty() &&
+            missing.empty()) {
+          tokens.push_back((*n)["required"].back().get<std::string>());
+          prefix = "is not allowed here: ";
+          break;
+        }
+      }
+    }
+    std::string rule = prefix;
+    rule.append(comment, marker.size(), std::string::npos);
+    return PresenceFailure{e.tokens, tokens, rule};
+  }
+  return std::nullopt;
+}
+
 /// JSON Schema counts a number with a zero fractional part as an integer (2.0 is valid where an
 /// integer is asked); valijson does not. The validator sees a copy with such numbers made
 /// integers (a number-typed key accepts them too); the document itself is left as written.
@@ -191,21 +266,38 @@ void validate_against_schema(const Json& schema, const Json& instance_as_written
   valijson::adapters::NlohmannJsonAdapter target(instance);
   if (validator.validate(compiled, target, &results)) return;
 
-  // Report the most specific error: the deepest context that is not a wrapper message.
+  std::vector<SchemaError> errors;
   valijson::ValidationResults::Error error;
+  while (results.popError(error))
+    errors.push_back({context_tokens(error.context), error.description});
+  const auto presence = failed_presence_rule(schema, errors);
+  // Report the most specific error: the deepest context that is not a wrapper message.
   std::vector<std::string> best_tokens;
   std::string best_description;
   bool found = false;
   bool found_specific = false;
-  while (results.popError(error)) {
-    const auto tokens = context_tokens(error.context);
-    const bool specific = !is_wrapper(error.description);
+  for (const SchemaError& e : errors) {
+    const auto& tokens = e.tokens;
+    // A branch's missing key or a combinator's failure is the presence rule's, reported below.
+    const bool specific =
+        !is_wrapper(e.description) && !is_combinator_failure(e.description) &&
+        !(presence && e.description.find("Missing required") != std::string::npos);
     if (found_specific && !specific) continue;
     if (!found || (specific && !found_specific) || tokens.size() > best_tokens.size()) {
       found_specific = found_specific || specific;
       best_tokens = tokens;
-      best_description = error.description;
+      best_description = e.description;
       found = true;
+    }
+  }
+  // A presence rule is reported unless a value deeper inside its object is wrong.
+  if (presence) {
+    const auto& object = presence->object;
+    const bool deeper = found_specific && best_tokens.size() > object.size() &&
+                        std::equal(object.begin(), object.end(), best_tokens.begin());
+    if (!deeper) {
+      const std::string full = pointer_prefix + to_pointer(presence->pointer);
+      throw InputError(full.empty() ? "/" : full, presence->rule);
     }
   }
   if (!found)

@@ -94,7 +94,8 @@ std::vector<double> vtk_data_array(const std::string& text, const std::string& n
   return values;
 }
 
-FragmentInput read_fragment_frame(const fs::path& particles_vtp, const fs::path& bonds_vtp) {
+FragmentInput read_fragment_frame(const fs::path& particles_vtp, const fs::path& bonds_vtp,
+                                  const fs::path& broken_vtp) {
   FragmentInput in;
   const std::string text = read_text(particles_vtp);
   const std::vector<double> x = vtk_data_array(text, "position", 3, particles_vtp);
@@ -132,6 +133,10 @@ FragmentInput read_fragment_frame(const fs::path& particles_vtp, const fs::path&
     in.second.push_back(static_cast<Index>(ends[2 * b + 1]));
     // 2: removed whole with debris, which stays one piece.
     in.intact.push_back(state[b] != 0.0 ? 1 : 0);
+  }
+  if (!broken_vtp.empty()) {
+    const std::string broken = read_text(broken_vtp);
+    in.bonds_initial = state.size() + vtk_data_array(broken, "break_time_s", 1, broken_vtp).size();
   }
   return in;
 }

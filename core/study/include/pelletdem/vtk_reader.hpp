@@ -25,8 +25,11 @@ std::vector<double> vtk_data_array(const std::string& text, const std::string& n
                                    std::size_t components, const std::filesystem::path& file);
 
 /// The spheres (position, radius, mass) of a particles frame and, if `bonds_vtp` is not empty,
-/// the bonds (ends and state) of the bonds frame of the same time.
+/// the bonds (ends and state) of the bonds frame of the same time; `broken_vtp` (the
+/// broken-bonds frame of that time, may be empty) gives the count of bonds broken by then, so the
+/// damage fraction counts them (the bonds frame lists only the unbroken ones).
 FragmentInput read_fragment_frame(const std::filesystem::path& particles_vtp,
-                                  const std::filesystem::path& bonds_vtp);
+                                  const std::filesystem::path& bonds_vtp,
+                                  const std::filesystem::path& broken_vtp = {});
 
 }  // namespace pelletdem
