@@ -85,11 +85,11 @@ add_test(NAME vtk_series_reader
           $<TARGET_FILE:pelletdem> ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/sweep/small_pellet_uniaxial.json
           ${CMAKE_CURRENT_BINARY_DIR}/vtk_check)
 # The ParaView script renders a run headless where ParaView and Xvfb are installed (optional:
-# they are large; skipped, exit 77, elsewhere).
+# they are large; skipped, exit 77, elsewhere). Serial: beside other tests Xvfb connections failed.
 add_test(NAME paraview_script
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview_script_check.sh $<TARGET_FILE:pelletdem>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paraview_check)
-set_tests_properties(paraview_script PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(paraview_script PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 add_test(NAME impact_breakage_fit
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/impact_breakage_fit.py
           ${PROJECT_SOURCE_DIR}/scripts/impact_breakage_study.py)

@@ -289,7 +289,7 @@ for k in ("status", "steps", "peak_stress_Pa", "strain_at_peak", "bonds_broken")
     assert sa[k] == sb[k], (k, sa[k], sb[k])
 for name in sorted(os.listdir(a)):
     # Figures are drawn from the compared CSVs; the gnuplot script names its directory.
-    if name in ("summary.json", "pelletdem_run.manifest", "checkpoint.bin") or \
+    if name in ("summary.json", "progress.json", "pelletdem_run.manifest", "checkpoint.bin") or \
             name.endswith((".png", ".svg", ".gp")):
         continue
     assert open(os.path.join(a, name), "rb").read() == open(os.path.join(b, name), "rb").read(), name

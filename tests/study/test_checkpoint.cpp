@@ -110,8 +110,8 @@ TEST_CASE("a run interrupted half-way and resumed equals the uninterrupted run",
         const std::string name = entry.path().filename().string();
         // Figures are drawn from the compared CSVs; the gnuplot script names its directory.
         const std::string ext = entry.path().extension().string();
-        if (name == "summary.json" || name == "pelletdem_run.manifest" || ext == ".png" ||
-            ext == ".svg" || ext == ".gp")
+        if (name == "summary.json" || name == "progress.json" || name == "pelletdem_run.manifest" ||
+            ext == ".png" || ext == ".svg" || ext == ".gp")
           continue;
         INFO(name);
         CHECK(bytes_of(dir / name) == bytes_of(entry.path()));

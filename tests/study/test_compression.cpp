@@ -194,8 +194,18 @@ TEST_CASE("A compression that fails early still writes the frames and force rows
   options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_cadence_uniaxial";
   options.quiet = true;
   options.overwrite = true;
+  options.progress_interval_s = 1e-3;  // progress.json at nearly every check (every 256 steps)
   const auto summary = run_simulation(scenario, run, options);
   REQUIRE(summary["status"] == "failure");
+  // progress.json: the run so far, written as it goes even with --quiet; its last state is a
+  // sample before the stop, so its peak so far is at most the run's peak.
+  std::ifstream progress_in(options.out_dir / "progress.json");
+  const auto progress = nlohmann::json::parse(progress_in);
+  CHECK(progress["step"].get<double>() <= summary["steps"].get<double>());
+  CHECK(progress["eta_is_upper_bound"] == true);
+  CHECK(progress["fraction_of"].get<std::string>().rfind("max_strain", 0) == 0);
+  CHECK(progress["protocol"]["peak_stress_so_far_Pa"].get<double>() <=
+        summary["peak_stress_Pa"].get<double>() * (1.0 + 1e-12));
   const auto steps = summary["steps"].get<double>();
   INFO("ran " << steps << " of at most " << bound_steps << " steps");
   REQUIRE(steps < 0.5 * bound_steps);  // the case this test is about

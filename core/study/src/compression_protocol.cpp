@@ -154,6 +154,21 @@ void CompressionProtocol::set_experiment(const fs::path& file, const std::string
   experiment_file_ = file;
 }
 
+Json CompressionProtocol::progress_json(const Simulation&) const {
+  if (samples_.empty()) return Json::object();
+  std::size_t peak = 0;
+  for (std::size_t k = 1; k < samples_.size(); ++k)
+    if (samples_[k].force > samples_[peak].force) peak = k;
+  const CompressionSample& now = samples_.back();
+  return {{"samples", samples_.size()},
+          {"strain", now.strain},
+          {"stress_Pa", now.stress},
+          {"force_N", now.force},
+          {"peak_stress_so_far_Pa", samples_[peak].stress},
+          {"strain_at_peak_so_far", samples_[peak].strain},
+          {"bonds_broken", now.broken}};
+}
+
 std::string CompressionProtocol::progress_bound() const {
   return "max_strain " + format_number(s_.max_strain) + "; a failure stops it earlier";
 }

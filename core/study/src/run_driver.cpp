@@ -442,6 +442,8 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   if (!options.resume) write_resolved_scenario(scenario, out);
   const std::uint64_t fingerprint = fingerprint_of_file(out.file("scenario.json"));
   const fs::path summary_file = out.file("summary.json");
+  const fs::path progress_file = out.file("progress.json");
+  out.file("progress.json.tmp");
   out.file("summary.json.tmp");
   const fs::path checkpoint_file = out.file(kCheckpointName);
   out.file(std::string(kCheckpointName) + ".tmp");
@@ -593,7 +595,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
           stop_reason = "max_wall_time";
           break;
         }
-        if (!options.quiet && since >= options.progress_interval_s) {
+        if (since >= options.progress_interval_s) {
           const double rate = static_cast<double>(n - last_steps) / since;
           const double frac =
               std::min(1.0, std::max(stop_fraction(stop, sim), protocol.progress(sim)));
@@ -613,7 +615,21 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
                                  : fmt::format("{:.1f} % | ETA {}", 100.0 * frac, eta_text);
           text += fmt::format(" | step {} | t = {:.4g} s | {:.0f} steps/s{}", n, sim.time(), rate,
                               note.empty() ? "" : " | " + note);
-          display.update(frac, text);
+          if (!options.quiet) display.update(frac, text);
+          // The run so far, for a user plotting a live run (written even with --quiet).
+          write_json_atomically(
+              progress_file,
+              Json{{"step", n},
+                   {"time_s", sim.time()},
+                   {"dt_s", sim.dt},
+                   {"fraction", frac},
+                   {"fraction_of", ends_on_protocol ? protocol.progress_bound() : "stop criteria"},
+                   {"eta_s", std::isfinite(eta) ? Json(eta) : Json(nullptr)},
+                   {"eta_is_upper_bound", ends_on_protocol},
+                   {"steps_per_s", rate},
+                   {"wall_time_s", elapsed()},
+                   {"bonds_broken", sim.breaks.size()},
+                   {"protocol", protocol.progress_json(sim)}});
           last_report = now;
           last_steps = n;
         }

@@ -40,6 +40,7 @@ class CompressionProtocol final : public Protocol {
   double progress(const Simulation& sim) const override;
   std::string progress_note(const Simulation& sim) const override;
   std::string progress_bound() const override;
+  nlohmann::json progress_json(const Simulation& sim) const override;
   void set_experiment(const std::filesystem::path& file, const std::string& pellet) override;
   /// curve.csv, one row per sample, each written whole and flushed as it is taken (the samples
   /// so far first: a resumed run rewrites the curve up to its checkpoint).

@@ -44,6 +44,12 @@ class Protocol {
     return {};
   }
   virtual std::string progress_bound() const { return {}; }
+  /// The protocol's results so far for progress.json (a compression's strain, stress and peak
+  /// so far), SI units; empty where it has none.
+  virtual nlohmann::json progress_json(const Simulation& sim) const {
+    (void)sim;
+    return nlohmann::json::object();
+  }
   /// `--experiment FILE`: the experiment drawn on the protocol's figure (a compression);
   /// others refuse it, InputError("--experiment", …).
   virtual void set_experiment(const std::filesystem::path& file, const std::string& pellet);
