@@ -15,6 +15,7 @@ import math
 import pathlib
 import shutil
 import statistics
+import sys
 
 root = pathlib.Path(__file__).resolve().parent.parent
 parser = argparse.ArgumentParser(description=__doc__)
@@ -247,5 +248,36 @@ both_tests_table(
     "Point 2 of the probes (shared normal draw, calibrated strengths × 0.57, bond E × 0.92) "
     "with strength seeds 1–5 per test.", "point", "tmw_961_best",
     lambda best: [both_tests_row("shared draw, strengths × 0.57, bond E × 0.92", best)])
+# Cross-run figures (the paper's Figs. 10 and 13): the five-seed spreads of both packings.
+sys.dont_write_bytecode = True  # no __pycache__ in scripts/
+sys.path.insert(0, str(root / "scripts"))
+import cross_run_figures as xr  # noqa: E402
+
+groups, bars = {}, {}
+for packing in (961, 2202):
+    for test in tests:
+        rows = load(f"tmw_{packing}_spread_{test}") or []
+        if not rows:
+            continue
+        groups.setdefault(test, []).extend(
+            (float(r["coordination_number"]), float(r["peak_stress_Pa"])) for r in rows)
+        shares = xr.mode_shares(rows)
+        if shares:
+            bars[f"{packing} {test}"] = shares
+figures = []
+written, _ = xr.scatter(groups, "coordination_number", "peak_stress_Pa",
+                        root / "docs" / "calibration" / "studies_peak_vs_cn",
+                        "calibrated TMW parameters, five strength seeds per packing and test")
+if written:
+    figures.append("calibration/studies_peak_vs_cn.png")
+if bars and xr.mode_bars(bars, root / "docs" / "calibration" / "studies_break_modes",
+                         "bonds broken at the peak, calibrated TMW parameters"):
+    figures.append("calibration/studies_break_modes.png")
+if figures:
+    lines += ["## Across packings (the paper's Figs. 10 and 13)", "",
+              "Stress at failure against the coordination number of the 961 and 2202 packings "
+              "(each at CRM 1.2; a linear fit needs three packings) and the break modes at the "
+              "peak; PNG and SVG (`scripts/cross_run_figures.py`).", ""]
+    lines += [f"![{f}]({f})" for f in figures] + [""]
 (root / "docs" / "calibration_studies.md").write_text("\n".join(lines))
 print(f"wrote docs/calibration_studies.md and {len(list(docs.glob('*.csv')))} tables")

@@ -12,6 +12,7 @@ Table 5 (CRM 1.2) and Table 4 (TMW experiments), lists broken-bond mode fraction
 and plots peak stress against coordination number and porosity (Figs. 10-12)."""
 import argparse
 import json
+import math
 import subprocess
 import sys
 import time
@@ -218,30 +219,34 @@ for test in args.tests:
                  + ", ".join(f"{fmt(kpi(s_, 'youngs_modulus_Pa', 1e-6), 0)}" for n, s_ in ours) + " |")
 lines.append("")
 
-# Plots: peak stress against CN and against porosity (gnuplot).
-data = out_root / "peak_vs_cn.dat"
-out_root.mkdir(parents=True, exist_ok=True)
-with data.open("w") as f:
-    for name, s in sorted(results.items()):
-        n = int(name.split("_")[1])
-        test = name.split("_")[2]
-        variant = name.split("_")[3]
-        f.write(f"{test} {n} {s.get('coordination_number', 0):.4f} "
-                f"{table3[n]['porosity_pct'] if variant == 'crm1.2' else 'NaN'} "
-                f"{s.get('peak_stress_Pa', 0) * 1e-6:.4f}\n")
+# Cross-run figures (Figs. 10-13): stress at failure against CN (every variant) and porosity
+# (CRM 1.2), each test's linear fit and R² in the legend; the break modes at the peak per packing.
+sys.dont_write_bytecode = True  # no __pycache__ in scripts/
+sys.path.insert(0, str(root / "scripts"))
+import cross_run_figures as xr  # noqa: E402
+
 docs = root / "docs"
 docs.mkdir(exist_ok=True)
 plots = []
-for column, label, png in ((3, "coordination number CN (bonds/particle)", "reproduction_peak_vs_cn.png"),
-                           (4, "porosity (%), CRM 1.2 runs", "reproduction_peak_vs_porosity.png")):
-    script = f"""set terminal pngcairo size 800,500 noenhanced
-set output '{docs / png}'
-set xlabel '{label}'; set ylabel 'peak stress (MPa)'; set grid; set key top left
-plot '{data}' using {column}:(strcol(1) eq 'uniaxial' ? $5 : 1/0) with points pt 7 ps 1.5 title 'uniaxial', \\
-     '{data}' using {column}:(strcol(1) eq 'diametrical' ? $5 : 1/0) with points pt 5 ps 1.5 title 'diametrical'
-"""
-    if results and subprocess.run(["gnuplot"], input=script, text=True).returncode == 0:
-        plots.append(png)
+by_cn, by_porosity, modes = {}, {}, {}
+for name, s in sorted(results.items()):
+    _, n, test, variant = name.split("_", 3)
+    by_cn.setdefault(test, []).append((s.get("coordination_number", math.nan), s.get("peak_stress_Pa", math.nan)))
+    if variant == "crm1.2":
+        by_porosity.setdefault(test, []).append((table3[int(n)]["porosity_pct"], s.get("peak_stress_Pa", math.nan)))
+        p_ = s.get("bonds_broken_at_peak", {})
+        total = p_.get("total", 0)
+        if total:
+            modes[f"{n} {test}"] = tuple(p_.get(m, 0) / total for m in ("tension", "compression", "shear"))
+for groups, x_key, stem in ((by_cn, "coordination_number", "reproduction_peak_vs_cn"),
+                            (by_porosity, "porosity_pct", "reproduction_peak_vs_porosity")):
+    written, fits = xr.scatter(groups, x_key, "peak_stress_Pa", docs / stem)
+    if written:
+        plots.append(f"{stem}.png")
+    for test, a, b, r2 in fits:
+        lines.append(f"- {stem[len('reproduction_'):]}: {test}: σ_f = {a:.2f} + {b:.2f}·x MPa, R² = {r2:.3f}.")
+if modes and xr.mode_bars(modes, docs / "reproduction_break_modes", "bonds broken at the peak, CRM 1.2"):
+    plots.append("reproduction_break_modes.png")
 lines += [f"![{p}]({p})" for p in plots]
 lines += ["", "## Stress-strain curves of the runs", ""]
 for name in sorted(results):

@@ -90,6 +90,9 @@ add_test(NAME paraview_script
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview_script_check.sh $<TARGET_FILE:pelletdem>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paraview_check)
 set_tests_properties(paraview_script PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+add_test(NAME cross_run_figures
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cross_run_figures_check.py ${PROJECT_SOURCE_DIR}/scripts
+          ${CMAKE_CURRENT_BINARY_DIR}/cross_run_figures)
 add_test(NAME impact_breakage_fit
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/impact_breakage_fit.py
           ${PROJECT_SOURCE_DIR}/scripts/impact_breakage_study.py)
