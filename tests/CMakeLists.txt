@@ -93,6 +93,14 @@ set_tests_properties(paraview_script PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL T
 add_test(NAME cross_run_figures
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cross_run_figures_check.py ${PROJECT_SOURCE_DIR}/scripts
           ${CMAKE_CURRENT_BINARY_DIR}/cross_run_figures)
+# import pelletdem (python/), by pytest, where the module is built.
+if(PELLETDEM_PYTHON_DIR)
+  add_test(NAME python_module
+    COMMAND ${PELLETDEM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PELLETDEM_PYTHON_DIR};PELLETDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PELLETDEM_TEST_WORK=${CMAKE_CURRENT_BINARY_DIR}/python_work")
+endif()
 add_test(NAME impact_breakage_fit
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/impact_breakage_fit.py
           ${PROJECT_SOURCE_DIR}/scripts/impact_breakage_study.py)
