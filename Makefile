@@ -47,11 +47,11 @@ tidy: build
 	  --extra-arg=-Wno-unknown-warning-option --warnings-as-errors='*'
 
 format:
-	find core plugins apps tests examples -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+	find core plugins apps python tests examples -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
 
 # Fails naming each file that clang-format would change (.ci/run runs it).
 format-check: deps
-	find core plugins apps tests examples -name '*.cpp' -o -name '*.hpp' | xargs clang-format --dry-run -Werror
+	find core plugins apps python tests examples -name '*.cpp' -o -name '*.hpp' | xargs clang-format --dry-run -Werror
 
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR)

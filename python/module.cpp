@@ -27,9 +27,8 @@ pelletdem::Scenario load(const std::string& json_text, const std::string& file,
   return pelletdem::load_scenario(std::move(doc), base_dir, registry);
 }
 
-std::string run(const std::string& json_text, const std::string& file,
-                const std::string& base_dir, const std::string& out_dir, int threads,
-                bool overwrite, bool quiet) {
+std::string run(const std::string& json_text, const std::string& file, const std::string& base_dir,
+                const std::string& out_dir, int threads, bool overwrite, bool quiet) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
   try {
@@ -73,7 +72,7 @@ void validate(const std::string& json_text, const std::string& file, const std::
 
 PYBIND11_MODULE(_pelletdem, m) {
   m.doc() = "pelletdem's compiled core: run and validate scenarios (see pelletdem.run)";
-  m.def("run", &run, py::arg("json_text"), py::arg("file"), py::arg("base_dir"),
-        py::arg("out_dir"), py::arg("threads"), py::arg("overwrite"), py::arg("quiet"));
+  m.def("run", &run, py::arg("json_text"), py::arg("file"), py::arg("base_dir"), py::arg("out_dir"),
+        py::arg("threads"), py::arg("overwrite"), py::arg("quiet"));
   m.def("validate", &validate, py::arg("json_text"), py::arg("file"), py::arg("base_dir"));
 }
