@@ -110,6 +110,7 @@ pelletdem_layer(pelletdem_study_objects
   study/src/sweep_tables.cpp
   study/src/vtk_reader.cpp
   study/src/vtk_writer.cpp
+  study/src/vtp_file.cpp
   ${scenario_schema_src}
   ${packing_schema_src}
   ${sweep_schema_src}

@@ -23,6 +23,7 @@ add_executable(pelletdem_tests
   study/test_compression.cpp
   study/test_output_cadence.cpp
   study/test_stress_strain_plot.cpp
+  study/test_vtp_encoding.cpp
   study/test_output_safety.cpp
   study/test_sweep.cpp
   study/test_scenario_definition.cpp

@@ -447,7 +447,8 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   out.file("summary.json.tmp");
   const fs::path checkpoint_file = out.file(kCheckpointName);
   out.file(std::string(kCheckpointName) + ".tmp");
-  VtkSeries vtk(out, sim.failure_modes(), scenario.definition.analysis.fines_sieve);
+  VtkSeries vtk(out, sim.failure_modes(), scenario.definition.analysis.fines_sieve,
+                vtk_encoding_from_name(scenario.definition.output.vtk_format));
   std::optional<ForceSeries> forces;
   if (options.resume) {
     const std::vector<char> payload = read_checkpoint_file(checkpoint_file, fingerprint);

@@ -222,6 +222,9 @@ ScenarioDefinition read_scenario_definition(const Json& doc) {
   def.stop = stop(doc.at("stop"));
   def.output.vtk_frames = doc.at("output").at("vtk_frames").get<std::uint64_t>();
   def.output.force_samples = doc.at("output").at("force_samples").get<std::uint64_t>();
+  // No schema default (a default would change every resolved scenario's hash, so sweeps would
+  // no longer find their finished runs): absent means ascii.
+  def.output.vtk_format = doc.at("output").value("vtk_format", std::string("ascii"));
   const Json& limits = doc.at("limits");
   def.limits.max_steps = limits.at("max_steps").get<double>();
   def.limits.max_particles = limits.at("max_particles").get<double>();

@@ -3,11 +3,14 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include "pelletdem/error.hpp"
+#include "pelletdem/vtp_file.hpp"
 
 namespace pelletdem {
 namespace {
@@ -61,18 +64,77 @@ std::vector<double> vtk_data_array(const std::string& text, const std::string& n
   std::size_t at = text.find(key);
   if (at == std::string::npos) throw InputError(file.string(), "has no DataArray '" + name + "'");
   const std::size_t open = text.rfind("<DataArray", at), begin = text.find('>', at);
-  const std::size_t close = text.find("</DataArray>", at);
-  if (open == std::string::npos || begin == std::string::npos || close == std::string::npos ||
-      close < begin)
+  if (open == std::string::npos || begin == std::string::npos)
     throw InputError(file.string(), "has a malformed DataArray '" + name + "'");
   const std::string tag = text.substr(open, begin - open);
-  if (attribute(tag, "format") != "ascii")
-    throw InputError(file.string(), "DataArray '" + name + "' is not ASCII");
   const std::string declared = attribute(tag, "NumberOfComponents");
   if (std::to_string(components) != (declared.empty() ? "1" : declared))
     throw InputError(file.string(), "DataArray '" + name + "' has " +
                                         (declared.empty() ? "1" : declared) +
                                         " components, expected " + std::to_string(components));
+  const std::string format = attribute(tag, "format");
+  if (format == "appended" || format == "binary") {
+    // A UInt64 byte count, then the values (vtp_file.hpp): raw after the AppendedData's '_',
+    // or base64 inline.
+    std::string block;
+    if (format == "appended") {
+      const std::size_t data = text.find("<AppendedData encoding=\"raw\">");
+      const std::size_t underscore = data == std::string::npos ? data : text.find('_', data);
+      char* stop = nullptr;
+      const std::string offset_text = attribute(tag, "offset");
+      const unsigned long long offset = std::strtoull(offset_text.c_str(), &stop, 10);
+      if (underscore == std::string::npos || offset_text.empty() || *stop != '\0' ||
+          offset > text.size() - underscore - 1)
+        throw InputError(file.string(), "DataArray '" + name + "' has no appended data");
+      block = text.substr(underscore + 1 + offset);
+    } else {
+      const std::size_t close = text.find("</DataArray>", begin);
+      if (close == std::string::npos ||
+          !base64_decode(text.substr(begin + 1, close - begin - 1), block))
+        throw InputError(file.string(), "DataArray '" + name + "' is not base64");
+    }
+    std::uint64_t bytes = 0;
+    if (block.size() < sizeof bytes)
+      throw InputError(file.string(), "DataArray '" + name + "' is truncated");
+    std::memcpy(&bytes, block.data(), sizeof bytes);
+    const std::string type = attribute(tag, "type");
+    const std::size_t width = type == "Float64" || type == "Int64" ? 8
+                              : type == "Int32"                    ? 4
+                              : type == "UInt8"                    ? 1
+                                                                   : 0;
+    if (width == 0) throw InputError(file.string(), "DataArray '" + name + "' has type " + type);
+    if (bytes > block.size() - sizeof bytes || bytes % (width * components) != 0)
+      throw InputError(file.string(), "DataArray '" + name + "' is truncated");
+    std::vector<double> values(bytes / width);
+    const char* at_value = block.data() + sizeof bytes;
+    for (std::size_t k = 0; k < values.size(); ++k, at_value += width) {
+      if (type == "Float64") {
+        double v;
+        std::memcpy(&v, at_value, 8);
+        if (!std::isfinite(v))
+          throw InputError(file.string(), "DataArray '" + name +
+                                              "' holds a value that is not a "
+                                              "finite number");
+        values[k] = v;
+      } else if (type == "Int64") {
+        std::int64_t v;
+        std::memcpy(&v, at_value, 8);
+        values[k] = static_cast<double>(v);
+      } else if (type == "Int32") {
+        std::int32_t v;
+        std::memcpy(&v, at_value, 4);
+        values[k] = v;
+      } else {
+        values[k] = static_cast<unsigned char>(*at_value);
+      }
+    }
+    return values;
+  }
+  const std::size_t close = text.find("</DataArray>", at);
+  if (close == std::string::npos || close < begin)
+    throw InputError(file.string(), "has a malformed DataArray '" + name + "'");
+  if (format != "ascii")
+    throw InputError(file.string(), "DataArray '" + name + "' is not ascii, binary or appended");
   std::vector<double> values;
   const char* p = text.c_str() + begin + 1;
   const char* const end = text.c_str() + close;

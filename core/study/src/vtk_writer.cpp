@@ -10,89 +10,58 @@
 #include "pelletdem/error.hpp"
 #include "pelletdem/fragments.hpp"
 #include "pelletdem/simulation.hpp"
+#include "pelletdem/vtp_file.hpp"
 
 namespace pelletdem {
 namespace {
 
-void vector_array(std::ofstream& out, const char* name, const std::vector<Vec3>& v) {
-  out << "        <DataArray type=\"Float64\" Name=\"" << name
-      << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto& x : v) out << "          " << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
-  out << "        </DataArray>\n";
+template <class T>
+std::vector<std::int64_t> as_int64(const std::vector<T>& v) {
+  return std::vector<std::int64_t>(v.begin(), v.end());
+}
+
+/// Connectivity and offsets of cells of `per_cell` consecutive points each (verts: 1).
+void consecutive_cells(VtpFile& out, std::size_t cells, std::size_t per_cell) {
+  std::vector<std::int64_t> connectivity(cells * per_cell), offsets(cells);
+  for (std::size_t k = 0; k < connectivity.size(); ++k)
+    connectivity[k] = static_cast<std::int64_t>(k);
+  for (std::size_t k = 0; k < cells; ++k)
+    offsets[k] = static_cast<std::int64_t>(per_cell * (k + 1));
+  out.array("connectivity", connectivity);
+  out.array("offsets", offsets);
 }
 
 }  // namespace
 
 void write_particles_vtp(const std::filesystem::path& file, const ParticleStore& p,
                          const std::vector<std::size_t>* fragment_of,
-                         const std::vector<std::uint8_t>* debris) {
-  std::ofstream out(file);
-  out.precision(17);
+                         const std::vector<std::uint8_t>* debris, VtkEncoding encoding) {
+  VtpFile out(file, encoding);
   const std::size_t n = p.size();
-  out << "<?xml version=\"1.0\"?>\n"
-      << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-      << "  <PolyData>\n"
-      << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
-      << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
-      << "      <Points>\n";
-  vector_array(out, "position", p.position);
-  out << "      </Points>\n"
-      << "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n"
-      << "        <DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
-  for (auto id : p.id) out << "          " << id << '\n';
-  out << "        </DataArray>\n"
-      << "        <DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n";
-  for (double r : p.radius) out << "          " << r << '\n';
-  out << "        </DataArray>\n"
-      << "        <DataArray type=\"Float64\" Name=\"mass\" format=\"ascii\">\n";
-  for (double m : p.mass) out << "          " << m << '\n';
-  out << "        </DataArray>\n";
-  if (fragment_of != nullptr) {
-    out << "        <DataArray type=\"Int64\" Name=\"fragment\" format=\"ascii\">\n";
-    for (std::size_t f : *fragment_of) out << "          " << f << '\n';
-    out << "        </DataArray>\n";
-  }
-  if (debris != nullptr) {
-    out << "        <DataArray type=\"UInt8\" Name=\"debris\" format=\"ascii\">\n";
-    for (std::uint8_t d : *debris) out << "          " << static_cast<int>(d) << '\n';
-    out << "        </DataArray>\n";
-  }
-  vector_array(out, "velocity", p.velocity);
-  vector_array(out, "angular_velocity", p.angular_velocity);
-  vector_array(out, "force", p.force);
-  vector_array(out, "torque", p.torque);
-  out << "      </PointData>\n"
-      << "      <Verts>\n"
-      << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) out << "          " << i << '\n';
-  out << "        </DataArray>\n"
-      << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) out << "          " << i + 1 << '\n';
-  out << "        </DataArray>\n"
-      << "      </Verts>\n"
-      << "    </Piece>\n"
-      << "  </PolyData>\n"
-      << "</VTKFile>\n";
-  if (!out) throw IoError(file.string());
+  out.begin_piece(n, n, 0, 0);
+  out.open("Points");
+  out.array("position", p.position);
+  out.close("Points");
+  out.open("PointData", "Scalars=\"radius\" Vectors=\"velocity\"");
+  out.array("id", as_int64(p.id));
+  out.array("radius", p.radius);
+  out.array("mass", p.mass);
+  if (fragment_of != nullptr) out.array("fragment", as_int64(*fragment_of));
+  if (debris != nullptr) out.array("debris", as_int64(*debris), "UInt8");
+  out.array("velocity", p.velocity);
+  out.array("angular_velocity", p.angular_velocity);
+  out.array("force", p.force);
+  out.array("torque", p.torque);
+  out.close("PointData");
+  out.open("Verts");
+  consecutive_cells(out, n, 1);
+  out.close("Verts");
+  out.finish();
 }
-
-namespace {
-
-template <class T>
-void scalar_array(std::ofstream& out, const char* type, const std::string& name,
-                  const std::vector<T>& v) {
-  out << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" format=\"ascii\">\n";
-  for (const T& x : v) out << "          " << +x << '\n';
-  out << "        </DataArray>\n";
-}
-
-}  // namespace
 
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
                      const BondStore& bonds, const std::vector<FailureMode>& modes,
-                     const std::vector<std::uint8_t>& debris) {
-  std::ofstream out(file);
-  out.precision(17);
+                     const std::vector<std::uint8_t>& debris, VtkEncoding encoding) {
   // The line set: the bonds not broken (intact, or removed whole with debris).
   std::vector<std::size_t> kept;
   for (std::size_t b = 0; b < bonds.size(); ++b) {
@@ -100,25 +69,18 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
     if (removed || bonds.intact()[b] != 0) kept.push_back(b);
   }
   const std::size_t n = kept.size();
-  out << "<?xml version=\"1.0\"?>\n"
-      << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-      << "  <PolyData>\n"
-      << "    <Piece NumberOfPoints=\"" << p.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\""
-      << n << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
-      << "      <Points>\n";
-  vector_array(out, "position", p.position);
-  out << "      </Points>\n"
-      << "      <CellData Scalars=\"state\">\n";
-  std::vector<int> state(n);
-  std::vector<std::uint64_t> id_first(n), id_second(n);
+  std::vector<std::int64_t> state(n), id_first(n), id_second(n), ends(2 * n), offsets(n);
   std::vector<double> axial(n), shear(n), twist(n), bend_first(n), bend_second(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t b = kept[k];
     const bool removed = b < debris.size() && debris[b] != 0;
     state[k] = removed ? 2 : 1;
     const Index i = bonds.first[b], j = bonds.second[b];
-    id_first[k] = p.id[i];
-    id_second[k] = p.id[j];
+    id_first[k] = static_cast<std::int64_t>(p.id[i]);
+    id_second[k] = static_cast<std::int64_t>(p.id[j]);
+    ends[2 * k] = static_cast<std::int64_t>(i);
+    ends[2 * k + 1] = static_cast<std::int64_t>(j);
+    offsets[k] = static_cast<std::int64_t>(2 * (k + 1));
     // End loads in the bond's axis n (first → second centre): tension positive.
     const Vec3 d = p.position[j] - p.position[i];
     const double len = d.norm();
@@ -132,93 +94,78 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
     bend_first[k] = (t1 - t1.dot(axis) * axis).norm();
     bend_second[k] = (t2 - t2.dot(axis) * axis).norm();
   }
-  scalar_array(out, "Int32", "state", state);
-  scalar_array(out, "Int64", "particle_id_first", id_first);
-  scalar_array(out, "Int64", "particle_id_second", id_second);
-  scalar_array(out, "Float64", "axial_force_N", axial);
-  scalar_array(out, "Float64", "shear_force_N", shear);
-  scalar_array(out, "Float64", "twisting_moment_Nm", twist);
-  scalar_array(out, "Float64", "bending_moment_first_Nm", bend_first);
-  scalar_array(out, "Float64", "bending_moment_second_Nm", bend_second);
+  VtpFile out(file, encoding);
+  out.begin_piece(p.size(), 0, n, 0);
+  out.open("Points");
+  out.array("position", p.position);
+  out.close("Points");
+  out.open("CellData", "Scalars=\"state\"");
+  out.array("state", state, "Int32");
+  out.array("particle_id_first", id_first);
+  out.array("particle_id_second", id_second);
+  out.array("axial_force_N", axial);
+  out.array("shear_force_N", shear);
+  out.array("twisting_moment_Nm", twist);
+  out.array("bending_moment_first_Nm", bend_first);
+  out.array("bending_moment_second_Nm", bend_second);
   for (std::size_t m = 0; m < modes.size() && m < bonds.failure_modes(); ++m) {
     const double* ratio = bonds.ratio(m);
     std::vector<double> r(n);
     for (std::size_t k = 0; k < n; ++k) r[k] = ratio[kept[k]];
-    scalar_array(out, "Float64", "ratio_" + modes[m].name, r);
+    out.array("ratio_" + modes[m].name, r);
   }
-  out << "      </CellData>\n"
-      << "      <Lines>\n"
-      << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (std::size_t b : kept)
-    out << "          " << bonds.first[b] << ' ' << bonds.second[b] << '\n';
-  out << "        </DataArray>\n"
-      << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t k = 0; k < n; ++k) out << "          " << 2 * (k + 1) << '\n';
-  out << "        </DataArray>\n"
-      << "      </Lines>\n"
-      << "    </Piece>\n"
-      << "  </PolyData>\n"
-      << "</VTKFile>\n";
-  if (!out) throw IoError(file.string());
+  out.close("CellData");
+  out.open("Lines");
+  out.array("connectivity", ends);
+  out.array("offsets", offsets);
+  out.close("Lines");
+  out.finish();
 }
 
 void write_broken_bonds_vtp(const std::filesystem::path& file,
                             const std::vector<BreakRecord>& breaks,
-                            const std::vector<FailureMode>& modes) {
-  std::ofstream out(file);
-  out.precision(17);
+                            const std::vector<FailureMode>& modes, VtkEncoding encoding) {
   const std::size_t n = breaks.size();
-  out << "<?xml version=\"1.0\"?>\n"
-      << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-      << "  <PolyData>\n"
-      << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
-      << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
-      << "      <Points>\n";
   std::vector<Vec3> where(n);
   std::vector<double> time(n);
-  std::vector<std::uint64_t> id_first(n), id_second(n), step(n);
-  std::vector<int> mode_flags(n);
+  std::vector<std::int64_t> id_first(n), id_second(n), step(n), mode_flags(n);
   for (std::size_t k = 0; k < n; ++k) {
     where[k] = breaks[k].midpoint;
     time[k] = breaks[k].time;
-    step[k] = breaks[k].step;
-    id_first[k] = breaks[k].id_first;
-    id_second[k] = breaks[k].id_second;
+    step[k] = static_cast<std::int64_t>(breaks[k].step);
+    id_first[k] = static_cast<std::int64_t>(breaks[k].id_first);
+    id_second[k] = static_cast<std::int64_t>(breaks[k].id_second);
     mode_flags[k] = breaks[k].event.modes;
   }
-  vector_array(out, "position", where);
-  out << "      </Points>\n"
-      << "      <PointData Scalars=\"break_time_s\">\n";
-  scalar_array(out, "Float64", "break_time_s", time);
-  scalar_array(out, "Int64", "break_step", step);
-  scalar_array(out, "Int64", "particle_id_first", id_first);
-  scalar_array(out, "Int64", "particle_id_second", id_second);
-  scalar_array(out, "Int32", "modes", mode_flags);
+  VtpFile out(file, encoding);
+  out.begin_piece(n, n, 0, 0);
+  out.open("Points");
+  out.array("position", where);
+  out.close("Points");
+  out.open("PointData", "Scalars=\"break_time_s\"");
+  out.array("break_time_s", time);
+  out.array("break_step", step);
+  out.array("particle_id_first", id_first);
+  out.array("particle_id_second", id_second);
+  out.array("modes", mode_flags, "Int32");
   for (std::size_t m = 0; m < modes.size(); ++m) {
     std::vector<double> measure(n), limit(n);
     for (std::size_t k = 0; k < n; ++k) {
       measure[k] = breaks[k].event.measure[m];
       limit[k] = breaks[k].event.limit[m];
     }
-    scalar_array(out, "Float64", modes[m].name + "_" + modes[m].unit, measure);
-    scalar_array(out, "Float64", modes[m].name + "_limit_" + modes[m].unit, limit);
+    out.array(modes[m].name + "_" + modes[m].unit, measure);
+    out.array(modes[m].name + "_limit_" + modes[m].unit, limit);
   }
-  out << "      </PointData>\n"
-      << "      <Verts>\n"
-      << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (std::size_t k = 0; k < n; ++k) out << "          " << k << '\n';
-  out << "        </DataArray>\n"
-      << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t k = 0; k < n; ++k) out << "          " << k + 1 << '\n';
-  out << "        </DataArray>\n"
-      << "      </Verts>\n"
-      << "    </Piece>\n"
-      << "  </PolyData>\n"
-      << "</VTKFile>\n";
-  if (!out) throw IoError(file.string());
+  out.close("PointData");
+  out.open("Verts");
+  consecutive_cells(out, n, 1);
+  out.close("Verts");
+  out.finish();
 }
 
-void write_plates_vtp(const std::filesystem::path& file, const Simulation& sim) {
+void write_plates_vtp(const std::filesystem::path& file, const Simulation& sim,
+                      VtkEncoding encoding) {
   // Each kernel plate as a square in its plane: centred on the particles' centroid projected
   // onto it, 1.25 times the particles' largest bounding-box extent on a side.
   const ParticleStore& p = sim.particles;
@@ -231,15 +178,12 @@ void write_plates_vtp(const std::filesystem::path& file, const Simulation& sim) 
   }
   if (p.size() > 0) centroid /= static_cast<double>(p.size());
   const double half = p.size() > 0 ? 0.625 * (hi - lo).maxCoeff() : 1e-3;
-  std::vector<std::size_t> plates;
-  for (std::size_t g = 0; g < sim.geometry.size(); ++g)
-    if (sim.geometry[g].plate) plates.push_back(g);
-  std::vector<Vec3> corners;
-  std::vector<Vec3> force;
+  std::vector<Vec3> corners, force;
   std::vector<double> overlap;
   std::vector<std::int64_t> index, contacts;
-  for (std::size_t g : plates) {
+  for (std::size_t g = 0; g < sim.geometry.size(); ++g) {
     const GeometryEntry& e = sim.geometry[g];
+    if (!e.plate) continue;
     const Vec3 nrm = e.plate->normal.normalized();
     const Vec3 centre = centroid - (centroid - e.plate->point).dot(nrm) * nrm;
     // Two in-plane directions: any vector not parallel to the normal, crossed twice.
@@ -252,38 +196,22 @@ void write_plates_vtp(const std::filesystem::path& file, const Simulation& sim) 
     index.push_back(static_cast<std::int64_t>(g));
     contacts.push_back(static_cast<std::int64_t>(e.contacts));
   }
-  std::ofstream out(file);
-  out.precision(17);
-  const std::size_t n = plates.size();
-  out << "<?xml version=\"1.0\"?>\n"
-      << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-      << "  <PolyData>\n"
-      << "    <Piece NumberOfPoints=\"" << corners.size()
-      << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"" << n
-      << "\">\n"
-      << "      <Points>\n";
-  vector_array(out, "position", corners);
-  out << "      </Points>\n"
-      << "      <CellData Vectors=\"reaction_force_N\">\n";
-  scalar_array(out, "Int64", "geometry_index", index);
-  vector_array(out, "reaction_force_N", force);
-  scalar_array(out, "Float64", "max_overlap_m", overlap);
-  scalar_array(out, "Int64", "contacts", contacts);
-  out << "      </CellData>\n"
-      << "      <Polys>\n"
-      << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (std::size_t k = 0; k < n; ++k)
-    out << "          " << 4 * k << ' ' << 4 * k + 1 << ' ' << 4 * k + 2 << ' ' << 4 * k + 3
-        << '\n';
-  out << "        </DataArray>\n"
-      << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t k = 0; k < n; ++k) out << "          " << 4 * (k + 1) << '\n';
-  out << "        </DataArray>\n"
-      << "      </Polys>\n"
-      << "    </Piece>\n"
-      << "  </PolyData>\n"
-      << "</VTKFile>\n";
-  if (!out) throw IoError(file.string());
+  const std::size_t n = index.size();
+  VtpFile out(file, encoding);
+  out.begin_piece(corners.size(), 0, 0, n);
+  out.open("Points");
+  out.array("position", corners);
+  out.close("Points");
+  out.open("CellData", "Vectors=\"reaction_force_N\"");
+  out.array("geometry_index", index);
+  out.array("reaction_force_N", force);
+  out.array("max_overlap_m", overlap);
+  out.array("contacts", contacts);
+  out.close("CellData");
+  out.open("Polys");
+  consecutive_cells(out, n, 4);
+  out.close("Polys");
+  out.finish();
 }
 
 namespace {
@@ -313,24 +241,24 @@ void VtkSeries::write_frame(const Simulation& sim) {
   char name[64];
   const auto number = static_cast<unsigned long long>(written_++);
   std::snprintf(name, sizeof name, "particles_%06llu.vtp", number);
-  write_particles_vtp(dir_.file(name), sim.particles, &fragments.fragment_of, &debris);
+  write_particles_vtp(dir_.file(name), sim.particles, &fragments.fragment_of, &debris, encoding_);
   entries_.emplace_back(time, name);
   write_pvd(dir_.file("particles.pvd"), entries_);
   if (sim.bonds_created()) {
     std::snprintf(name, sizeof name, "bonds_%06llu.vtp", number);
     write_bonds_vtp(dir_.file(name), sim.particles, sim.bonds, modes_,
-                    sim.bond_removed_with_debris());
+                    sim.bond_removed_with_debris(), encoding_);
     bond_entries_.emplace_back(time, name);
     write_pvd(dir_.file("bonds.pvd"), bond_entries_);
     std::snprintf(name, sizeof name, "broken_bonds_%06llu.vtp", number);
-    write_broken_bonds_vtp(dir_.file(name), sim.breaks, modes_);
+    write_broken_bonds_vtp(dir_.file(name), sim.breaks, modes_, encoding_);
     broken_entries_.emplace_back(time, name);
     write_pvd(dir_.file("broken_bonds.pvd"), broken_entries_);
   }
   if (std::any_of(sim.geometry.begin(), sim.geometry.end(),
                   [](const GeometryEntry& g) { return g.plate.has_value(); })) {
     std::snprintf(name, sizeof name, "plates_%06llu.vtp", number);
-    write_plates_vtp(dir_.file(name), sim);
+    write_plates_vtp(dir_.file(name), sim, encoding_);
     plate_entries_.emplace_back(time, name);
     write_pvd(dir_.file("plates.pvd"), plate_entries_);
   }

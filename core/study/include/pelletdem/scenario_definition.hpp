@@ -101,6 +101,7 @@ struct StopDefinition {
 struct OutputDefinition {
   std::uint64_t vtk_frames = 20;
   std::uint64_t force_samples = 1000;
+  std::string vtk_format = "ascii";  ///< ascii, binary (appended raw) or base64 (vtp_file.hpp)
 };
 
 struct LimitsDefinition {

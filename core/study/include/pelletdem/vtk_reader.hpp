@@ -2,7 +2,8 @@
 #pragma once
 /// Reads back the VTK series a run wrote (vtk_writer.hpp): the .pvd time list and the arrays of
 /// one particles/bonds frame, for analyses of a finished run (`pelletdem analyze-fragments`).
-/// Only pelletdem's own ASCII frames are read; anything else is an InputError naming the file.
+/// pelletdem's own frames are read, in any of its encodings (ascii, appended raw binary,
+/// base64: vtp_file.hpp); anything else is an InputError naming the file.
 #include <filesystem>
 #include <string>
 #include <vector>

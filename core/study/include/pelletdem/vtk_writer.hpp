@@ -12,6 +12,7 @@
 #include "pelletdem/particle_store.hpp"
 #include "pelletdem/simulation.hpp"
 #include "pelletdem/state_archive.hpp"
+#include "pelletdem/vtp_file.hpp"
 
 namespace pelletdem {
 
@@ -23,7 +24,8 @@ class Simulation;
 /// precision (%.17g): a frame is the state an analysis reads.
 void write_particles_vtp(const std::filesystem::path& file, const ParticleStore& particles,
                          const std::vector<std::size_t>* fragment_of = nullptr,
-                         const std::vector<std::uint8_t>* debris = nullptr);
+                         const std::vector<std::uint8_t>* debris = nullptr,
+                         VtkEncoding encoding = VtkEncoding::ascii);
 
 /// Writes the unbroken bond network: one line per bond that is intact or was removed whole
 /// with debris (`debris`, per bond, may be empty) between the current centres; broken bonds
@@ -35,28 +37,31 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
 /// a bond breaks when one reaches 1).
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& particles,
                      const BondStore& bonds, const std::vector<FailureMode>& modes,
-                     const std::vector<std::uint8_t>& debris = {});
+                     const std::vector<std::uint8_t>& debris = {},
+                     VtkEncoding encoding = VtkEncoding::ascii);
 
 /// The broken bonds so far, one point each at the bond's midpoint when it broke: break_time_s,
 /// break_step, the two particles' stable ids, modes (bit m set: failure mode m was met), and
 /// each mode's measure and limit at the break (as breaks.csv).
 void write_broken_bonds_vtp(const std::filesystem::path& file,
                             const std::vector<BreakRecord>& breaks,
-                            const std::vector<FailureMode>& modes);
+                            const std::vector<FailureMode>& modes,
+                            VtkEncoding encoding = VtkEncoding::ascii);
 
 /// The kernel plates (compression, impact) as squares in their planes, centred on the
 /// particles' centroid projected onto each, 1.25 × the particles' largest extent on a side;
 /// cell data geometry_index, reaction_force_N, max_overlap_m, contacts. Plugin geometries are
 /// not drawn (they carry no shape the kernel knows).
-void write_plates_vtp(const std::filesystem::path& file, const Simulation& sim);
+void write_plates_vtp(const std::filesystem::path& file, const Simulation& sim,
+                      VtkEncoding encoding = VtkEncoding::ascii);
 
 class VtkSeries {
  public:
   /// `modes`: the bond model's failure modes (Simulation::failure_modes()), for the bond frames.
-  /// `fines_sieve` (m): the sieve of the particles' debris flag.
+  /// `fines_sieve` (m): the sieve of the particles' debris flag; `encoding`: /output/vtk_format.
   explicit VtkSeries(OutputDirectory& directory, std::vector<FailureMode> modes = {},
-                     double fines_sieve = 0.0)
-      : dir_(directory), modes_(std::move(modes)), fines_sieve_(fines_sieve) {}
+                     double fines_sieve = 0.0, VtkEncoding encoding = VtkEncoding::ascii)
+      : dir_(directory), modes_(std::move(modes)), fines_sieve_(fines_sieve), encoding_(encoding) {}
   /// Writes particles_<frame>.vtp with each sphere's fragment (and bonds_<frame>.vtp once bonds
   /// exist) of the simulation now, and rewrites the .pvd series files listing every frame so far.
   void write_frame(const Simulation& sim);
@@ -75,6 +80,7 @@ class VtkSeries {
   std::vector<FailureMode> modes_;
   std::vector<std::pair<double, std::string>> entries_;
   double fines_sieve_;
+  VtkEncoding encoding_;
   std::vector<std::pair<double, std::string>> bond_entries_;
   std::vector<std::pair<double, std::string>> broken_entries_, plate_entries_;
   std::uint64_t written_ = 0;  ///< frames written so far (file names stay unique after thinning)
