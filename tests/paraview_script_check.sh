@@ -7,8 +7,11 @@ set -euo pipefail
 pelletdem=$1
 src=$2
 work=$3
-if ! command -v pvbatch >/dev/null || ! command -v xvfb-run >/dev/null; then
-  echo "paraview_script_check: pvbatch or xvfb-run not installed: skipped"
+# python3-paraview and Debian's python3-vtk9 (the VTK reader test's) conflict: pvbatch without
+# its Python module is ParaView not installed, for this check.
+if ! command -v pvbatch >/dev/null || ! command -v xvfb-run >/dev/null ||
+  ! /usr/bin/python3 -c "import paraview.simple" >/dev/null 2>&1; then
+  echo "paraview_script_check: ParaView's pvbatch (with python3-paraview) or xvfb-run not installed: skipped"
   exit 77
 fi
 rm -rf "$work"

@@ -55,6 +55,13 @@ def check_run(fmt):
         return vtk_to_numpy(a)
 
 
+    # run.pvd: every frame of the four series, as parts 0-3 of one collection.
+    parts = {}
+    for ds in ET.parse(out / "run.pvd").getroot().iter("DataSet"):
+        parts.setdefault(int(ds.get("part")), []).append(ds.get("file"))
+    for part, name in enumerate(("particles.pvd", "bonds.pvd", "broken_bonds.pvd", "plates.pvd")):
+        listed = [ds.get("file") for ds in ET.parse(out / name).getroot().iter("DataSet")]
+        assert parts.get(part) == listed, f"run.pvd part {part} is not {name}"
     particles = series("particles.pvd")
     bonds = series("bonds.pvd")
     broken = series("broken_bonds.pvd")

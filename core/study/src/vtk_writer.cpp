@@ -262,6 +262,25 @@ void VtkSeries::write_frame(const Simulation& sim) {
     plate_entries_.emplace_back(time, name);
     write_pvd(dir_.file("plates.pvd"), plate_entries_);
   }
+  write_run_pvd();
+}
+
+void VtkSeries::write_run_pvd() {
+  // One collection of every series, a part each (ParaView opens it as one multiblock dataset).
+  const std::filesystem::path file = dir_.file("run.pvd");
+  std::ofstream pvd(file);
+  pvd.precision(12);
+  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+  int part = 0;
+  for (const auto* list : {&entries_, &bond_entries_, &broken_entries_, &plate_entries_}) {
+    for (const auto& [t, name] : *list)
+      pvd << "    <DataSet timestep=\"" << t << "\" group=\"\" part=\"" << part << "\" file=\""
+          << name << "\"/>\n";
+    ++part;
+  }
+  pvd << "  </Collection>\n</VTKFile>\n";
+  pvd.flush();
+  if (!pvd) throw IoError(file.string());
 }
 
 void VtkSeries::drop_odd_frames() {
@@ -283,6 +302,7 @@ void VtkSeries::drop_odd_frames() {
   thin(bond_entries_, "bonds.pvd");
   thin(broken_entries_, "broken_bonds.pvd");
   thin(plate_entries_, "plates.pvd");
+  write_run_pvd();
 }
 
 namespace {
@@ -319,6 +339,7 @@ void VtkSeries::restore_state(StateReader& in) {
   if (!bond_entries_.empty()) write_pvd(dir_.file("bonds.pvd"), bond_entries_);
   if (!broken_entries_.empty()) write_pvd(dir_.file("broken_bonds.pvd"), broken_entries_);
   if (!plate_entries_.empty()) write_pvd(dir_.file("plates.pvd"), plate_entries_);
+  if (!entries_.empty()) write_run_pvd();
 }
 
 }  // namespace pelletdem

@@ -76,6 +76,9 @@ class VtkSeries {
   void restore_state(StateReader& in);
 
  private:
+  /// run.pvd: every series' frames as parts 0 (particles), 1 (bonds), 2 (broken bonds) and
+  /// 3 (plates) of one collection.
+  void write_run_pvd();
   OutputDirectory& dir_;
   std::vector<FailureMode> modes_;
   std::vector<std::pair<double, std::string>> entries_;
