@@ -248,15 +248,17 @@ both_tests_table(
     "Point 2 of the probes (shared normal draw, calibrated strengths × 0.57, bond E × 0.92) "
     "with strength seeds 1–5 per test.", "point", "tmw_961_best",
     lambda best: [both_tests_row("shared draw, strengths × 0.57, bond E × 0.92", best)])
-# Cross-run figures (the paper's Figs. 10 and 13): the five-seed spreads of both packings.
+# Cross-run figures (the paper's Figs. 10 and 13): both packings at the same, converged-step
+# calibrated parameters (docs/calibration/tmw_961.json): the 961's five-seed check of the
+# calibration and the 2202's spread.
 sys.dont_write_bytecode = True  # no __pycache__ in scripts/
 sys.path.insert(0, str(root / "scripts"))
 import cross_run_figures as xr  # noqa: E402
 
 groups, bars = {}, {}
-for packing in (961, 2202):
+for packing, sweep in ((961, "tmw_961_calibrated"), (2202, "tmw_2202_spread")):
     for test in tests:
-        rows = load(f"tmw_{packing}_spread_{test}") or []
+        rows = load(f"{sweep}_{test}") or []
         if not rows:
             continue
         groups.setdefault(test, []).extend(
@@ -267,7 +269,7 @@ for packing in (961, 2202):
 figures = []
 written, _ = xr.scatter(groups, "coordination_number", "peak_stress_Pa",
                         root / "docs" / "calibration" / "studies_peak_vs_cn",
-                        "calibrated TMW parameters, five strength seeds per packing and test")
+                        "calibrated TMW parameters (docs/calibration/tmw_961.json), each strength seed")
 if written:
     figures.append("calibration/studies_peak_vs_cn.png")
 if bars and xr.mode_bars(bars, root / "docs" / "calibration" / "studies_break_modes",
