@@ -29,9 +29,9 @@ pelletdem::Scenario load(const std::string& json_text, const std::string& file,
 
 std::string run(const std::string& json_text, const std::string& file, const std::string& base_dir,
                 const std::string& out_dir, int threads, bool overwrite, bool quiet) {
-  pelletdem::PluginRegistry registry;
-  registry.load_default_locations();
   try {
+    pelletdem::PluginRegistry registry;
+    registry.load_default_locations();
     pelletdem::Scenario scenario = load(json_text, file, base_dir, registry);
     pelletdem::Run built = pelletdem::build_run(scenario, registry);
     pelletdem::RunOptions options;
@@ -57,14 +57,17 @@ std::string run(const std::string& json_text, const std::string& file, const std
 }
 
 void validate(const std::string& json_text, const std::string& file, const std::string& base_dir) {
-  pelletdem::PluginRegistry registry;
-  registry.load_default_locations();
   try {
+    pelletdem::PluginRegistry registry;
+    registry.load_default_locations();
     pelletdem::Scenario scenario = load(json_text, file, base_dir, registry);
     pelletdem::Run built = pelletdem::build_run(scenario, registry);
     (void)pelletdem::check_run_plan(scenario, built);
   } catch (const pelletdem::InputError& e) {
     throw py::value_error(e.pointer() + ": " + e.rule());
+  } catch (const pelletdem::IoError& e) {
+    PyErr_SetString(PyExc_OSError, e.what());
+    throw py::error_already_set();
   }
 }
 

@@ -2,6 +2,7 @@
 // Checkpoint and restart (docs/theory.md §1.4): a run interrupted half-way and resumed from its
 // checkpoint ends bit-identical to the uninterrupted run (state hash and every output file), and
 // a checkpoint that does not belong to the run is refused with its reason.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -184,4 +185,50 @@ TEST_CASE("periodic checkpoints are whole files and resume like the last one", "
   CHECK(resumed["resumed_from_step"].get<std::uint64_t>() % 5000 == 0);
   CHECK(resumed["state_hash"] == straight["state_hash"]);
   CHECK(comparable(resumed) == comparable(straight));
+}
+
+TEST_CASE("Thinned outputs resume exactly: bonds formed late and a geometry name with a line break",
+          "[checkpoint][output]") {
+  // Bonds that form after the first frames start their series late; it must thin in step with
+  // the particles'. A geometry named across two lines makes a two-line forces.csv header.
+  const fs::path root = fs::temp_directory_path() / "pelletdem_checkpoint_thinned";
+  fs::remove_all(root);
+  Json doc = pellet();
+  doc["output"] = {{"vtk_frames", 6}, {"force_samples", 30}};
+  doc["bond"]["creation_time"] = 3.2e-4;  // s: about the 10th of the first, fine frames
+  doc["geometry"] = Json::array({{{"name", "side\nwall"},
+                                  {"model", "plane"},
+                                  {"material", doc["protocol"]["plate_material"]},
+                                  {"params", {{"point", {0.02, 0, 0}}, {"normal", {-1, 0, 0}}}}}});
+  const Json straight = run_in(root / "straight", doc);
+  REQUIRE(straight["status"] == "failure");
+  const auto times_of = [](const fs::path& pvd) {
+    std::vector<std::string> times;
+    std::ifstream in(pvd);
+    for (std::string line; std::getline(in, line);) {
+      const auto at = line.find("timestep=\"");
+      if (at != std::string::npos)
+        times.push_back(line.substr(at + 10, line.find('"', at + 10) - at - 10));
+    }
+    return times;
+  };
+  const auto particle_times = times_of(root / "straight" / "particles.pvd");
+  const auto bond_times = times_of(root / "straight" / "bonds.pvd");
+  REQUIRE(!bond_times.empty());
+  REQUIRE(bond_times.size() < particle_times.size());  // the bond series began later
+  // Every bond frame is at a particle frame's time, and from the first on, every particle frame
+  // has its bond frame.
+  const auto first = std::find(particle_times.begin(), particle_times.end(), bond_times.front());
+  REQUIRE(first != particle_times.end());
+  CHECK(std::vector<std::string>(first, particle_times.end()) == bond_times);
+  // Interrupted half-way and resumed: the same files, the two-line header and all.
+  const auto steps = straight["steps"].get<std::uint64_t>();
+  const Json stopped = run_in(root / "resumed", doc, steps / 2);
+  REQUIRE(stopped["status"] == "interrupted");
+  const Json resumed = resume(root / "resumed");
+  CHECK(resumed["state_hash"] == straight["state_hash"]);
+  for (const char* name : {"forces.csv", "particles.pvd", "bonds.pvd", "run.pvd", "curve.csv"}) {
+    INFO(name);
+    CHECK(bytes_of(root / "resumed" / name) == bytes_of(root / "straight" / name));
+  }
 }

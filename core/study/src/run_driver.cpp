@@ -4,6 +4,7 @@
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -46,17 +47,27 @@ class ForceSeries {
  public:
   ForceSeries(const fs::path& file, const Simulation& sim) : file_(file.string()), out_(file) {
     out_.precision(12);
-    write_header(sim);
+    const std::string header = header_of(sim);
+    header_lines_ = line_count(header);
+    out_ << header;
   }
-  /// A resumed run: the file cut back to `size` bytes (its length at the checkpoint, when it
-  /// held the header and `rows` rows), then continued.
-  ForceSeries(const fs::path& file, std::uint64_t size, std::uint64_t rows) : file_(file.string()) {
+  /// A resumed run (`sim` restored): the file cut back to `size` bytes (its length at the
+  /// checkpoint, when it held the header and `rows` rows, the last at `last_step`), then
+  /// continued.
+  ForceSeries(const fs::path& file, const Simulation& sim, std::uint64_t size, std::uint64_t rows,
+              std::uint64_t last_step)
+      : file_(file.string()), last_step_(last_step) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec) || fs::file_size(file, ec) < size)
       throw InputError("--resume", "'" + file_ + "' is shorter than at the checkpoint");
     fs::resize_file(file, size, ec);
     if (ec) throw IoError(file_);
-    if (count_lines(file) != rows + 1)  // thinned after the checkpoint (ThinningCadence)
+    // A quoted geometry name may hold line breaks: the header's own line count.
+    header_lines_ = line_count(header_of(sim));
+    std::ifstream in(file, std::ios::binary);
+    std::uint64_t lines = 0;
+    for (char c; in.get(c);) lines += c == '\n' ? 1 : 0;
+    if (lines != rows + header_lines_)  // thinned after the checkpoint (ThinningCadence)
       throw InputError("--resume", "'" + file_ + "' no longer holds the rows of the checkpoint");
     out_.open(file, std::ios::app);
     out_.precision(12);
@@ -70,15 +81,20 @@ class ForceSeries {
     if (ec) throw IoError(file_);
     return n;
   }
-  void write_header(const Simulation& sim) {
-    out_ << "time_s,step";
+  static std::string header_of(const Simulation& sim) {
+    std::string h = "time_s,step";
     for (const auto& g : sim.geometry) {
       for (const char* column : {"_fx_N", "_fy_N", "_fz_N", "_max_overlap_m", "_position_x_m",
                                  "_position_y_m", "_position_z_m", "_contacts"}) {
-        out_ << ',' << csv_field(g.name + column);
+        h += ',';
+        h += csv_field(g.name + column);
       }
     }
-    out_ << '\n';
+    h += '\n';
+    return h;
+  }
+  static std::uint64_t line_count(const std::string& text) {
+    return static_cast<std::uint64_t>(std::count(text.begin(), text.end(), '\n'));
   }
   void write(const Simulation& sim) {
     last_step_ = sim.steps();
@@ -108,8 +124,8 @@ class ForceSeries {
       std::ifstream in(file_);
       std::ofstream kept(tmp);
       std::string line;
-      std::getline(in, line);
-      kept << line << '\n';
+      for (std::uint64_t h = 0; h < header_lines_ && std::getline(in, line); ++h)
+        kept << line << '\n';
       for (std::uint64_t k = 0; std::getline(in, line); ++k)
         if (k % 2 == 0) kept << line << '\n';
       kept.flush();
@@ -123,14 +139,9 @@ class ForceSeries {
   }
 
  private:
-  static std::uint64_t count_lines(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::uint64_t n = 0;
-    for (char c; in.get(c);) n += c == '\n' ? 1 : 0;
-    return n;
-  }
   std::string file_;
   std::ofstream out_;
+  std::uint64_t header_lines_ = 1;
   std::uint64_t last_step_ = std::numeric_limits<std::uint64_t>::max();
 };
 
@@ -374,9 +385,10 @@ namespace {
 /// cadence fixed at the start, the position in forces.csv, the VTK frames, the wall time.
 struct DriverState {
   double planned_steps = 0.0;
-  ThinningCadence vtk, forces;     ///< when frames and force rows are due
-  std::uint64_t forces_bytes = 0;  ///< length of forces.csv at the checkpoint
-  double wall_before = 0.0;        ///< s spent by earlier segments of a resumed run
+  ThinningCadence vtk, forces;         ///< when frames and force rows are due
+  std::uint64_t forces_bytes = 0;      ///< length of forces.csv at the checkpoint
+  std::uint64_t forces_last_step = 0;  ///< the step of its last row then
+  double wall_before = 0.0;            ///< s spent by earlier segments of a resumed run
   double logged_dt = 0.0;
   std::uint64_t resumed_from = 0;  ///< step of the checkpoint this segment started from (0: none)
 };
@@ -388,6 +400,7 @@ void driver_fields(Archive& a, State& d) {
   ThinningCadence::fields(a, d.vtk);
   ThinningCadence::fields(a, d.forces);
   a.io(d.forces_bytes);
+  a.io(d.forces_last_step);
   a.io(d.wall_before);
   a.io(d.logged_dt);
 }
@@ -464,7 +477,8 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
                                        "' does not match this scenario: " + e.what());
     }
     d.resumed_from = sim.steps();
-    forces.emplace(out.file("forces.csv"), d.forces_bytes, d.forces.items());
+    forces.emplace(out.file("forces.csv"), sim, d.forces_bytes, d.forces.items(),
+                   d.forces_last_step);
   } else {
     forces.emplace(out.file("forces.csv"), sim);
     // A protocol that stops on its own (force drop, rebound) ends before its bound: thinning.
@@ -501,6 +515,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   const auto write_checkpoint = [&] {
     DriverState now = d;  // as a resumed segment will start: at this length and wall time
     now.forces_bytes = forces->size();
+    now.forces_last_step = forces->last_step();
     now.wall_before = elapsed();
     write_checkpoint_file(checkpoint_file, fingerprint,
                           checkpoint_payload(sim, protocol, now, vtk));

@@ -284,15 +284,19 @@ void VtkSeries::write_run_pvd() {
 }
 
 void VtkSeries::drop_odd_frames() {
+  // The odd particle frames go; every other series keeps exactly the frames of the times the
+  // particles keep (a bond series that began later, at bond creation, stays aligned).
+  std::vector<double> kept_times;
+  for (std::size_t k = 0; k < entries_.size(); k += 2) kept_times.push_back(entries_[k].first);
   const auto thin = [&](std::vector<std::pair<double, std::string>>& list, const char* pvd) {
     if (list.empty()) return;
     std::vector<std::pair<double, std::string>> kept;
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      if (k % 2 == 0) {
-        kept.push_back(std::move(list[k]));
+    for (auto& entry : list) {
+      if (std::find(kept_times.begin(), kept_times.end(), entry.first) != kept_times.end()) {
+        kept.push_back(std::move(entry));
       } else {
         std::error_code ec;  // a frame already gone (a resumed run thinning again) is fine
-        std::filesystem::remove(dir_.path() / list[k].second, ec);
+        std::filesystem::remove(dir_.path() / entry.second, ec);
       }
     }
     list = std::move(kept);
