@@ -100,12 +100,21 @@ def _scenario_args(scenario, base_dir):
     return "", str(path), ""
 
 
-def run(scenario, out=None, threads=1, overwrite=False, progress=True, base_dir=None):
+def run(scenario, out=None, threads=1, overwrite=False, progress=True, base_dir=None,
+        on_progress=None, progress_interval=2.0):
     """Runs a scenario (file path or dict) into `out` (default out/<name>) and returns its Run.
-    `progress`: the progress lines of `pelletdem run` on stdout."""
+
+    `progress`: the progress lines of `pelletdem run` on stdout. `on_progress(dict)`: called
+    every `progress_interval` wall seconds with what progress.json holds (step, time, fraction,
+    ETA, the protocol's results so far). Ctrl-C, or an exception raised by `on_progress`, stops
+    the run after its step as Ctrl-C stops `pelletdem run` (outputs, a summary with status
+    "interrupted" and checkpoint.bin written: `pelletdem run --resume DIR` continues it) and is
+    raised when it has stopped."""
     text, file, base = _scenario_args(scenario, base_dir)
+    callback = (lambda t: on_progress(json.loads(t))) if on_progress is not None else None
     summary = json.loads(_pelletdem.run(text, file, base, str(out or ""), int(threads),
-                                        bool(overwrite), not progress))
+                                        bool(overwrite), not progress, callback,
+                                        float(progress_interval)))
     return Run(summary["output_directory"])
 
 

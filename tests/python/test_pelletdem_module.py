@@ -67,3 +67,60 @@ def test_a_sweep_runs_from_python():
     assert table["run"].dtype.kind == "U"  # a hash stays text
     run0 = pelletdem.read_run(WORK / "sweep" / "runs" / table["run"][0])
     assert run0.summary["peak_stress_Pa"] == pytest.approx(table["peak_stress_Pa"][0], rel=1e-8)
+
+
+def test_progress_reaches_python_and_a_callback_can_stop_the_run():
+    seen = []
+    pelletdem.run(FIXTURE, out=WORK / "progress", overwrite=True, progress=False,
+                  on_progress=seen.append, progress_interval=0.0)
+    assert len(seen) >= 2
+    assert all(0.0 <= p["fraction"] <= 1.0 for p in seen)
+    assert [p["step"] for p in seen] == sorted(p["step"] for p in seen)
+    assert seen[-1]["protocol"]["peak_stress_so_far_Pa"] > 0
+
+    class Enough(Exception):
+        pass
+
+    def stop_early(p):
+        if p["fraction"] > 0.05:
+            raise Enough()
+
+    with pytest.raises(Enough):
+        pelletdem.run(FIXTURE, out=WORK / "stopped", overwrite=True, progress=False,
+                      on_progress=stop_early, progress_interval=0.0)
+    stopped = json.loads((WORK / "stopped" / "summary.json").read_text())
+    assert stopped["status"] == "interrupted"
+    assert (WORK / "stopped" / "checkpoint.bin").is_file()
+    # The next run is not stopped by the last one's request.
+    again = pelletdem.run(FIXTURE, out=WORK / "after", overwrite=True, progress=False)
+    assert again.summary["status"] == "failure"
+
+
+def test_ctrl_c_stops_a_run_as_it_stops_the_command_line():
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import shutil
+
+    out = WORK / "ctrl_c"
+    shutil.rmtree(out, ignore_errors=True)  # no progress.json of an earlier run
+    script = (
+        "import json, signal, pelletdem\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "try:\n"
+        f"    pelletdem.run({str(SOURCE / 'scenarios/paper/tmw_961_uniaxial_crm1.2.json')!r}, "
+        f"out={str(out)!r}, overwrite=True, progress=False, progress_interval=0.1)\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        f"    print('KeyboardInterrupt', json.load(open({str(out / 'summary.json')!r}))['status'])\n")
+    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True,
+                             env=dict(os.environ))
+    deadline = time.time() + 120
+    while not (out / "progress.json").is_file() and time.time() < deadline:
+        time.sleep(0.1)
+    child.send_signal(signal.SIGINT)
+    stdout, _ = child.communicate(timeout=120)
+    assert stdout.strip() == "KeyboardInterrupt interrupted"
+    assert (out / "checkpoint.bin").is_file()

@@ -633,19 +633,20 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
                               note.empty() ? "" : " | " + note);
           if (!options.quiet) display.update(frac, text);
           // The run so far, for a user plotting a live run (written even with --quiet).
-          write_json_atomically(
-              progress_file,
-              Json{{"step", n},
-                   {"time_s", sim.time()},
-                   {"dt_s", sim.dt},
-                   {"fraction", frac},
-                   {"fraction_of", ends_on_protocol ? protocol.progress_bound() : "stop criteria"},
-                   {"eta_s", std::isfinite(eta) ? Json(eta) : Json(nullptr)},
-                   {"eta_is_upper_bound", ends_on_protocol},
-                   {"steps_per_s", rate},
-                   {"wall_time_s", elapsed()},
-                   {"bonds_broken", sim.breaks.size()},
-                   {"protocol", protocol.progress_json(sim)}});
+          const Json progress{
+              {"step", n},
+              {"time_s", sim.time()},
+              {"dt_s", sim.dt},
+              {"fraction", frac},
+              {"fraction_of", ends_on_protocol ? protocol.progress_bound() : "stop criteria"},
+              {"eta_s", std::isfinite(eta) ? Json(eta) : Json(nullptr)},
+              {"eta_is_upper_bound", ends_on_protocol},
+              {"steps_per_s", rate},
+              {"wall_time_s", elapsed()},
+              {"bonds_broken", sim.breaks.size()},
+              {"protocol", protocol.progress_json(sim)}};
+          write_json_atomically(progress_file, progress);
+          if (options.on_progress) options.on_progress(progress);
           last_report = now;
           last_steps = n;
         }

@@ -5,6 +5,7 @@
 /// series), a VTK particle series, and summary.json — written last, through a temporary file and a
 /// rename, so an interrupted run never leaves a summary that looks complete.
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "pelletdem/scenario.hpp"
@@ -17,7 +18,10 @@ struct RunOptions {
   bool overwrite = false;  ///< replace an earlier run's outputs in out_dir (see OutputDirectory)
   int threads = 1;
   double progress_interval_s = 2.0;  ///< wall seconds between progress lines
-  bool progress_bar = false;         ///< redraw one progress line in place (stdout is a terminal)
+  /// Called at each progress report with what progress.json gets (the Python module's callback;
+  /// it may ask the run to stop with set_interrupt_signal()).
+  std::function<void(const nlohmann::json&)> on_progress;
+  bool progress_bar = false;  ///< redraw one progress line in place (stdout is a terminal)
   /// Checkpoints (checkpoint.bin, docs/theory.md §1.4) every this many steps and/or wall
   /// seconds (0: none); an interrupted run (SIGINT, SIGTERM) always writes one.
   std::uint64_t checkpoint_every_steps = 0;
