@@ -132,12 +132,17 @@ double CompressionProtocol::progress(const Simulation&) const {
   return samples_.empty() ? 0.0 : samples_.back().strain / s_.max_strain;
 }
 
-std::string CompressionProtocol::progress_note(const Simulation&) const {
-  if (samples_.empty()) return "strain 0";
-  const CompressionSample& now = samples_.back();
+std::size_t CompressionProtocol::peak_sample() const {
   std::size_t peak = 0;
   for (std::size_t k = 1; k < samples_.size(); ++k)
     if (samples_[k].force > samples_[peak].force) peak = k;
+  return peak;
+}
+
+std::string CompressionProtocol::progress_note(const Simulation&) const {
+  if (samples_.empty()) return "strain 0";
+  const CompressionSample& now = samples_.back();
+  const std::size_t peak = peak_sample();
   const double of_peak = peak_force_ > 0.0 ? now.force / peak_force_ : 0.0;
   char text[200];
   std::snprintf(text, sizeof text,
@@ -156,9 +161,7 @@ void CompressionProtocol::set_experiment(const fs::path& file, const std::string
 
 Json CompressionProtocol::progress_json(const Simulation&) const {
   if (samples_.empty()) return Json::object();
-  std::size_t peak = 0;
-  for (std::size_t k = 1; k < samples_.size(); ++k)
-    if (samples_[k].force > samples_[peak].force) peak = k;
+  const std::size_t peak = peak_sample();
   const CompressionSample& now = samples_.back();
   return {{"samples", samples_.size()},
           {"strain", now.strain},

@@ -39,9 +39,7 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
   VtpFile out(file, encoding);
   const std::size_t n = p.size();
   out.begin_piece(n, n, 0, 0);
-  out.open("Points");
-  out.array("position", p.position);
-  out.close("Points");
+  out.points(p.position);
   out.open("PointData", "Scalars=\"radius\" Vectors=\"velocity\"");
   out.array("id", as_int64(p.id));
   out.array("radius", p.radius);
@@ -96,9 +94,7 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
   }
   VtpFile out(file, encoding);
   out.begin_piece(p.size(), 0, n, 0);
-  out.open("Points");
-  out.array("position", p.position);
-  out.close("Points");
+  out.points(p.position);
   out.open("CellData", "Scalars=\"state\"");
   out.array("state", state, "Int32");
   out.array("particle_id_first", id_first);
@@ -139,9 +135,7 @@ void write_broken_bonds_vtp(const std::filesystem::path& file,
   }
   VtpFile out(file, encoding);
   out.begin_piece(n, n, 0, 0);
-  out.open("Points");
-  out.array("position", where);
-  out.close("Points");
+  out.points(where);
   out.open("PointData", "Scalars=\"break_time_s\"");
   out.array("break_time_s", time);
   out.array("break_step", step);
@@ -199,9 +193,7 @@ void write_plates_vtp(const std::filesystem::path& file, const Simulation& sim,
   const std::size_t n = index.size();
   VtpFile out(file, encoding);
   out.begin_piece(corners.size(), 0, 0, n);
-  out.open("Points");
-  out.array("position", corners);
-  out.close("Points");
+  out.points(corners);
   out.open("CellData", "Vectors=\"reaction_force_N\"");
   out.array("geometry_index", index);
   out.array("reaction_force_N", force);

@@ -100,6 +100,12 @@ void VtpFile::close(const std::string& section) {
   out_ << "      </" << section << ">\n";
 }
 
+void VtpFile::points(const std::vector<Vec3>& positions) {
+  open("Points");
+  array("position", positions);
+  close("Points");
+}
+
 void VtpFile::raw_array(const std::string& name, const char* type, int components, const void* data,
                         std::size_t bytes) {
   out_ << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\"";

@@ -54,6 +54,8 @@ class CompressionProtocol final : public Protocol {
   double stress_of(double force) const;
 
  private:
+  /// The sample of the largest force so far (0 with none): the progress line and progress.json.
+  std::size_t peak_sample() const;
   void take_sample(const Simulation& sim);
 
   CompressionSettings s_;

@@ -30,6 +30,8 @@ class VtpFile {
   /// their attributes (e.g. `Scalars="radius"`), closed by name.
   void open(const std::string& section, const std::string& attributes = "");
   void close(const std::string& section);
+  /// The `<Points>` section: the points' coordinates.
+  void points(const std::vector<Vec3>& positions);
   void array(const std::string& name, const std::vector<double>& v);
   void array(const std::string& name, const std::vector<Vec3>& v);
   /// Integer arrays: `type` is Int64, Int32 or UInt8 (values are written in that width).
