@@ -75,6 +75,7 @@ def check_run(fmt):
 
     n = summary["particles"]
     modes = list(summary["bonds"]["bonds_broken_by_mode"].keys())
+    turned = 0.0  # how far from the identity the most turned sphere got
     for (t, p), (_, b), (_, k), (_, g) in zip(particles, bonds, broken, plates):
         assert p.GetNumberOfPoints() == n
         pd = p.GetPointData()
@@ -83,6 +84,11 @@ def check_run(fmt):
         for name in ("velocity", "angular_velocity", "force", "torque"):
             assert array(pd, name, 3).shape == (n, 3), name
         assert set(array(pd, "debris")) <= {0, 1}
+        q = array(pd, "orientation", 4)
+        assert q.shape == (n, 4) and abs((q * q).sum(axis=1) - 1).max() < 1e-12, "not unit"
+        if t == 0.0:
+            assert (q == [1, 0, 0, 0]).all(), "orientation starts at the identity"
+        turned = max(turned, float(1 - q[:, 0].min()))
         # Bonds: only unbroken ones as lines, with ids, loads and the mode ratios.
         lines = b.GetNumberOfLines()
         cd = b.GetCellData()
@@ -104,6 +110,7 @@ def check_run(fmt):
         assert g.GetNumberOfPolys() == 2 and g.GetNumberOfPoints() == 8
         assert array(g.GetCellData(), "reaction_force_N", 3).shape == (2, 3)
 
+    assert turned > 0, "no sphere turned in the whole run"
     # The last frame is the final state: its broken bonds are every break of breaks.csv.
     assert broken[-1][1].GetNumberOfPoints() == summary["bonds"]["bonds_broken"]
     # The plates close: the gap between the two squares' planes shrinks frame to frame.

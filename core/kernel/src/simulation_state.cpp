@@ -36,6 +36,7 @@ void particle_fields(Archive& a, Store& p) {
   io_column(a, p.material);
   io_column(a, p.kinematic);
   io_column(a, p.id);
+  io_column(a, p.orientation);  // empty unless tracked; the rebuilt run tracks it the same way
 }
 
 template <class Archive, class Record>  // Record: BreakRecord, const when writing
@@ -68,6 +69,12 @@ void check_restored_particles(const ParticleStore& p, std::size_t materials) {
     if (!p.position[i].allFinite() || !p.velocity[i].allFinite() ||
         !p.angular_velocity[i].allFinite() || !p.force[i].allFinite() || !p.torque[i].allFinite())
       throw StateFormatError(who + " has a non-finite state");
+    if (i < p.orientation.size()) {
+      const Quaternion& q = p.orientation[i];
+      const double norm2 = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+      if (!(std::abs(norm2 - 1.0) < 1e-6))
+        throw StateFormatError(who + " has an orientation that is not a unit quaternion");
+    }
   }
 }
 

@@ -449,6 +449,9 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   DriverState d;
   d.planned_steps = check_run_plan(scenario, run).steps;
   omp_set_num_threads(options.threads);  // results do not depend on it (no parallel reductions)
+  // The VTK frames carry each sphere's orientation (from the start of the run); nothing else
+  // needs it, so it is integrated only then.
+  if (scenario.definition.output.vtk_frames > 0) sim.particles.track_orientation();
 
   if (options.resume) require_resumable(options.out_dir);
   OutputDirectory out(options.out_dir, options.overwrite, options.resume);

@@ -48,6 +48,7 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
   if (debris != nullptr) out.array("debris", as_int64(*debris), "UInt8");
   out.array("velocity", p.velocity);
   out.array("angular_velocity", p.angular_velocity);
+  if (p.tracks_orientation()) out.array("orientation", p.orientation);
   out.array("force", p.force);
   out.array("torque", p.torque);
   out.close("PointData");

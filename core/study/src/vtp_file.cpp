@@ -122,28 +122,40 @@ void VtpFile::raw_array(const std::string& name, const char* type, int component
   }
 }
 
-void VtpFile::array(const std::string& name, const std::vector<double>& v) {
+void VtpFile::float_array(const std::string& name, int components,
+                          const std::vector<double>& flat) {
   if (encoding_ != VtkEncoding::ascii) {
-    raw_array(name, "Float64", 1, v.data(), v.size() * sizeof(double));
+    raw_array(name, "Float64", components, flat.data(), flat.size() * sizeof(double));
     return;
   }
-  out_ << "        <DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
-  for (double x : v) out_ << "          " << x << '\n';
+  out_ << "        <DataArray type=\"Float64\" Name=\"" << name << "\"";
+  if (components != 1) out_ << " NumberOfComponents=\"" << components << "\"";
+  out_ << " format=\"ascii\">\n";
+  const auto width = static_cast<std::size_t>(components);
+  for (std::size_t k = 0; k < flat.size(); k += width) {
+    out_ << "          " << flat[k];
+    for (std::size_t c = 1; c < width; ++c) out_ << ' ' << flat[k + c];
+    out_ << '\n';
+  }
   out_ << "        </DataArray>\n";
 }
 
+void VtpFile::array(const std::string& name, const std::vector<double>& v) {
+  float_array(name, 1, v);
+}
+
 void VtpFile::array(const std::string& name, const std::vector<Vec3>& v) {
-  if (encoding_ != VtkEncoding::ascii) {
-    std::vector<double> flat(3 * v.size());
-    for (std::size_t k = 0; k < v.size(); ++k)
-      for (int c = 0; c < 3; ++c) flat[3 * k + static_cast<std::size_t>(c)] = v[k][c];
-    raw_array(name, "Float64", 3, flat.data(), flat.size() * sizeof(double));
-    return;
-  }
-  out_ << "        <DataArray type=\"Float64\" Name=\"" << name
-       << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto& x : v) out_ << "          " << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
-  out_ << "        </DataArray>\n";
+  std::vector<double> flat;
+  flat.reserve(3 * v.size());
+  for (const Vec3& x : v) flat.insert(flat.end(), {x.x(), x.y(), x.z()});
+  float_array(name, 3, flat);
+}
+
+void VtpFile::array(const std::string& name, const std::vector<Quaternion>& v) {
+  std::vector<double> flat;
+  flat.reserve(4 * v.size());
+  for (const Quaternion& q : v) flat.insert(flat.end(), {q.w, q.x, q.y, q.z});
+  float_array(name, 4, flat);
 }
 
 void VtpFile::array(const std::string& name, const std::vector<std::int64_t>& v, const char* type) {

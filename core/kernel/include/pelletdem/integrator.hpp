@@ -8,7 +8,8 @@
 
 namespace pelletdem {
 
-/// v += dt/(2m)·F, w += dt/(2I)·T, then x += dt·v.
+/// v += dt/(2m)·F, w += dt/(2I)·T, then x += dt·v (and, when the store tracks it, the
+/// orientation turned by w·dt).
 void kick_drift(ParticleStore& particles, double dt);
 /// v += dt/(2m)·F, w += dt/(2I)·T.
 void kick(ParticleStore& particles, double dt);

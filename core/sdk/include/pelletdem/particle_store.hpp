@@ -32,12 +32,18 @@ class ParticleStore {
   std::vector<Index> material;          ///< index into the MaterialTable
   std::vector<std::uint8_t> kinematic;  ///< 1 = prescribed motion
   std::vector<std::uint64_t> id;        ///< stable id (input order), survives reordering
+  /// Orientation, integrated from the angular velocity only when an output asks for it (empty
+  /// otherwise: the dynamics of spheres do not depend on it). See track_orientation().
+  std::vector<Quaternion> orientation;
 
   std::size_t size() const { return position.size(); }
   /// Appends a sphere of the given density (kg/m³); returns its index.
   Index add(const ParticleInit& init, double density);
   void reserve(std::size_t n);
   void zero_loads();
+  /// Starts integrating the orientation of every sphere, from the identity now.
+  void track_orientation() { orientation.assign(size(), Quaternion{}); }
+  bool tracks_orientation() const { return !orientation.empty() && orientation.size() == size(); }
 };
 
 }  // namespace pelletdem

@@ -21,7 +21,7 @@ namespace pelletdem {
 
 /// 2: the kernel state adds the bonds removed with debris (1 is refused).
 /// 3: the run driver keeps its output cadences (ThinningCadence) and the VTK frame counter.
-inline constexpr std::uint32_t kCheckpointFormat = 3;
+inline constexpr std::uint32_t kCheckpointFormat = 4;
 inline constexpr const char* kCheckpointName = "checkpoint.bin";
 
 /// FNV-1a, 64 bit.

@@ -20,7 +20,8 @@ class Simulation;
 
 /// Writes one frame: points at the centres; point data id, radius, mass, the fragment index
 /// (docs/theory.md §7.7: 0 the largest; when `fragment_of` is given), debris (1: in a fragment
-/// passing the fines sieve; when given), velocity, angular_velocity, force, torque. Full
+/// passing the fines sieve; when given), velocity, angular_velocity, force, torque, and, when the
+/// store tracks it, orientation (unit quaternion w, x, y, z from the start of the run). Full
 /// precision (%.17g): a frame is the state an analysis reads.
 void write_particles_vtp(const std::filesystem::path& file, const ParticleStore& particles,
                          const std::vector<std::size_t>* fragment_of = nullptr,

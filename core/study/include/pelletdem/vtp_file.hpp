@@ -34,6 +34,8 @@ class VtpFile {
   void points(const std::vector<Vec3>& positions);
   void array(const std::string& name, const std::vector<double>& v);
   void array(const std::string& name, const std::vector<Vec3>& v);
+  /// Four components in the order w, x, y, z.
+  void array(const std::string& name, const std::vector<Quaternion>& v);
   /// Integer arrays: `type` is Int64, Int32 or UInt8 (values are written in that width).
   void array(const std::string& name, const std::vector<std::int64_t>& v,
              const char* type = "Int64");
@@ -41,6 +43,8 @@ class VtpFile {
   void finish();
 
  private:
+  /// A Float64 array of `components` values per tuple, `flat` holding them tuple by tuple.
+  void float_array(const std::string& name, int components, const std::vector<double>& flat);
   void raw_array(const std::string& name, const char* type, int components, const void* data,
                  std::size_t bytes);
   std::filesystem::path file_;
