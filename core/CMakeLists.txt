@@ -116,6 +116,11 @@ pelletdem_layer(pelletdem_study_objects
   ${sweep_schema_src}
   ${calibration_schema_src})
 target_include_directories(pelletdem_study_objects SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
+# valijson's JSON-pointer code, inlined where a schema's $ref is fetched, trips GCC 12's false
+# -Wrestrict positive in libstdc++ string code (GCC bug 105329); a pragma cannot reach it.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set_source_files_properties(study/src/schema_validation.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
+endif()
 
 add_library(pelletdem_core SHARED
   $<TARGET_OBJECTS:pelletdem_sdk_objects>

@@ -20,7 +20,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   clang-format
   python3-vtk9 python3-numpy
-  python3-dev pybind11-dev python3-pytest
+  python3-dev pybind11-dev python3-pytest python3-jsonschema
 )
 # Optional extras named on the command line (e.g. `install-deps.sh clang-tidy` for make tidy).
 packages+=("$@")

@@ -92,6 +92,10 @@ add_test(NAME paraview_script
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paraview_script_check.sh $<TARGET_FILE:pelletdem>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paraview_check)
 set_tests_properties(paraview_script PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# The scenario schema with the plugin schemas it links, read by Debian's python3-jsonschema.
+add_test(NAME schema_plugin_links
+  COMMAND ${PELLETDEM_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema_links_check.py
+          ${PROJECT_SOURCE_DIR})
 add_test(NAME cross_run_figures
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cross_run_figures_check.py ${PROJECT_SOURCE_DIR}/scripts
           ${CMAKE_CURRENT_BINARY_DIR}/cross_run_figures)

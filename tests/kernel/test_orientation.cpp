@@ -15,7 +15,8 @@ namespace {
 
 std::unique_ptr<Simulation> free_sphere(const Vec3& spin) {
   auto doc = test::minimal_scenario();
-  doc["particles"]["inline"] = nlohmann::json::array({sphere(Vec3::Zero(), 1e-3, Vec3::Zero(), spin)});
+  doc["particles"]["inline"] =
+      nlohmann::json::array({sphere(Vec3::Zero(), 1e-3, Vec3::Zero(), spin)});
   doc["time_step"] = {{"mode", "fixed"}, {"value", 1e-6}};
   auto sim = test::build(doc);
   sim->particles.track_orientation();

@@ -260,7 +260,14 @@ void validate_against_schema(const Json& schema, const Json& instance_as_written
   valijson::Schema compiled;
   valijson::SchemaParser parser;
   valijson::adapters::NlohmannJsonAdapter schema_adapter(schema);
-  parser.populateSchema(schema_adapter, compiled);
+  // The scenario schema links each built-in plugin's parameter schema (schemas/plugins/) for
+  // editors. Here params are validated against the loaded plugin's own embedded schema instead,
+  // with the plugin's pointers, so such a link resolves to the empty schema.
+  const auto fetch = [](const std::string& uri) -> const Json* {
+    return uri.rfind("plugins/", 0) == 0 ? new Json(Json::object()) : nullptr;
+  };
+  const auto free_document = [](const Json* document) { delete document; };
+  parser.populateSchema(schema_adapter, compiled, fetch, free_document);
   valijson::Validator validator;
   valijson::ValidationResults results;
   valijson::adapters::NlohmannJsonAdapter target(instance);

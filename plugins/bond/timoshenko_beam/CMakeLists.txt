@@ -1,6 +1,6 @@
 pelletdem_add_plugin(NAME pelletdem_timoshenko_beam
   SOURCES timoshenko_beam.cpp beam_kernel.cpp plugin.cpp
-  SCHEMAS ${CMAKE_CURRENT_SOURCE_DIR}/timoshenko_beam.schema.json)
+  SCHEMAS ${PROJECT_SOURCE_DIR}/schemas/plugins/timoshenko_beam.schema.json)
 target_link_libraries(pelletdem_timoshenko_beam PRIVATE OpenMP::OpenMP_CXX)
 # The bond kernel vectorises (AVX-512 / AVX2 clones dispatched at load time): sqrt must not set
 # errno, and no clone may contract a*b+c into an FMA, so every clone rounds identically.

@@ -1,3 +1,3 @@
 pelletdem_add_plugin(NAME pelletdem_plane
   SOURCES plane.cpp
-  SCHEMAS ${CMAKE_CURRENT_SOURCE_DIR}/plane.schema.json)
+  SCHEMAS ${PROJECT_SOURCE_DIR}/schemas/plugins/plane.schema.json)

@@ -9,4 +9,4 @@ pelletdem_add_plugin(NAME pelletdem_cylinder_packing
     poisson_disk.cpp
     radius_distribution.cpp
     radius_expansion.cpp
-  SCHEMAS ${CMAKE_CURRENT_SOURCE_DIR}/cylinder_packing.schema.json)
+  SCHEMAS ${PROJECT_SOURCE_DIR}/schemas/plugins/cylinder_packing.schema.json)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Parameters of the cylinder packing generator (schema
-/// cylinder_packing.schema.json beside this file), read and checked for feasibility.
+/// schemas/plugins/cylinder_packing.schema.json), read and checked for feasibility.
 #include <cstddef>
 #include <nlohmann/json_fwd.hpp>
 

@@ -1,3 +1,3 @@
 pelletdem_add_plugin(NAME pelletdem_lattice
   SOURCES lattice.cpp
-  SCHEMAS ${CMAKE_CURRENT_SOURCE_DIR}/lattice.schema.json)
+  SCHEMAS ${PROJECT_SOURCE_DIR}/schemas/plugins/lattice.schema.json)
