@@ -92,10 +92,12 @@ pelletdem_layer(pelletdem_study_objects
   study/src/output_cadence.cpp
   study/src/output_directory.cpp
   study/src/packing_csv.cpp
+  study/src/lammps_data.cpp
   study/src/packing_report.cpp
   study/src/packing_spec.cpp
   study/src/plugin_registry.cpp
   study/src/progress_display.cpp
+  study/src/thread_governor.cpp
   study/src/protocol.cpp
   study/src/run_driver.cpp
   study/src/run_status.cpp

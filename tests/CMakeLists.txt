@@ -20,6 +20,7 @@ add_executable(pelletdem_tests
   study/test_schema_validation.cpp
   study/test_plugin_loading.cpp
   study/test_packing_csv.cpp
+  study/test_lammps_data.cpp
   study/test_run_limits.cpp
   study/test_compression.cpp
   study/test_output_cadence.cpp
@@ -27,6 +28,7 @@ add_executable(pelletdem_tests
   study/test_vtp_encoding.cpp
   study/test_output_safety.cpp
   study/test_sweep.cpp
+  study/test_thread_governor.cpp
   study/test_scenario_definition.cpp
   study/test_checkpoint.cpp
   study/test_combined_timestep.cpp

@@ -521,4 +521,52 @@ if command -v script >/dev/null; then
     fail "the ETA does not say which bound it is of"
 fi
 
+# (s) The same pellet in another code: export-lammps writes the spheres and the t = 0 bonds as a
+# LAMMPS bpm/sphere data file; a scenario on that file with bonds_from_file forms the same bonds,
+# and bench workload d runs it. The file is never replaced unless asked.
+pellet=$src/tests/fixtures/sweep/small_pellet_uniaxial.json
+"$pelletdem" export-lammps "$pellet" --out "$work/pellet.data" >"$work/export.out" ||
+  fail "export-lammps exited with $?"
+bonds=$(awk '$2 == "bonds" {print $1; exit}' "$work/pellet.data")
+atoms=$(awk '$2 == "atoms" {print $1; exit}' "$work/pellet.data")
+[[ $bonds -gt 100 && $atoms -gt 50 ]] || fail "export-lammps wrote $atoms atoms, $bonds bonds"
+grep -q "^Atoms # bpm/sphere" "$work/pellet.data" || fail "no bpm/sphere Atoms section"
+set +e
+"$pelletdem" export-lammps "$pellet" --out "$work/pellet.data" >/dev/null 2>"$work/export.err"
+code=$?
+set -e
+[[ $code -eq 2 ]] && grep -q -- "--out" "$work/export.err" || fail "export-lammps replaced a file"
+python3 - "$pellet" "$work/pellet.data" "$work/reimported.json" <<'PY'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+doc["name"] = "reimported"
+particles = {"material": doc["particles"]["material"],
+             "file": {"path": sys.argv[2], "format": "lammps_data"}}
+if "target_mass" in doc["particles"]:
+    particles["target_mass"] = doc["particles"]["target_mass"]
+doc["particles"] = particles
+for key in ("contact_radius_multiplier", "target_coordination_number"):
+    doc["bond"].pop(key, None)
+doc["bond"]["bonds_from_file"] = True
+json.dump(doc, open(sys.argv[3], "w"))
+PY
+"$pelletdem" run "$pellet" --out "$work/original" --quiet || fail "the original pellet"
+"$pelletdem" run "$work/reimported.json" --out "$work/reimported" --quiet || fail "the reimported pellet"
+python3 - "$work/original/summary.json" "$work/reimported/summary.json" "$bonds" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a["bonds_initial"] == b["bonds_initial"] == int(sys.argv[3]), (a["bonds_initial"], b["bonds_initial"])
+assert a["particles"] == b["particles"]
+# The same spheres and bonds: the same run, to rounding (the ids differ by one, the order not).
+ra, rb = a["peak_stress_Pa"], b["peak_stress_Pa"]
+assert abs(ra - rb) <= 1e-9 * abs(ra), (ra, rb)
+PY
+"$pelletdem" bench --workloads d --packing "$work/pellet.data" --steps 20 --repeats 1 \
+  --scenarios "$src/scenarios/paper" --json "$work/bench_d.json" >/dev/null || fail "bench workload d"
+python3 -c "
+import json, sys
+e = json.load(open('$work/bench_d.json'))[0]
+assert e['workload'] == 'd' and e['bonds'] == $bonds and e['particles'] == $atoms, e
+" || fail "bench workload d did not run the file's pellet with its bonds"
+
 echo "cli_end_to_end: all checks passed"

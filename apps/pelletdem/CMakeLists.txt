@@ -1,4 +1,4 @@
-add_executable(pelletdem main.cpp analyze_fragments_command.cpp bench.cpp log_format.cpp model_comparison.cpp mpi_session.cpp sweep_command.cpp)
+add_executable(pelletdem main.cpp analyze_fragments_command.cpp bench.cpp export_lammps_command.cpp log_format.cpp model_comparison.cpp mpi_session.cpp sweep_command.cpp)
 target_link_libraries(pelletdem PRIVATE pelletdem::internal spdlog::spdlog CLI11::CLI11)
 if(PELLETDEM_MPI)
   target_link_libraries(pelletdem PRIVATE MPI::MPI_CXX)

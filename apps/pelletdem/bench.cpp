@@ -4,7 +4,9 @@
 // 8000 unbonded spheres (20×20×20, each pressed 1 % of its radius into its six neighbours, TMW
 // materials of the same scenario, six confining walls of the same material), a Hertz–Mindlin
 // workload with 22 800 sphere contacts and 2 400 wall contacts. Set-up is not timed; each repeat
-// times `steps` steps; medians are reported.
+// times `steps` steps; medians are reported. (d) an external packing with its own bond list (a
+// LAMMPS data file, --packing) under (a)'s materials, bond law and protocol: the same pellet as in
+// another code.
 #include "bench.hpp"
 
 #include <omp.h>
@@ -104,8 +106,22 @@ int run_bench(const BenchOptions& o) {
     } else if (w == "b") {
       doc = load(o.scenarios + "/tmw_961_uniaxial_crm1.2.json");
       label = "961 spheres, Timoshenko bonds, uniaxial";
+    } else if (w == "d") {
+      if (o.packing.empty())
+        throw InputError("--packing", "workload d needs a LAMMPS data file (--packing FILE)");
+      doc = load(o.scenarios + "/tmw_7965_uniaxial_crm1.2.json");
+      label = "external packing " + std::filesystem::path(o.packing).filename().string() +
+              ", its own bonds, Timoshenko bonds, uniaxial";
+      doc["particles"] = {{"material", "tmw"},
+                          {"file",
+                           {{"path", std::filesystem::absolute(o.packing).string()},
+                            {"format", "lammps_data"},
+                            {"length_unit_m", o.length_unit_m}}}};
+      doc["bond"].erase("contact_radius_multiplier");
+      doc["bond"].erase("target_coordination_number");
+      doc["bond"]["bonds_from_file"] = true;
     } else {
-      throw InputError("--workloads", "unknown workload '" + w + "' (a, b, c)");
+      throw InputError("--workloads", "unknown workload '" + w + "' (a, b, c, d)");
     }
     doc["output"] = {{"vtk_frames", 0}};
     std::vector<double> rates, bond_rates, contact_rates, neighbor, contacts, bonds, integration;

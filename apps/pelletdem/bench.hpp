@@ -13,6 +13,10 @@ struct BenchOptions {
   std::string scenarios = "scenarios/paper";  ///< directory of the paper scenarios
   std::vector<std::string> workloads{"a", "b", "c"};
   std::string json;  ///< optional output file
+  /// Workload d: a LAMMPS data file (bpm/sphere, with Bonds) run with its own bond list under
+  /// workload a's materials, bond law and uniaxial protocol; lengths in units of length_unit_m.
+  std::string packing;
+  double length_unit_m = 1.0;
 };
 
 int run_bench(const BenchOptions& options);

@@ -24,6 +24,7 @@
 
 #include "analyze_fragments_command.hpp"
 #include "bench.hpp"
+#include "export_lammps_command.hpp"
 #include "log_format.hpp"
 #include "model_comparison.hpp"
 #include "mpi_session.hpp"
@@ -99,10 +100,10 @@ void parse_checkpoint_every(const std::string& text, pelletdem::RunOptions& opti
     options.checkpoint_every_steps = static_cast<std::uint64_t>(value);
 }
 
-int command_run(const std::string& file, const std::string& out, int threads, bool quiet,
-                bool overwrite, const std::string& resume, const std::string& checkpoint_every,
-                bool progress_bar, const std::string& experiment,
-                const std::string& experiment_pellet) {
+int command_run(const std::string& file, const std::string& out, int threads, bool adaptive_threads,
+                bool quiet, bool overwrite, const std::string& resume,
+                const std::string& checkpoint_every, bool progress_bar,
+                const std::string& experiment, const std::string& experiment_pellet) {
   pelletdem::PluginRegistry registry;
   registry.load_default_locations();
   for (const auto& f : registry.load_failures()) spdlog::warn("plugin: {}", f);
@@ -128,6 +129,7 @@ int command_run(const std::string& file, const std::string& out, int threads, bo
                     : out.empty()   ? fs::path("out") / scenario.name()
                                     : fs::path(out);
   options.threads = threads;
+  options.adaptive_threads = adaptive_threads;
   options.quiet = quiet;
   options.progress_bar = progress_bar;
   options.overwrite = overwrite;
@@ -369,11 +371,16 @@ int main(int argc, char** argv) {
                   "interrupted run always writes one");
   run->add_option("--out", out, "Output directory (default out/<scenario name>)");
   run->add_option("--threads", threads,
-                  "Worker threads. Default 1, not all cores: results are bit-identical for any "
-                  "count, and on a machine busy with other work more threads than free cores run "
-                  "slower (docs/performance.md)")
+                  "Worker threads, at most. Default 1, not all cores: results are bit-identical "
+                  "for any count (docs/performance.md)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
+  std::string thread_policy = "adaptive";
+  run->add_option("--thread-policy", thread_policy,
+                  "adaptive: time --threads against one thread every 20 s and step with the "
+                  "faster (a machine busy with other work); fixed: always --threads")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"adaptive", "fixed"}));
   run->add_flag("--quiet", quiet, "No progress output");
   std::string experiment, experiment_pellet;
   run->add_option("--experiment", experiment,
@@ -440,7 +447,9 @@ int main(int argc, char** argv) {
   compare->add_flag("--overwrite", compare_overwrite,
                     "Replace the tables of an earlier comparison in --out (never other files)");
   auto* bench = app.add_subcommand(
-      "bench", "Benchmark the fixed workloads (a: 7965 bonded, b: 961 bonded, c: 7965 unbonded)");
+      "bench",
+      "Benchmark the fixed workloads (a: 7965 bonded, b: 961 bonded, c: 8000 unbonded; d: a "
+      "LAMMPS data file's pellet with its own bonds, --packing)");
   pelletdem::cli::BenchOptions bench_options;
   bench->add_option("--threads", bench_options.threads, "Worker threads")
       ->capture_default_str()
@@ -452,6 +461,13 @@ int main(int argc, char** argv) {
   bench->add_option("--workloads", bench_options.workloads, "Workloads to run");
   bench->add_option("--scenarios", bench_options.scenarios, "Directory of the paper scenarios");
   bench->add_option("--json", bench_options.json, "Write the results as JSON");
+  bench->add_option("--packing", bench_options.packing,
+                    "Workload d: a LAMMPS data file (atom_style bpm/sphere with a Bonds section)");
+  bench
+      ->add_option("--length-unit-m", bench_options.length_unit_m,
+                   "Workload d: metres per length unit of the --packing file (1: units si)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   pelletdem::cli::SweepOptions sweep_options;
   auto* sweep = app.add_subcommand(
       "sweep", "Run a parameter sweep (a base scenario over a design and realisation seeds)");
@@ -473,6 +489,13 @@ int main(int argc, char** argv) {
                     "Earlier sweep or calibration directory whose identical finished runs are "
                     "copied instead of run again (repeatable)");
   }
+  auto* export_lammps = app.add_subcommand(
+      "export-lammps",
+      "Write the scenario's spheres and t = 0 bonds as a LAMMPS bpm/sphere data file");
+  bool export_overwrite = false;
+  export_lammps->add_option("scenario", file, "Scenario JSON")->required();
+  export_lammps->add_option("--out", out, "The data file to write")->required();
+  export_lammps->add_flag("--overwrite", export_overwrite, "Replace an existing --out");
   auto* plugins = app.add_subcommand("plugins", "List loaded plugins");
   plugins->add_option("--schema", schema_name, "Print the parameter schema of the named plugin");
   if (argc > 1 && argv[1][0] != '-') {
@@ -499,15 +522,16 @@ int main(int argc, char** argv) {
     if (quiet || sweep_options.quiet) spdlog::set_level(spdlog::level::warn);
     pelletdem::cli::set_log_format(log_format);
     if (*run)
-      return command_run(file, out, threads, quiet, overwrite, resume, checkpoint_every,
-                         log_format == "text" && ::isatty(STDOUT_FILENO) == 1, experiment,
-                         experiment_pellet);
+      return command_run(file, out, threads, thread_policy == "adaptive", quiet, overwrite, resume,
+                         checkpoint_every, log_format == "text" && ::isatty(STDOUT_FILENO) == 1,
+                         experiment, experiment_pellet);
     if (*validate) return command_validate(file);
     if (*pack) return command_pack(file, out, pack_overwrite);
     if (*compare) return command_compare(file, out, compare_overwrite);
     if (*bench) return pelletdem::cli::run_bench(bench_options);
     if (*analyze) return command_analyze(file, protocol, diameter, length, analyze_overwrite);
     if (*fragments) return pelletdem::cli::analyze_fragments_command(fragment_options);
+    if (*export_lammps) return pelletdem::cli::export_lammps_command(file, out, export_overwrite);
     if (*plugins) return command_plugins(schema_name, plugins->count("--schema") > 0);
     if (*sweep) return pelletdem::cli::run_sweep(sweep_options);
     if (*calibrate) return pelletdem::cli::run_calibrate(sweep_options);

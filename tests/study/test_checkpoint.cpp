@@ -65,8 +65,8 @@ std::string bytes_of(const fs::path& file) {
 
 /// What may differ between two runs of one scenario: wall-clock figures and the resume record.
 Json comparable(Json summary) {
-  for (const char* key :
-       {"wall_time_s", "steps_per_second", "phase_time_s", "resumed_from_step", "threads"})
+  for (const char* key : {"wall_time_s", "steps_per_second", "phase_time_s", "resumed_from_step",
+                          "threads", "thread_use"})
     summary.erase(key);
   return summary;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "pelletdem/neighbor_list.hpp"
 
@@ -64,6 +65,42 @@ std::vector<double> sorted_distance_ratios(const ParticleStore& p, double max_ra
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+}  // namespace pelletdem
+
+namespace pelletdem {
+
+std::vector<std::pair<Index, Index>> pairs_of_ids(
+    const ParticleStore& particles,
+    const std::vector<std::pair<std::uint64_t, std::uint64_t>>& ids) {
+  std::unordered_map<std::uint64_t, Index> index_of;
+  index_of.reserve(particles.size());
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    index_of.emplace(particles.id[i], static_cast<Index>(i));
+  const auto index = [&](std::uint64_t id) {
+    const auto it = index_of.find(id);
+    if (it == index_of.end())
+      throw std::invalid_argument("the bond list names particle id " + std::to_string(id) +
+                                  ", which no particle has");
+    return it->second;
+  };
+  std::vector<std::pair<Index, Index>> pairs;
+  pairs.reserve(ids.size());
+  for (const auto& [a, b] : ids) {
+    const Index i = index(a), j = index(b);
+    if (i == j)
+      throw std::invalid_argument("the bond list bonds particle " + std::to_string(a) +
+                                  " to itself");
+    pairs.emplace_back(std::min(i, j), std::max(i, j));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  const auto twice = std::adjacent_find(pairs.begin(), pairs.end());
+  if (twice != pairs.end())
+    throw std::invalid_argument("the bond list bonds particles " +
+                                std::to_string(particles.id[twice->first]) + " and " +
+                                std::to_string(particles.id[twice->second]) + " twice");
+  return pairs;
 }
 
 }  // namespace pelletdem

@@ -151,7 +151,15 @@ void Simulation::create_bonds() {
       throw RunError(steps_, e.what());
     }
   }
-  for (const auto& [i, j] : find_bond_pairs(particles, bond_creation.contact_radius_multiplier)) {
+  std::vector<std::pair<Index, Index>> pairs;
+  try {
+    pairs = bond_creation.from_pairs
+                ? pairs_of_ids(particles, bond_creation.pairs_by_id)
+                : find_bond_pairs(particles, bond_creation.contact_radius_multiplier);
+  } catch (const std::invalid_argument& e) {
+    throw RunError(steps_, e.what());
+  }
+  for (const auto& [i, j] : pairs) {
     // α is the particle with the lower stable id.
     if (particles.id[i] < particles.id[j])
       bonds.add(i, j);

@@ -24,6 +24,7 @@
 #include "pelletdem/output_directory.hpp"
 #include "pelletdem/progress_display.hpp"
 #include "pelletdem/safe_text.hpp"
+#include "pelletdem/thread_governor.hpp"
 #include "pelletdem/timestep.hpp"
 #include "pelletdem/vtk_writer.hpp"
 
@@ -448,7 +449,8 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   const StopDefinition& stop = scenario.definition.stop;
   DriverState d;
   d.planned_steps = check_run_plan(scenario, run).steps;
-  omp_set_num_threads(options.threads);  // results do not depend on it (no parallel reductions)
+  // Results do not depend on the thread count (no parallel reductions), so it may change.
+  ThreadGovernor governor(options.threads, options.adaptive_threads);
   // The VTK frames carry each sphere's orientation (from the start of the run); nothing else
   // needs it, so it is integrated only then.
   if (scenario.definition.output.vtk_frames > 0) sim.particles.track_orientation();
@@ -539,6 +541,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
     Json summary = make_summary(scenario, sim, elapsed(), options, st, reason);
     summary["state_hash"] = state_hash(sim);
     summary["resumed_from_step"] = d.resumed_from > 0 ? Json(d.resumed_from) : Json(nullptr);
+    summary["thread_use"] = governor.report();
     return summary;
   };
   try {
@@ -555,6 +558,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
       sim.step();
       protocol.after_step(sim);
       const std::uint64_t n = sim.steps();
+      governor.after_step(n);
       if (protocol.finished()) {
         status = protocol.status();
         stop_reason = protocol.stop_reason();

@@ -5,6 +5,7 @@
 
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
+#include "pelletdem/lammps_data.hpp"
 #include "pelletdem/neighbor_list.hpp"
 #include "pelletdem/packing_csv.hpp"
 #include "pelletdem/packing_generator.hpp"
@@ -47,6 +48,7 @@ struct ParticleInputs {
   std::vector<ParticleInit> inits;
   std::vector<std::size_t> order;
   std::vector<std::uint64_t> file_ids;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> bond_ids;  ///< a LAMMPS file's Bonds
 };
 
 ParticleInputs inline_inputs(const std::vector<InlineParticle>& list, Index default_material,
@@ -70,11 +72,17 @@ ParticleInputs inline_inputs(const std::vector<InlineParticle>& list, Index defa
 }
 
 std::vector<Sphere> packed_spheres(const ParticlesDefinition& def, const fs::path& base_dir,
-                                   const PluginRegistry& registry,
-                                   std::vector<std::uint64_t>& file_ids) {
+                                   const PluginRegistry& registry, ParticleInputs& in) {
   if (const PackingFileSource* file = def.file()) {
+    if (file->format == "lammps_data") {
+      LammpsData data =
+          read_lammps_data(base_dir / file->path, "/particles/file/path", file->length_unit_m);
+      in.file_ids = std::move(data.ids);
+      in.bond_ids = std::move(data.bonds);
+      return std::move(data.spheres);
+    }
     return read_packing_csv(base_dir / file->path, "/particles/file/path", file->overlap_tolerance,
-                            &file_ids);
+                            &in.file_ids);
   }
   const ModelReference& generator = *def.generator();
   auto gen = registry.create<PackingGenerator>(generator.model);
@@ -88,7 +96,7 @@ std::vector<Sphere> packed_spheres(const ParticlesDefinition& def, const fs::pat
 ParticleInputs packed_inputs(const ParticlesDefinition& def, const fs::path& base_dir,
                              const PluginRegistry& registry, Index default_material) {
   ParticleInputs in;
-  const std::vector<Sphere> spheres = packed_spheres(def, base_dir, registry, in.file_ids);
+  const std::vector<Sphere> spheres = packed_spheres(def, base_dir, registry, in);
   for (const auto& s : spheres)
     in.inits.push_back(
         ParticleInit{s.position, s.radius, Vec3::Zero(), Vec3::Zero(), default_material, false});
@@ -107,6 +115,12 @@ ParticleInputs packed_inputs(const ParticlesDefinition& def, const fs::path& bas
 void add_particles(const ScenarioDefinition& def, const fs::path& base_dir,
                    const PluginRegistry& registry, Simulation& sim) {
   const Index default_material = material_index(sim, def.particles.material);
+  if (def.bond && def.bond->bonds_from_file) {
+    const PackingFileSource* file = def.particles.file();
+    if (file == nullptr || file->format != "lammps_data")
+      throw InputError("/bond/bonds_from_file",
+                       "needs /particles/file with format lammps_data (its Bonds section)");
+  }
   ParticleInputs in = def.particles.inline_particles()
                           ? inline_inputs(*def.particles.inline_particles(), default_material, sim)
                           : packed_inputs(def.particles, base_dir, registry, default_material);
@@ -127,6 +141,10 @@ void add_particles(const ScenarioDefinition& def, const fs::path& base_dir,
     sim.particles.add(in.inits[k], sim.materials[in.inits[k].material].density);
     // The stable id: the packing file's id column if it has one, else the input order.
     sim.particles.id.back() = in.file_ids.empty() ? k : in.file_ids[k];
+  }
+  if (def.bond && def.bond->bonds_from_file) {
+    sim.bond_creation.pairs_by_id = std::move(in.bond_ids);
+    sim.bond_creation.from_pairs = true;
   }
 }
 

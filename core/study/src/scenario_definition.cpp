@@ -50,8 +50,10 @@ ParticlesDefinition particles(const Json& pj, std::uint64_t seed) {
     for (const Json& p : pj["inline"]) list.push_back(inline_particle(p));
     def.source = std::move(list);
   } else if (pj.contains("file")) {
-    def.source = PackingFileSource{pj["file"].at("path").get<std::string>(),
-                                   optional_number(pj["file"], "overlap_tolerance")};
+    const Json& file = pj["file"];
+    def.source = PackingFileSource{
+        file.at("path").get<std::string>(), optional_number(file, "overlap_tolerance"),
+        file.at("format").get<std::string>(), file.at("length_unit_m").get<double>()};
   } else {
     def.source = model_reference(pj["generator"]);
   }
@@ -76,6 +78,11 @@ std::optional<BondDefinition> bond(const Json& b) {
   def.target_coordination_number = optional_number(b, "target_coordination_number");
   def.creation_time = b.at("creation_time").get<double>();
   def.contact_while_bonded = b.at("contact_while_bonded").get<bool>();
+  def.bonds_from_file = b.at("bonds_from_file").get<bool>();
+  if (def.bonds_from_file && (def.contact_radius_multiplier || def.target_coordination_number))
+    throw InputError("/bond/bonds_from_file",
+                     "the bonds come from the file: give no contact_radius_multiplier or "
+                     "target_coordination_number with it");
   return def;
 }
 

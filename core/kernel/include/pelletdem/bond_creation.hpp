@@ -12,6 +12,13 @@ namespace pelletdem {
 /// Pairs (i < j, sorted) with d_ij < crm·(r_i + r_j).
 std::vector<std::pair<Index, Index>> find_bond_pairs(const ParticleStore& particles, double crm);
 
+/// Pairs (i < j, sorted) of the particles with the stable ids of each entry of `ids` (an
+/// imported bond list). Throws std::invalid_argument for an id no particle has, a pair of one
+/// particle, or a pair listed twice.
+std::vector<std::pair<Index, Index>> pairs_of_ids(
+    const ParticleStore& particles,
+    const std::vector<std::pair<std::uint64_t, std::uint64_t>>& ids);
+
 /// The CRM giving exactly round(target_cn · N) bonds: midway between the two sorted distance
 /// ratios around that count (docs/theory.md §6). Throws std::invalid_argument if the CRM would be <
 /// 1 or the count cannot be reached with CRM ≤ max_crm.

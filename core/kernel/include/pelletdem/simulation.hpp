@@ -78,6 +78,10 @@ struct BondCreation {
   /// Spec A3: false (default) = no Hertz–Mindlin force between bonded particles; true = the
   /// contact law also acts where bonded spheres physically overlap (EDEM-style, in parallel).
   bool contact_while_bonded = false;
+  /// true: bond exactly the pairs of stable particle ids in pairs_by_id (an imported bond
+  /// list, e.g. a LAMMPS data file's Bonds), not by CRM; each id must be a particle's.
+  bool from_pairs = false;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> pairs_by_id;
 };
 
 class Simulation {

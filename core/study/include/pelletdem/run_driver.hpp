@@ -16,7 +16,10 @@ struct RunOptions {
   std::filesystem::path out_dir;
   bool quiet = false;
   bool overwrite = false;  ///< replace an earlier run's outputs in out_dir (see OutputDirectory)
-  int threads = 1;
+  int threads = 1;         ///< at most this many OpenMP threads
+  /// Let a ThreadGovernor step with one thread while that is faster (a busy machine); false:
+  /// always `threads`.
+  bool adaptive_threads = true;
   double progress_interval_s = 2.0;  ///< wall seconds between progress lines
   /// Called at each progress report with what progress.json gets (the Python module's callback;
   /// it may ask the run to stop with set_interrupt_signal()).

@@ -52,6 +52,8 @@ struct InlineParticle {
 struct PackingFileSource {
   std::filesystem::path path;  ///< as written, relative to the scenario's directory
   std::optional<double> overlap_tolerance;
+  std::string format = "csv";  ///< "csv" or "lammps_data" (lammps_data.hpp)
+  double length_unit_m = 1.0;  ///< lammps_data: metres per length unit of the file
 };
 
 struct ParticlesDefinition {
@@ -79,6 +81,7 @@ struct BondDefinition {
   std::optional<double> target_coordination_number;
   double creation_time = 0.0;  ///< s
   bool contact_while_bonded = false;
+  bool bonds_from_file = false;  ///< the particles file's Bonds section, not a CRM
 };
 
 struct TimeStepDefinition {

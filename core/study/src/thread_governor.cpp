@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+#include "pelletdem/thread_governor.hpp"
+
+#include <omp.h>
+
+namespace pelletdem {
+
+ThreadGovernor::ThreadGovernor(int max_threads, bool adaptive, Settings settings)
+    : max_(max_threads < 1 ? 1 : max_threads),
+      adaptive_(adaptive && max_ > 1),
+      settings_(settings),
+      current_(max_) {
+  omp_set_num_threads(current_);
+  since_ = Clock::now();
+}
+
+void ThreadGovernor::use(int threads) {
+  if (threads == current_) return;
+  current_ = threads;
+  ++switches_;
+  omp_set_num_threads(threads);
+}
+
+void ThreadGovernor::begin(Phase phase, std::uint64_t steps, Clock::time_point now) {
+  phase_ = phase;
+  since_ = now;
+  steps_since_ = steps;
+}
+
+void ThreadGovernor::after_step(std::uint64_t steps) {
+  const std::uint64_t done = steps > last_steps_ ? steps - last_steps_ : 0;
+  last_steps_ = steps;
+  all_steps_ += done;
+  if (current_ == 1) single_steps_ += done;
+  if (!adaptive_ || steps % 16 != 0) return;
+  const auto now = Clock::now();
+  const double seconds = std::chrono::duration<double>(now - since_).count();
+  const double limit = phase_ == Phase::settled ? settings_.period_s : settings_.window_s;
+  if (seconds < limit || steps - steps_since_ < 16) return;
+  const double rate = static_cast<double>(steps - steps_since_) / seconds;
+  switch (phase_) {
+    case Phase::timing_max:  // then time one thread
+      rate_max_ = rate;
+      use(1);
+      begin(Phase::timing_one, steps, now);
+      break;
+    case Phase::timing_one:  // keep the faster until the next probe
+      ++probes_;
+      use(rate > settings_.margin * rate_max_ ? 1 : max_);
+      begin(Phase::settled, steps, now);
+      break;
+    case Phase::settled:  // probe again: the machine's load and the run's cost per step change
+      use(max_);
+      begin(Phase::timing_max, steps, now);
+      break;
+  }
+}
+
+nlohmann::json ThreadGovernor::report() const {
+  return {{"policy", adaptive_ ? "adaptive" : "fixed"},
+          {"max", max_},
+          {"current", current_},
+          {"probes", probes_},
+          {"switches", switches_},
+          {"single_thread_step_share",
+           all_steps_ > 0 ? static_cast<double>(single_steps_) / static_cast<double>(all_steps_)
+                          : 0.0}};
+}
+
+}  // namespace pelletdem

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: MIT
+// The thread governor (docs/performance.md, "A busy machine"): it keeps the thread count whose
+// steps are faster, probes again each period, and with the fixed policy never changes the count.
+// A stand-in step whose duration depends on the thread count plays the busy and the quiet machine.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <pelletdem/thread_governor.hpp>
+#include <thread>
+
+using pelletdem::ThreadGovernor;
+
+namespace {
+
+/// Steps for `seconds` of wall time; each step sleeps `with_max` or `with_one` microseconds
+/// according to the thread count the governor has set.
+void step_for(ThreadGovernor& g, double seconds, int with_max, int with_one) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  std::uint64_t steps = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    const int us = omp_get_max_threads() > 1 ? with_max : with_one;
+    std::this_thread::sleep_for(std::chrono::microseconds(us));
+    g.after_step(++steps);
+  }
+}
+
+const ThreadGovernor::Settings kFast{0.02, 0.1, 1.05};  // windows of 20 ms, probes every 100 ms
+
+}  // namespace
+
+TEST_CASE("the governor keeps one thread when it steps faster", "[thread_governor]") {
+  ThreadGovernor g(2, true, kFast);
+  CHECK(g.threads() == 2);
+  // A busy machine: the team is 4x slower. After the first probe (two windows of 20 ms) the
+  // governor is settled, on one thread, for 100 ms.
+  step_for(g, 0.07, 400, 100);
+  CHECK(g.threads() == 1);
+  step_for(g, 0.3, 400, 100);
+  const auto r = g.report();
+  CHECK(r["probes"].get<int>() >= 2);
+  CHECK(r["single_thread_step_share"].get<double>() > 0.5);
+  CHECK(r["policy"] == "adaptive");
+  omp_set_num_threads(1);
+}
+
+TEST_CASE("the governor keeps the team when it steps faster", "[thread_governor]") {
+  ThreadGovernor g(2, true, kFast);
+  step_for(g, 0.07, 100, 400);  // a quiet machine: the team is faster; settled after the probe
+  CHECK(g.threads() == 2);
+  step_for(g, 0.3, 100, 400);
+  const auto r = g.report();
+  CHECK(r["probes"].get<int>() >= 2);
+  // Only the probes' windows ran on one thread: 20 ms of each 140 ms cycle.
+  CHECK(r["single_thread_step_share"].get<double>() < 0.25);
+  omp_set_num_threads(1);
+}
+
+TEST_CASE("the fixed policy never changes the thread count", "[thread_governor]") {
+  ThreadGovernor g(2, false, kFast);
+  step_for(g, 0.2, 400, 100);
+  CHECK(g.threads() == 2);
+  CHECK(omp_get_max_threads() == 2);
+  CHECK(g.report()["switches"].get<int>() == 0);
+  CHECK(g.report()["policy"] == "fixed");
+  omp_set_num_threads(1);
+}
