@@ -509,6 +509,10 @@ TEST_CASE("The scenario schema itself states the presence rules validate enforce
                   {"contact_radius_multiplier", 1.1},
                   {"target_coordination_number", 3.0}};
   CHECK_THAT(failure(both), Contains("/bond/target_coordination_number: is not allowed here"));
+  Json imported = base;  // an imported bond list takes no CRM: the key given is named
+  imported["bond"] = {
+      {"model", "timoshenko_beam"}, {"bonds_from_file", true}, {"contact_radius_multiplier", 1.1}};
+  CHECK_THAT(failure(imported), Contains("/bond/contact_radius_multiplier: is not allowed here"));
   Json one_corner = base;
   one_corner["domain"] = {{"max", {1, 1, 1}}};
   CHECK_THAT(failure(one_corner), Contains("/domain/min: is required here"));

@@ -181,8 +181,26 @@ struct PresenceFailure {
   std::string rule;
 };
 
+/// The value at `tokens` (object keys, array indices) in the document; null if there is none.
+const Json* instance_at(const Json& doc, const std::vector<std::string>& tokens) {
+  const Json* at = &doc;
+  for (const std::string& t : tokens) {
+    if (at->is_object() && at->contains(t)) {
+      at = &(*at)[t];
+    } else if (at->is_array() && !t.empty() &&
+               t.find_first_not_of("0123456789") == std::string::npos &&
+               std::stoull(t) < at->size()) {
+      at = &(*at)[std::stoull(t)];
+    } else {
+      return nullptr;
+    }
+  }
+  return at;
+}
+
 std::optional<PresenceFailure> failed_presence_rule(const Json& schema,
-                                                    const std::vector<SchemaError>& errors) {
+                                                    const std::vector<SchemaError>& errors,
+                                                    const Json& instance) {
   static const std::string marker = "presence: ";
   for (const SchemaError& e : errors) {
     if (!is_combinator_failure(e.description)) continue;
@@ -210,13 +228,19 @@ std::optional<PresenceFailure> failed_presence_rule(const Json& schema,
       prefix = "is required here: ";
     } else if (e.description.find("'not' constraint") != std::string::npos ||
                e.description.find("if-then-else") != std::string::npos) {
-      // The key a `not` forbids: the last of its required list (directly or in `else`).
+      // The key a `not` forbids (directly or in `else`): the last of its required list that the
+      // document has here.
+      const Json* here = instance_at(instance, e.tokens);
       for (const char* where : {"not", "else"}) {
         const Json* n = node->contains(where) ? &(*node)[where] : nullptr;
         if (n && std::string(where) == "else" && n->contains("not")) n = &(*n)["not"];
-        if (n && n->is_object() && n->contains("required") && !(*n)["required"].empty() &&
-            missing.empty()) {
-          tokens.push_back((*n)["required"].back().get<std::string>());
+        if (!n || !n->is_object() || !n->contains("required") || !missing.empty()) continue;
+        std::string key;
+        for (const Json& k : (*n)["required"])
+          if (k.is_string() && here && here->is_object() && here->contains(k.get<std::string>()))
+            key = k.get<std::string>();
+        if (!key.empty()) {
+          tokens.push_back(key);
           prefix = "is not allowed here: ";
           break;
         }
@@ -277,7 +301,7 @@ void validate_against_schema(const Json& schema, const Json& instance_as_written
   valijson::ValidationResults::Error error;
   while (results.popError(error))
     errors.push_back({context_tokens(error.context), error.description});
-  const auto presence = failed_presence_rule(schema, errors);
+  const auto presence = failed_presence_rule(schema, errors, instance);
   // Report the most specific error: the deepest context that is not a wrapper message.
   std::vector<std::string> best_tokens;
   std::string best_description;
