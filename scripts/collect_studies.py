@@ -168,6 +168,46 @@ for test in tests:
                      f"{z(column(rows, key), test, tkey, scale):+.2f} |")
 lines.append("")
 
+# Section 3 on the 2202 packing: each option against the calibrated point (the spread sweep's
+# runs of the same seeds), so a ratio is of paired realisations.
+lines += ["## Failure-criterion options on the 2202 packing (section 3)", "",
+          "Around the calibrated point of `docs/calibration/tmw_961.json` (shared normal draw, "
+          "larger end moment) on the 2202-sphere packing (`scenarios/studies/tmw_2202_criteria_*`, "
+          "strength seeds 1–2); the ratio is the option's mean over the calibrated point's mean "
+          "for the same seeds (the spread sweep's runs).", "",
+          "| option | test | n | σ_f (MPa) | ε_f | E (MPa) | σ_f ratio | ε_f ratio | E ratio | "
+          "tension / compression / shear at peak (%) |", "|" + "---|" * 10]
+calibrated_options = {"bending_moment": "larger_end", "shared_normal_draw": "true"}
+found_2202 = False
+for test in tests:
+    rows, reference = load(f"tmw_2202_criteria_{test}"), load(f"tmw_2202_spread_{test}")
+    if not rows or not reference:
+        continue
+    found_2202 = True
+    points = {}
+    for r in rows:
+        points.setdefault(int(r["point"]), []).append(r)
+    for point in sorted(points):
+        members = points[point]
+        seeds = {r["seed"] for r in members}
+        paired = [r for r in reference if r["seed"] in seeds]
+        changed = [f"{c} = {members[0][c]}" for c in calibrated_options
+                   if members[0][c] != calibrated_options[c]]
+        for label, group in ((", ".join(changed), members), ("calibrated point", paired)):
+            cells = [cell(column(group, k), s_, d) for k, _, s_, d, _ in KPIS]
+            ratios = ([f"{mean_sd(column(group, k))[0] / mean_sd(column(paired, k))[0]:.2f}"
+                       for k, _, _, _, _ in KPIS] if group is members else ["1", "1", "1"])
+            shares = []
+            for mode in ("tension", "compression", "shear"):
+                share = [float(r[f"broken_at_peak_{mode}"]) / float(r["bonds_broken_at_peak"])
+                         for r in group if float(r["bonds_broken_at_peak"]) > 0]
+                shares.append(f"{100 * statistics.fmean(share):.0f}" if share else "–")
+            lines.append(f"| {label} | {test} | {len(group)} | " + " | ".join(cells) + " | " +
+                         " | ".join(ratios) + " | " + " / ".join(shares) + " |")
+if not found_2202:
+    lines.append("| not run yet | | | | | | | | | |")
+lines.append("")
+
 # Section 4: time step, paired by seed with the dt×1 runs of the same sweep.
 lines += ["## Time-step convergence (section 4)", "",
           "dt/2 and dt/4 (all three time-step fractions scaled; dt/4 from the "
