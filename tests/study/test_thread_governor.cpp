@@ -27,9 +27,15 @@ void step_for(ThreadGovernor& g, double seconds, int with_max, int with_one) {
 
 const ThreadGovernor::Settings kFast{0.02, 0.1, 1.05};  // windows of 20 ms, probes every 100 ms
 
+/// On one core there is nothing to choose between (the governor caps the team at the cores).
+bool one_core() {
+  return omp_get_num_procs() < 2;
+}
+
 }  // namespace
 
 TEST_CASE("the governor keeps one thread when it steps faster", "[thread_governor]") {
+  if (one_core()) return;
   ThreadGovernor g(2, true, kFast);
   CHECK(g.threads() == 2);
   // A busy machine: the team is 4x slower. After the first probe (two windows of 20 ms) the
@@ -45,6 +51,7 @@ TEST_CASE("the governor keeps one thread when it steps faster", "[thread_governo
 }
 
 TEST_CASE("the governor keeps the team when it steps faster", "[thread_governor]") {
+  if (one_core()) return;
   ThreadGovernor g(2, true, kFast);
   step_for(g, 0.07, 100, 400);  // a quiet machine: the team is faster; settled after the probe
   CHECK(g.threads() == 2);
@@ -57,11 +64,20 @@ TEST_CASE("the governor keeps the team when it steps faster", "[thread_governor]
 }
 
 TEST_CASE("the fixed policy never changes the thread count", "[thread_governor]") {
+  if (one_core()) return;
   ThreadGovernor g(2, false, kFast);
   step_for(g, 0.2, 400, 100);
   CHECK(g.threads() == 2);
   CHECK(omp_get_max_threads() == 2);
   CHECK(g.report()["switches"].get<int>() == 0);
   CHECK(g.report()["policy"] == "fixed");
+  omp_set_num_threads(1);
+}
+
+TEST_CASE("the governor uses at most the cores the process may run on", "[thread_governor]") {
+  ThreadGovernor g(1024, true, kFast);
+  CHECK(g.max_threads() == omp_get_num_procs());
+  CHECK(g.report()["requested"].get<int>() == 1024);
+  CHECK(omp_get_max_threads() == omp_get_num_procs());
   omp_set_num_threads(1);
 }

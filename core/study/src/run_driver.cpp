@@ -451,6 +451,9 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   d.planned_steps = check_run_plan(scenario, run).steps;
   // Results do not depend on the thread count (no parallel reductions), so it may change.
   ThreadGovernor governor(options.threads, options.adaptive_threads);
+  if (governor.max_threads() < options.threads && !options.quiet)
+    spdlog::warn("--threads {}: this process may run on {} cores; using at most {} threads",
+                 options.threads, omp_get_num_procs(), governor.max_threads());
   // The VTK frames carry each sphere's orientation (from the start of the run); nothing else
   // needs it, so it is integrated only then.
   if (scenario.definition.output.vtk_frames > 0) sim.particles.track_orientation();

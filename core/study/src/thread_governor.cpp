@@ -3,10 +3,14 @@
 
 #include <omp.h>
 
+#include <algorithm>
+
 namespace pelletdem {
 
 ThreadGovernor::ThreadGovernor(int max_threads, bool adaptive, Settings settings)
-    : max_(max_threads < 1 ? 1 : max_threads),
+    : requested_(max_threads < 1 ? 1 : max_threads),
+      // More threads than the cores this process may run on only queue behind each other.
+      max_(std::min(requested_, std::max(1, omp_get_num_procs()))),
       adaptive_(adaptive && max_ > 1),
       settings_(settings),
       current_(max_) {
@@ -58,7 +62,9 @@ void ThreadGovernor::after_step(std::uint64_t steps) {
 
 nlohmann::json ThreadGovernor::report() const {
   return {{"policy", adaptive_ ? "adaptive" : "fixed"},
+          {"requested", requested_},
           {"max", max_},
+          {"cores", omp_get_num_procs()},
           {"current", current_},
           {"probes", probes_},
           {"switches", switches_},

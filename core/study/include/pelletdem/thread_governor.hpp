@@ -16,20 +16,24 @@ namespace pelletdem {
 class ThreadGovernor {
  public:
   struct Settings {
-    double window_s = 0.25;  ///< wall seconds each count is timed for in a probe
+    double window_s = 0.15;  ///< wall seconds each count is timed for in a probe
     double period_s = 20.0;  ///< wall seconds between probes
-    /// The single thread is kept only when it is faster by this factor (a probe's noise must
-    /// not take a quiet machine's second core away).
-    double margin = 1.05;
+    /// The single thread is kept only when it is faster by this factor: a probe's noise must not
+    /// take a quiet machine's second core away (a busy machine's team is 3-5x slower, not 1.2x).
+    double margin = 1.2;
   };
-  /// `adaptive` false: always `max_threads` (the `--thread-policy fixed` of the CLI).
+  /// At most `max_threads`, and at most the cores the process may run on (omp_get_num_procs:
+  /// the CPU affinity mask); `adaptive` false: always that many (`--thread-policy fixed`).
   ThreadGovernor(int max_threads, bool adaptive, Settings settings);
   ThreadGovernor(int max_threads, bool adaptive) : ThreadGovernor(max_threads, adaptive, {}) {}
   /// Call after each step with the run's step count; changes the OpenMP thread count when a
   /// window or a period ends (cheap otherwise: a clock is read every 16 steps).
   void after_step(std::uint64_t steps);
   int threads() const { return current_; }
-  /// {"policy", "max", "current", "probes", "switches", "single_thread_step_share"}.
+  /// The most threads it uses: the request, capped at the cores.
+  int max_threads() const { return max_; }
+  /// {"policy", "requested", "max", "cores", "current", "probes", "switches",
+  ///  "single_thread_step_share"}.
   nlohmann::json report() const;
 
  private:
@@ -38,6 +42,7 @@ class ThreadGovernor {
   void use(int threads);
   void begin(Phase phase, std::uint64_t steps, Clock::time_point now);
 
+  int requested_;
   int max_;
   bool adaptive_;
   Settings settings_;
