@@ -93,6 +93,7 @@ pelletdem_layer(pelletdem_study_objects
   study/src/output_directory.cpp
   study/src/packing_csv.cpp
   study/src/lammps_data.cpp
+  study/src/pellet_copies.cpp
   study/src/packing_report.cpp
   study/src/packing_spec.cpp
   study/src/plugin_registry.cpp

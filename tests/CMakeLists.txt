@@ -21,6 +21,7 @@ add_executable(pelletdem_tests
   study/test_plugin_loading.cpp
   study/test_packing_csv.cpp
   study/test_lammps_data.cpp
+  study/test_pellet_copies.cpp
   study/test_run_limits.cpp
   study/test_compression.cpp
   study/test_output_cadence.cpp

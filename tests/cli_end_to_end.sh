@@ -569,4 +569,16 @@ e = json.load(open('$work/bench_d.json'))[0]
 assert e['workload'] == 'd' and e['bonds'] == $bonds and e['particles'] == $atoms, e
 " || fail "bench workload d did not run the file's pellet with its bonds"
 
+# (t) Bench workload e: a bed of pellet copies bonds inside each copy only.
+for n in 1 3; do
+  "$pelletdem" bench --workloads e --pellets $n --steps 10 --repeats 1 \
+    --scenarios "$src/scenarios/paper" --json "$work/bed_$n.json" >/dev/null || fail "bench e, $n pellets"
+done
+python3 -c "
+import json
+one, three = (json.load(open('$work/bed_%d.json' % n))[0] for n in (1, 3))
+assert three['particles'] == 3 * one['particles'] == 3 * 961, (one['particles'], three['particles'])
+assert three['bonds'] == 3 * one['bonds'] > 3000, (one['bonds'], three['bonds'])
+" || fail "bench e: the copies' spheres or bonds are not three times one pellet's"
+
 echo "cli_end_to_end: all checks passed"

@@ -6,7 +6,8 @@
 // workload with 22 800 sphere contacts and 2 400 wall contacts. Set-up is not timed; each repeat
 // times `steps` steps; medians are reported. (d) an external packing with its own bond list (a
 // LAMMPS data file, --packing) under (a)'s materials, bond law and protocol: the same pellet as in
-// another code.
+// another code. (e) a bed of --pellets copies of the 961-sphere pellet, turned at random, falling
+// into a box under gravity.
 #include "bench.hpp"
 
 #include <omp.h>
@@ -18,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <pelletdem/error.hpp>
+#include <pelletdem/pellet_copies.hpp>
 #include <pelletdem/random.hpp>
 #include <pelletdem/scenario.hpp>
 
@@ -77,6 +79,55 @@ Json bed_walls() {
   return walls;
 }
 
+/// Workload e: `pellets` copies of the 961-sphere pellet (bonded at CRM 1.2 inside each copy
+/// only), turned at random in the slots of a cubic box (pellet_copies.hpp), falling under gravity
+/// onto the floor of an open box of five walls of the grains' material.
+Json bed_of_pellets(Json pellet_doc, std::uint64_t pellets, const std::string& base,
+                    PluginRegistry& registry) {
+  pellet_doc["output"] = {{"vtk_frames", 0}};
+  const Scenario one = load_scenario(pellet_doc, base, registry);
+  const auto sim = build_simulation(one, registry);
+  std::vector<Sphere> pellet;
+  for (std::size_t i = 0; i < sim->particles.size(); ++i)
+    pellet.push_back({sim->particles.position[i], sim->particles.radius[i]});
+  const double slot = pellet_slot(pellet);
+  const auto side = static_cast<std::uint64_t>(std::ceil(std::cbrt(static_cast<double>(pellets))));
+  const double width = slot * static_cast<double>(side) * (1.0 + 1e-9);
+  std::vector<std::uint64_t> ids;
+  const auto bed =
+      copy_pellets(pellet, ids, {pellets, Vec3::Zero(), Vec3::Constant(width), std::uint64_t{1}});
+  Json spheres = Json::array();
+  for (const Sphere& s : bed)
+    spheres.push_back(
+        {{"position", {s.position.x(), s.position.y(), s.position.z()}}, {"radius", s.radius}});
+  Json doc = pellet_doc;
+  doc["name"] = "bed_of_" + std::to_string(pellets) + "_pellets";
+  doc["materials"]["tmw"]["density"] = sim->materials[sim->particles.material[0]].density;
+  doc["particles"] = {{"material", "tmw"}, {"inline", spheres}};
+  doc["gravity"] = {0.0, 0.0, -9.81};
+  doc["protocol"] = {{"type", "free"}};
+  doc["stop"] = {{"end_time", 10.0}};
+  doc["domain"] = {{"min", {-width, -width, -width}},
+                   {"max", {2 * width, 2 * width, 3 * width}},
+                   {"on_exit", "remove"}};
+  Json walls = Json::array();
+  const auto wall = [&](const std::string& name, Vec3 point, Vec3 normal) {
+    walls.push_back({{"name", name},
+                     {"model", "plane"},
+                     {"material", "tmw"},
+                     {"params",
+                      {{"point", {point.x(), point.y(), point.z()}},
+                       {"normal", {normal.x(), normal.y(), normal.z()}}}}});
+  };
+  wall("floor", Vec3::Zero(), Vec3::UnitZ());
+  wall("x_low", Vec3::Zero(), Vec3::UnitX());
+  wall("x_high", Vec3::Constant(width), -Vec3::UnitX());
+  wall("y_low", Vec3::Zero(), Vec3::UnitY());
+  wall("y_high", Vec3::Constant(width), -Vec3::UnitY());
+  doc["geometry"] = walls;
+  return doc;
+}
+
 }  // namespace
 
 int run_bench(const BenchOptions& o) {
@@ -120,8 +171,12 @@ int run_bench(const BenchOptions& o) {
       doc["bond"].erase("contact_radius_multiplier");
       doc["bond"].erase("target_coordination_number");
       doc["bond"]["bonds_from_file"] = true;
+    } else if (w == "e") {
+      doc = bed_of_pellets(load(o.scenarios + "/tmw_961_uniaxial_crm1.2.json"), o.pellets,
+                           o.scenarios, registry);
+      label = std::to_string(o.pellets) + " copies of the 961-sphere pellet, falling into a box";
     } else {
-      throw InputError("--workloads", "unknown workload '" + w + "' (a, b, c, d)");
+      throw InputError("--workloads", "unknown workload '" + w + "' (a, b, c, d, e)");
     }
     doc["output"] = {{"vtk_frames", 0}};
     std::vector<double> rates, bond_rates, contact_rates, neighbor, contacts, bonds, integration;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// `pelletdem bench`: fixed workloads built from the project's scenarios, timed per phase.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@ struct BenchOptions {
   /// workload a's materials, bond law and uniaxial protocol; lengths in units of length_unit_m.
   std::string packing;
   double length_unit_m = 1.0;
+  std::uint64_t pellets = 64;  ///< workload e: copies of the 961-sphere pellet
 };
 
 int run_bench(const BenchOptions& options);

@@ -449,7 +449,8 @@ int main(int argc, char** argv) {
   auto* bench = app.add_subcommand(
       "bench",
       "Benchmark the fixed workloads (a: 7965 bonded, b: 961 bonded, c: 8000 unbonded; d: a "
-      "LAMMPS data file's pellet with its own bonds, --packing)");
+      "LAMMPS data file's pellet with its own bonds, --packing; e: a bed of --pellets 961-sphere "
+      "pellets)");
   pelletdem::cli::BenchOptions bench_options;
   bench->add_option("--threads", bench_options.threads, "Worker threads")
       ->capture_default_str()
@@ -463,6 +464,11 @@ int main(int argc, char** argv) {
   bench->add_option("--json", bench_options.json, "Write the results as JSON");
   bench->add_option("--packing", bench_options.packing,
                     "Workload d: a LAMMPS data file (atom_style bpm/sphere with a Bonds section)");
+  bench
+      ->add_option("--pellets", bench_options.pellets,
+                   "Workload e: copies of the 961-sphere pellet in the bed")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   bench
       ->add_option("--length-unit-m", bench_options.length_unit_m,
                    "Workload d: metres per length unit of the --packing file (1: units si)")

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Beds of pellets (`/particles/copies`, docs/theory.md §5.7): one packing — a pellet from a file
+/// or a generator — copied `count` times into a box, each copy turned by its own uniformly random
+/// rotation and placed in its own slot of a cubic lattice of slots (slots chosen at random), so
+/// copies never overlap and never bond to each other (their spheres stay at least four
+/// maximum radii apart, more than any CRM ≤ 3 bonds). Everything comes from the seed.
+#include <cstdint>
+#include <vector>
+
+#include "pelletdem/packing_generator.hpp"
+
+namespace pelletdem {
+
+struct PelletCopies {
+  std::uint64_t count = 1;
+  Vec3 region_min = Vec3::Zero(), region_max = Vec3::Zero();  ///< m: the box the copies fill
+  std::uint64_t seed = 1;
+};
+
+/// The side of a copy's slot, m: twice the radius of the ball about the pellet's centroid that
+/// holds every sphere, plus four largest radii.
+double pellet_slot(const std::vector<Sphere>& pellet);
+
+/// The copies' spheres, copy after copy (copy k's sphere j at k·n + j), and their ids
+/// (k·(max id + 1) + id, so every copy keeps its pellet's ids apart from the others'). Throws
+/// InputError("/particles/copies/count", …) when the region has fewer slots than copies, naming
+/// how many fit and the slot size.
+std::vector<Sphere> copy_pellets(const std::vector<Sphere>& pellet, std::vector<std::uint64_t>& ids,
+                                 const PelletCopies& copies);
+
+}  // namespace pelletdem

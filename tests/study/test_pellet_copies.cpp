@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// Beds of pellets (pellet_copies.hpp): each copy is its pellet turned rigidly, copies stay apart
+// by more than any bond reaches, rotations are uniform, the seed decides everything, and a
+// region too small is refused naming the count; in a scenario the copies bond inside themselves
+// only.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <pelletdem/error.hpp>
+#include <pelletdem/pellet_copies.hpp>
+
+#include "test_support.hpp"
+
+using pelletdem::PelletCopies;
+using pelletdem::Sphere;
+using pelletdem::Vec3;
+
+namespace {
+
+const std::vector<Sphere> kPellet = {{Vec3(0, 0, 0), 1e-3},
+                                     {Vec3(1.9e-3, 0, 0), 1e-3},
+                                     {Vec3(0, 2e-3, 0.5e-3), 0.8e-3},
+                                     {Vec3(1e-3, 1e-3, 1.8e-3), 0.9e-3}};
+
+PelletCopies box(std::uint64_t count, double side, std::uint64_t seed = 7) {
+  return {count, Vec3::Zero(), Vec3::Constant(side), seed};
+}
+
+}  // namespace
+
+TEST_CASE("each copy is its pellet turned rigidly, and copies stay apart", "[copies]") {
+  std::vector<std::uint64_t> ids;
+  const auto bed = pelletdem::copy_pellets(kPellet, ids, box(27, 0.05));
+  REQUIRE(bed.size() == 27 * kPellet.size());
+  const std::size_t n = kPellet.size();
+  for (std::size_t k = 0; k < 27; ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      CHECK(ids[k * n + i] == k * n + i);  // stride max id + 1 = n
+      CHECK(bed[k * n + i].radius == kPellet[i].radius);
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double d0 = (kPellet[i].position - kPellet[j].position).norm();
+        const double d = (bed[k * n + i].position - bed[k * n + j].position).norm();
+        CHECK(std::abs(d - d0) < 1e-15);
+      }
+    }
+  }
+  double closest = 1.0;  // the smallest surface gap between spheres of different copies
+  for (std::size_t a = 0; a < bed.size(); ++a)
+    for (std::size_t b = a + 1; b < bed.size(); ++b)
+      if (a / n != b / n)
+        closest = std::min(
+            closest, (bed[a].position - bed[b].position).norm() - bed[a].radius - bed[b].radius);
+  CHECK(closest >= 4.0 * 1e-3 * (1.0 - 1e-12));  // four largest radii
+}
+
+TEST_CASE("copies are turned uniformly at random, by the seed alone", "[copies]") {
+  const std::vector<Sphere> dumbbell = {{Vec3(-1e-3, 0, 0), 0.5e-3}, {Vec3(1e-3, 0, 0), 0.5e-3}};
+  std::vector<std::uint64_t> ids;
+  const auto bed = pelletdem::copy_pellets(dumbbell, ids, box(512, 0.1, 3));
+  Vec3 mean = Vec3::Zero();
+  double z2 = 0.0;
+  for (std::size_t k = 0; k < 512; ++k) {
+    const Vec3 axis = (bed[2 * k + 1].position - bed[2 * k].position).normalized();
+    mean += axis / 512.0;
+    z2 += axis.z() * axis.z() / 512.0;
+  }
+  // Uniform axes: each component of the mean has sd 1/sqrt(3·512) = 0.026; <z²> = 1/3 with sd
+  // sqrt((1/5 − 1/9)/512) = 0.013. Bounds at about 4.5 sd.
+  CHECK(mean.norm() < 0.2);
+  CHECK(std::abs(z2 - 1.0 / 3.0) < 0.06);
+  std::vector<std::uint64_t> again_ids, other_ids;
+  const auto again = pelletdem::copy_pellets(dumbbell, again_ids, box(512, 0.1, 3));
+  const auto other = pelletdem::copy_pellets(dumbbell, other_ids, box(512, 0.1, 4));
+  CHECK(again[777].position == bed[777].position);
+  CHECK(other[777].position != bed[777].position);
+}
+
+TEST_CASE("a region with fewer slots than copies is refused", "[copies]") {
+  std::vector<std::uint64_t> ids;
+  try {
+    (void)pelletdem::copy_pellets(kPellet, ids, box(9, 0.02));
+    FAIL("accepted");
+  } catch (const pelletdem::InputError& e) {
+    CHECK(e.pointer() == "/particles/copies/count");
+    CHECK_THAT(e.rule(), Catch::Matchers::Contains("9 copies do not fit: the region holds 8"));
+  }
+}
