@@ -63,6 +63,16 @@ def z(values, test, key, scale):
     return (m - target_mean) / target_sd
 
 
+def mode_shares(rows):
+    """'tension / compression / shear' shares (%) of the bonds broken at the peak, run mean."""
+    shares = []
+    for mode in ("tension", "compression", "shear"):
+        share = [float(r[f"broken_at_peak_{mode}"]) / float(r["bonds_broken_at_peak"])
+                 for r in rows if float(r["bonds_broken_at_peak"]) > 0]
+        shares.append(f"{100 * statistics.fmean(share):.0f}" if share else "–")
+    return " / ".join(shares)
+
+
 def both_tests_row(label, members_by_test):
     """A table row: both tests' KPI means ± sd, their z-scores, J and max |z|."""
     cells, zcells, zall = [], [], []
@@ -114,13 +124,8 @@ for test in tests:
         label = ", ".join(changed) if changed else "default"
         cells = [cell(column(members, k), s, d) for k, _, s, d, _ in KPIS]
         zs = [f"{z(column(members, k), test, t, s):+.2f}" for k, _, s, _, t in KPIS]
-        shares = []
-        for mode in ("tension", "compression", "shear"):
-            share = [float(r[f"broken_at_peak_{mode}"]) / float(r["bonds_broken_at_peak"])
-                     for r in members if float(r["bonds_broken_at_peak"]) > 0]
-            shares.append(f"{100 * statistics.fmean(share):.0f}" if share else "–")
         lines.append(f"| {label} | {test} | {len(members)} | " + " | ".join(cells) + " | " +
-                     " | ".join(zs) + " | " + " / ".join(shares) + " |")
+                     " | ".join(zs) + " | " + mode_shares(members) + " |")
 if not criteria_found:
     lines.append("| not run yet | | | | | | | | | |")
 lines.append("")
@@ -197,13 +202,8 @@ for test in tests:
             cells = [cell(column(group, k), s_, d) for k, _, s_, d, _ in KPIS]
             ratios = ([f"{mean_sd(column(group, k))[0] / mean_sd(column(paired, k))[0]:.2f}"
                        for k, _, _, _, _ in KPIS] if group is members else ["1", "1", "1"])
-            shares = []
-            for mode in ("tension", "compression", "shear"):
-                share = [float(r[f"broken_at_peak_{mode}"]) / float(r["bonds_broken_at_peak"])
-                         for r in group if float(r["bonds_broken_at_peak"]) > 0]
-                shares.append(f"{100 * statistics.fmean(share):.0f}" if share else "–")
             lines.append(f"| {label} | {test} | {len(group)} | " + " | ".join(cells) + " | " +
-                         " | ".join(ratios) + " | " + " / ".join(shares) + " |")
+                         " | ".join(ratios) + " | " + mode_shares(group) + " |")
 if not found_2202:
     lines.append("| not run yet | | | | | | | | | |")
 lines.append("")
