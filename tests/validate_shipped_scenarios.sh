@@ -8,7 +8,8 @@ pelletdem=$1
 src=$2
 failed=0
 count=0
-for f in "$src"/scenarios/*.json "$src"/scenarios/paper/*.json "$src"/scenarios/impact/*.json; do
+for f in "$src"/scenarios/*.json "$src"/scenarios/paper/*.json "$src"/scenarios/impact/*.json \
+  "$src"/scenarios/beds/*.json; do
   count=$((count + 1))
   if ! out=$("$pelletdem" validate "$f" 2>&1); then
     echo "FAILED: $f: $out"

@@ -84,3 +84,45 @@ TEST_CASE("a region with fewer slots than copies is refused", "[copies]") {
     CHECK_THAT(e.rule(), Catch::Matchers::Contains("9 copies do not fit: the region holds 8"));
   }
 }
+
+TEST_CASE("/particles/copies: a bed of a generator's pellet, bonded inside each copy", "[copies]") {
+  auto doc = pelletdem::test::bonded_scenario(nlohmann::json::array(), 1.2);
+  doc["particles"].erase("inline");
+  doc["particles"]["generator"] = {{"model", "cylinder_packing"},
+                                   {"params",
+                                    {{"count", 60},
+                                     {"diameter", 0.002},
+                                     {"length", 0.003},
+                                     {"min_radius", 0.00022},
+                                     {"max_radius", 0.00026},
+                                     {"porosity", 0.55}}}};
+  doc["particles"]["target_mass"] = 1e-5;
+  auto one = pelletdem::test::build(doc);
+  doc["particles"]["copies"] = {{"count", 5}, {"min", {0, 0, 0}}, {"max", {0.02, 0.02, 0.01}}};
+  auto bed = pelletdem::test::build(doc);
+  REQUIRE(bed->particles.size() == 5 * one->particles.size());
+  CHECK(bed->bonds.size() == 5 * one->bonds.size());  // none between copies
+  double mass = 0.0;
+  for (double m : bed->particles.mass) mass += m;
+  CHECK(mass == Approx(5e-5).epsilon(1e-12));  // target_mass is each copy's
+  SECTION("a region too small is refused naming the count") {
+    doc["particles"]["copies"]["count"] = 500;
+    try {
+      pelletdem::test::build(doc);
+      FAIL("built");
+    } catch (const pelletdem::InputError& e) {
+      CHECK(e.pointer() == "/particles/copies/count");
+    }
+  }
+  SECTION("inline spheres are not copied") {
+    auto inline_doc = pelletdem::test::bonded_scenario(
+        nlohmann::json::array({pelletdem::test::sphere(Vec3::Zero(), 1e-3)}), 1.2);
+    inline_doc["particles"]["copies"] = doc["particles"]["copies"];
+    try {
+      pelletdem::test::build(inline_doc);
+      FAIL("built");
+    } catch (const pelletdem::InputError& e) {
+      CHECK(e.pointer() == "/particles/copies");
+    }
+  }
+}

@@ -9,6 +9,7 @@
 #include "pelletdem/neighbor_list.hpp"
 #include "pelletdem/packing_csv.hpp"
 #include "pelletdem/packing_generator.hpp"
+#include "pelletdem/pellet_copies.hpp"
 #include "pelletdem/scenario.hpp"
 #include "pelletdem/spatial_order.hpp"
 #include "pelletdem/timestep.hpp"
@@ -96,7 +97,15 @@ std::vector<Sphere> packed_spheres(const ParticlesDefinition& def, const fs::pat
 ParticleInputs packed_inputs(const ParticlesDefinition& def, const fs::path& base_dir,
                              const PluginRegistry& registry, Index default_material) {
   ParticleInputs in;
-  const std::vector<Sphere> spheres = packed_spheres(def, base_dir, registry, in);
+  std::vector<Sphere> spheres = packed_spheres(def, base_dir, registry, in);
+  if (def.copies > 0) {
+    if (!in.bond_ids.empty())
+      throw InputError("/particles/copies",
+                       "a file's bond list is not copied: give no copies "
+                       "with a LAMMPS file that has Bonds");
+    spheres = copy_pellets(spheres, in.file_ids,
+                           {def.copies, def.copies_min, def.copies_max, def.packing_seed});
+  }
   for (const auto& s : spheres)
     in.inits.push_back(
         ParticleInit{s.position, s.radius, Vec3::Zero(), Vec3::Zero(), default_material, false});
@@ -134,6 +143,8 @@ void add_particles(const ScenarioDefinition& def, const fs::path& base_dir,
     double volume = 0.0;
     for (const auto& init : in.inits)
       volume += 4.0 / 3.0 * kPi * init.radius * init.radius * init.radius;
+    // A bed of copies: the target mass is each copy's (the pellet's), docs/theory.md §5.7.
+    if (def.particles.copies > 0) volume /= static_cast<double>(def.particles.copies);
     sim.materials.set_density(default_material, *def.particles.target_mass / volume);
   }
   sim.particles.reserve(in.inits.size());

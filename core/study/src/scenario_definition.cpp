@@ -59,6 +59,18 @@ ParticlesDefinition particles(const Json& pj, std::uint64_t seed) {
   }
   def.packing_seed = pj.value("packing_seed", seed);
   def.target_mass = optional_number(pj, "target_mass");
+  if (pj.contains("copies")) {
+    if (def.inline_particles())
+      throw InputError("/particles/copies",
+                       "copies a file's or a generator's packing, not inline "
+                       "spheres");
+    const Json& c = pj["copies"];
+    def.copies = c.at("count").get<std::uint64_t>();
+    def.copies_min = vec3(c.at("min"));
+    def.copies_max = vec3(c.at("max"));
+    if (!(def.copies_max.array() > def.copies_min.array()).all())
+      throw InputError("/particles/copies/max", "must exceed min in every coordinate");
+  }
   def.spatial_order = pj.at("spatial_order").get<bool>();
   return def;
 }

@@ -62,6 +62,9 @@ struct ParticlesDefinition {
   std::variant<std::vector<InlineParticle>, PackingFileSource, ModelReference> source;
   std::uint64_t packing_seed = 1;     ///< /particles/packing_seed, else /seed
   std::optional<double> target_mass;  ///< kg: the density follows from the solid volume
+  /// /particles/copies: a bed of copies of the packing (pellet_copies.hpp); count 0: none.
+  std::uint64_t copies = 0;
+  Vec3 copies_min = Vec3::Zero(), copies_max = Vec3::Zero();  ///< m
   bool spatial_order = true;
   const std::vector<InlineParticle>* inline_particles() const {
     return std::get_if<std::vector<InlineParticle>>(&source);
