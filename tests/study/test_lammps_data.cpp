@@ -124,6 +124,8 @@ TEST_CASE("a malformed data file is refused naming the line", "[lammps_data]") {
              Contains("line 18: 7 columns, expected 8"));
   CHECK_THAT(error_of(replaced(kPellet, "10 1 1 1.0 1000 0 0 0", "10 1 1 1.0 1000 0 zero 0")),
              Contains("line 17: y 'zero' is not a number"));
+  CHECK_THAT(error_of(replaced(kPellet, "10 1 1 1.0 1000 0 0 0", "+10 1 1 1.0 1000 0 0 0")),
+             Contains("line 17: atom-ID '+10' is not a positive integer"));  // not a keyword
   CHECK_THAT(error_of(replaced(kPellet, "40 1 1 1.0", "20 1 1 1.0")),
              Contains("atom-ID 20 appears twice"));
   CHECK_THAT(error_of(replaced(kPellet, "3 bonds", "2 bonds")),

@@ -15,9 +15,10 @@ namespace {
 
 /// Steps for `seconds` of wall time; each step sleeps `with_max` or `with_one` microseconds
 /// according to the thread count the governor has set.
-void step_for(ThreadGovernor& g, double seconds, int with_max, int with_one) {
+void step_for(ThreadGovernor& g, double seconds, int with_max, int with_one,
+              std::uint64_t first_step = 0) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  std::uint64_t steps = 0;
+  std::uint64_t steps = first_step;
   while (std::chrono::steady_clock::now() < end) {
     const int us = omp_get_max_threads() > 1 ? with_max : with_one;
     std::this_thread::sleep_for(std::chrono::microseconds(us));
@@ -79,5 +80,14 @@ TEST_CASE("the governor uses at most the cores the process may run on", "[thread
   CHECK(g.max_threads() == omp_get_num_procs());
   CHECK(g.report()["requested"].get<int>() == 1024);
   CHECK(omp_get_max_threads() == omp_get_num_procs());
+  omp_set_num_threads(1);
+}
+
+TEST_CASE("a resumed run's governor counts from the step it resumes at", "[thread_governor]") {
+  if (one_core()) return;
+  ThreadGovernor g(2, true, kFast);
+  step_for(g, 0.07, 400, 100, 1000000);  // busy; resumed at step 10^6
+  CHECK(g.threads() == 1);
+  CHECK(g.report()["single_thread_step_share"].get<double>() > 0.5);
   omp_set_num_threads(1);
 }

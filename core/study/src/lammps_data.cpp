@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/lammps_data.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -32,11 +33,6 @@ bool parse_count(const std::string& s, std::uint64_t& v) {
   const char* end = s.data() + s.size();
   auto [ptr, ec] = std::from_chars(s.data(), end, v);
   return ec == std::errc() && ptr == end;
-}
-
-bool is_number(const std::string& s) {
-  double v = 0.0;
-  return parse_number(s, v);
 }
 
 class Reader {
@@ -91,7 +87,8 @@ LammpsData read_lammps_data(const std::filesystem::path& file, const std::string
     const std::string comment = hash == std::string::npos ? "" : line.substr(hash + 1);
     const auto w = words(line.substr(0, hash));
     if (w.empty()) continue;
-    if (!is_number(w[0])) {  // a section keyword
+    // A section keyword starts with a letter; a data line that does not parse is an error below.
+    if (std::isalpha(static_cast<unsigned char>(w[0][0])) != 0) {
       section = w[0];
       for (std::size_t k = 1; k < w.size(); ++k) section += " " + w[k];
       if (section == "Atoms") {

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <set>
 
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
@@ -53,24 +55,42 @@ std::vector<Sphere> copy_pellets(const std::vector<Sphere>& pellet, std::vector<
   // apart (no bond at any CRM ≤ 3).
   const double slot = pellet_slot(pellet);
   const Vec3 extent = copies.region_max - copies.region_min;
+  // Slots per axis, capped (a box of 2^20 slots a side is more than any bed); counted in double
+  // so their product cannot wrap.
   std::array<std::uint64_t, 3> per_axis{};
-  for (int a = 0; a < 3; ++a)
-    per_axis[static_cast<std::size_t>(a)] =
-        extent[a] >= slot ? static_cast<std::uint64_t>(std::floor(extent[a] / slot)) : 0;
-  const std::uint64_t slots = per_axis[0] * per_axis[1] * per_axis[2];
-  if (slots < copies.count)
+  double slots_d = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    const double fit = extent[a] >= slot ? std::min(std::floor(extent[a] / slot), 1048576.0) : 0.0;
+    per_axis[static_cast<std::size_t>(a)] = static_cast<std::uint64_t>(fit);
+    slots_d *= fit;
+  }
+  const auto slots = static_cast<std::uint64_t>(slots_d);
+  if (slots_d < static_cast<double>(copies.count))
     throw InputError("/particles/copies/count",
                      std::to_string(copies.count) + " copies do not fit: the region holds " +
                          std::to_string(slots) + " slots of " + format_number(slot) +
                          " m (twice the pellet's reach plus four largest radii)");
-  std::vector<std::uint64_t> order(slots);
-  std::iota(order.begin(), order.end(), std::uint64_t{0});
   Rng rng(copies.seed);
-  for (std::size_t k = order.size(); k > 1; --k) {  // Fisher-Yates, seeded
-    const auto j = static_cast<std::size_t>(rng.uniform() * static_cast<double>(k));
-    std::swap(order[k - 1], order[std::min(j, k - 1)]);
+  std::vector<std::uint64_t> order;  // the slots the copies take, in copy order
+  if (slots <= 4 * copies.count) {   // a seeded Fisher-Yates shuffle of every slot
+    order.resize(slots);
+    std::iota(order.begin(), order.end(), std::uint64_t{0});
+    for (std::size_t k = order.size(); k > 1; --k) {
+      const auto j = static_cast<std::size_t>(rng.uniform() * static_cast<double>(k));
+      std::swap(order[k - 1], order[std::min(j, k - 1)]);
+    }
+  } else {  // many more slots than copies: distinct slots drawn by rejection
+    std::set<std::uint64_t> taken;
+    while (order.size() < copies.count) {
+      const auto s = std::min(static_cast<std::uint64_t>(rng.uniform() * slots_d), slots - 1);
+      if (taken.insert(s).second) order.push_back(s);
+    }
   }
-  const std::uint64_t id_stride = *std::max_element(ids.begin(), ids.end()) + 1;
+  const std::uint64_t max_id = *std::max_element(ids.begin(), ids.end());
+  if (max_id >= std::numeric_limits<std::uint64_t>::max() / (copies.count + 1))
+    throw InputError("/particles/copies/count",
+                     "the copies' ids (copy · (largest id + 1) + id) would overflow 64 bits");
+  const std::uint64_t id_stride = max_id + 1;
   std::vector<Sphere> out;
   std::vector<std::uint64_t> out_ids;
   out.reserve(n * copies.count);

@@ -32,6 +32,10 @@ void ThreadGovernor::begin(Phase phase, std::uint64_t steps, Clock::time_point n
 }
 
 void ThreadGovernor::after_step(std::uint64_t steps) {
+  if (!started_) {  // a resumed run starts at a large step count: count from here
+    started_ = true;
+    last_steps_ = steps_since_ = steps > 0 ? steps - 1 : 0;
+  }
   const std::uint64_t done = steps > last_steps_ ? steps - last_steps_ : 0;
   last_steps_ = steps;
   all_steps_ += done;

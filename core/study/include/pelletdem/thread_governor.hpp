@@ -49,6 +49,7 @@ class ThreadGovernor {
   int current_;
   Phase phase_ = Phase::timing_max;
   Clock::time_point since_;
+  bool started_ = false;
   std::uint64_t steps_since_ = 0;
   std::uint64_t last_steps_ = 0;
   double rate_max_ = 0.0;
