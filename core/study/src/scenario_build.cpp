@@ -154,6 +154,10 @@ void add_particles(const ScenarioDefinition& def, const fs::path& base_dir,
     sim.particles.id.back() = in.file_ids.empty() ? k : in.file_ids[k];
   }
   if (def.bond && def.bond->bonds_from_file) {
+    if (in.bond_ids.empty())
+      throw InputError("/bond/bonds_from_file",
+                       "the particles file lists no bonds (no Bonds "
+                       "section, or an empty one)");
     sim.bond_creation.pairs_by_id = std::move(in.bond_ids);
     sim.bond_creation.from_pairs = true;
   }
