@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "test_support.hpp"
 
+#include <pelletdem/error.hpp>
+
 namespace pelletdem::test {
 
 PluginRegistry& builtin_registry() {
@@ -69,6 +71,15 @@ void add_steel_plates(nlohmann::json& doc) {
 std::unique_ptr<Simulation> build(const nlohmann::json& doc) {
   auto scenario = load_scenario(doc, ".", builtin_registry());
   return build_simulation(scenario, builtin_registry());
+}
+
+std::string input_error_pointer(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.pointer();
+  }
+  return "<no error>";
 }
 
 }  // namespace pelletdem::test

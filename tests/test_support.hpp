@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <functional>
 /// Shared helpers for the tests: a registry with the built-in plugins and a
 /// minimal valid scenario document to modify.
 #include <nlohmann/json.hpp>
@@ -46,6 +47,9 @@ void add_steel_plates(nlohmann::json& doc);
 
 /// Validates and builds a simulation from a document.
 std::unique_ptr<Simulation> build(const nlohmann::json& doc);
+
+/// The pointer of the InputError that `f` throws, or "<no error>".
+std::string input_error_pointer(const std::function<void()>& f);
 
 /// Inline sphere entry.
 nlohmann::json sphere(const Vec3& x, double r, const Vec3& v = Vec3::Zero(),

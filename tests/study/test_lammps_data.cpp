@@ -153,31 +153,19 @@ TEST_CASE("bonds_from_file bonds exactly the file's pairs", "[lammps_data]") {
 
   SECTION("it needs a LAMMPS file") {
     doc["particles"]["file"]["format"] = "csv";
-    try {
-      pelletdem::test::build(doc);
-      FAIL("built");
-    } catch (const pelletdem::InputError& e) {
-      CHECK(std::string(e.pointer()) == "/bond/bonds_from_file");
-    }
+    CHECK(pelletdem::test::input_error_pointer([&] { pelletdem::test::build(doc); }) ==
+          "/bond/bonds_from_file");
   }
   SECTION("and a file that lists bonds") {
     std::string no_bonds = kPellet.substr(0, kPellet.find("Bonds\n"));
     no_bonds = replaced(no_bonds, "3 bonds", "0 bonds");
     doc["particles"]["file"]["path"] = write("no_bonds.data", no_bonds).string();
-    try {
-      pelletdem::test::build(doc);
-      FAIL("built");
-    } catch (const pelletdem::InputError& e) {
-      CHECK(std::string(e.pointer()) == "/bond/bonds_from_file");
-    }
+    CHECK(pelletdem::test::input_error_pointer([&] { pelletdem::test::build(doc); }) ==
+          "/bond/bonds_from_file");
   }
   SECTION("and no CRM beside it") {
     doc["bond"]["contact_radius_multiplier"] = 1.2;
-    try {
-      pelletdem::test::build(doc);
-      FAIL("built");
-    } catch (const pelletdem::InputError& e) {
-      CHECK_THAT(std::string(e.pointer()), Contains("/bond"));
-    }
+    CHECK(pelletdem::test::input_error_pointer([&] { pelletdem::test::build(doc); }) ==
+          "/bond/contact_radius_multiplier");
   }
 }

@@ -18,6 +18,7 @@
 
 using namespace pelletdem;
 namespace fs = std::filesystem;
+using pelletdem::test::input_error_pointer;
 
 namespace {
 
@@ -39,15 +40,6 @@ std::string read_text(const fs::path& file) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::string input_error_pointer(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.pointer();
-  }
-  return "<no error>";
 }
 
 }  // namespace

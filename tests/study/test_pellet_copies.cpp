@@ -107,22 +107,14 @@ TEST_CASE("/particles/copies: a bed of a generator's pellet, bonded inside each 
   CHECK(mass == Approx(5e-5).epsilon(1e-12));  // target_mass is each copy's
   SECTION("a region too small is refused naming the count") {
     doc["particles"]["copies"]["count"] = 500;
-    try {
-      pelletdem::test::build(doc);
-      FAIL("built");
-    } catch (const pelletdem::InputError& e) {
-      CHECK(e.pointer() == "/particles/copies/count");
-    }
+    CHECK(pelletdem::test::input_error_pointer([&] { pelletdem::test::build(doc); }) ==
+          "/particles/copies/count");
   }
   SECTION("inline spheres are not copied") {
     auto inline_doc = pelletdem::test::bonded_scenario(
         nlohmann::json::array({pelletdem::test::sphere(Vec3::Zero(), 1e-3)}), 1.2);
     inline_doc["particles"]["copies"] = doc["particles"]["copies"];
-    try {
-      pelletdem::test::build(inline_doc);
-      FAIL("built");
-    } catch (const pelletdem::InputError& e) {
-      CHECK(e.pointer() == "/particles/copies");
-    }
+    CHECK(pelletdem::test::input_error_pointer([&] { pelletdem::test::build(inline_doc); }) ==
+          "/particles/copies");
   }
 }
