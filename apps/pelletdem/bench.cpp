@@ -93,17 +93,11 @@ Json bed_of_pellets(Json pellet_doc, std::uint64_t pellets, const std::string& b
   const double slot = pellet_slot(pellet);
   const auto side = static_cast<std::uint64_t>(std::ceil(std::cbrt(static_cast<double>(pellets))));
   const double width = slot * static_cast<double>(side) * (1.0 + 1e-9);
-  std::vector<std::uint64_t> ids;
-  const auto bed =
-      copy_pellets(pellet, ids, {pellets, Vec3::Zero(), Vec3::Constant(width), std::uint64_t{1}});
-  Json spheres = Json::array();
-  for (const Sphere& s : bed)
-    spheres.push_back(
-        {{"position", {s.position.x(), s.position.y(), s.position.z()}}, {"radius", s.radius}});
+  // The bed is the scenario's own /particles/copies (pellet_copies.hpp), as a user writes it.
   Json doc = pellet_doc;
   doc["name"] = "bed_of_" + std::to_string(pellets) + "_pellets";
-  doc["materials"]["tmw"]["density"] = sim->materials[sim->particles.material[0]].density;
-  doc["particles"] = {{"material", "tmw"}, {"inline", spheres}};
+  doc["particles"]["copies"] = {
+      {"count", pellets}, {"min", {0.0, 0.0, 0.0}}, {"max", {width, width, width}}};
   doc["gravity"] = {0.0, 0.0, -9.81};
   doc["protocol"] = {{"type", "free"}};
   doc["stop"] = {{"end_time", 10.0}};
