@@ -65,7 +65,7 @@ for code, e in experiments.items():
         "realisations": {"seeds": [1, 2, 3]},
         "screening": {"points": 0},
         "optimizer": {"algorithm": "bobyqa", "max_evaluations": 12, "initial_step": 0.15,
-                      "xtol": 0.02, "stop_objective": 0.1},
+                      "xtol": 0.02, "stop_objective": 0.1, "stop_max_abs_z": 1.0},
     }
     path = root / "scenarios" / "calibration" / f"{name}.json"
     path.write_text(json.dumps(doc, indent=2) + "\n")

@@ -159,4 +159,28 @@ cmp <(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['parameter
     <(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['parameters'])" "$work/cal_int/calibration.json") ||
   fail "the resumed calibration differs from the uninterrupted one"
 
+# (g) stop_max_abs_z ends the optimiser at its first evaluation inside the band (|z| <= 1:
+# E within 300 +- 15 MPa), from the start point without screening.
+python3 - "$fixtures" "$work/band_calibration.json" <<'EOF'
+import json, os, sys
+c = json.load(open(os.path.join(sys.argv[1], "block_calibration.json")))
+c["tests"]["uniaxial"] = os.path.join(sys.argv[1], "cubic_block_uniaxial.json")
+c["screening"] = {"points": 0}
+c["optimizer"]["stop_max_abs_z"] = 1.0
+json.dump(c, open(sys.argv[2], "w"))
+EOF
+"$pelletdem" calibrate "$work/band_calibration.json" --out "$work/cal_band" --jobs 2 >"$work/cal_band.log" 2>&1 ||
+  fail "calibrate with stop_max_abs_z exited with $?: $(tail -5 "$work/cal_band.log")"
+python3 - "$work/cal_band" "$work/cal" <<'EOF' || fail "stop_max_abs_z result: $(cat "$work/cal_band/calibration.json")"
+import csv, json, os, sys
+c = json.load(open(os.path.join(sys.argv[1], "calibration.json")))
+z = [float(r["max_abs_z"]) for r in csv.DictReader(open(os.path.join(sys.argv[1], "history.csv")))]
+print(f"stop_max_abs_z: {len(z)} evaluations, max |z| {z}, stop: {c['optimizer_stop']}")
+assert c["optimizer_stop"] == "every KPI mean within stop_max_abs_z sigma", c["optimizer_stop"]
+assert z[-1] <= 1.0 and all(v > 1.0 for v in z[:-1]), z  # stopped at the first one inside
+assert c["every_kpi_within_1_sigma"] is True
+full = json.load(open(os.path.join(sys.argv[2], "calibration.json")))
+assert len(z) < full["evaluations"], (len(z), full["evaluations"])
+EOF
+
 echo "sweep_cli: all checks passed"

@@ -232,12 +232,18 @@ class Calibrator {
     opt.set_min_objective(
         [](unsigned n, const double* u, double*, void* data) {
           auto* c = static_cast<Context*>(data);
+          Evaluation e;
           try {
-            return c->self->evaluate_point(std::vector<double>(u, u + n), "optimizer").objective;
+            e = c->self->evaluate_point(std::vector<double>(u, u + n), "optimizer");
           } catch (...) {
             *c->failure = std::current_exception();
             throw nlopt::forced_stop();
           }
+          if (c->self->inside_stop_band(e)) {
+            c->self->stopped_inside_band_ = true;
+            throw nlopt::forced_stop();
+          }
+          return e.objective;
         },
         &context);
     double f = 0.0;
@@ -248,15 +254,26 @@ class Calibrator {
       stop_reason_ = "nlopt: roundoff limited";
     } catch (const std::exception& e) {
       if (failure) std::rethrow_exception(failure);
-      stop_reason_ = std::string("nlopt: ") + e.what();
+      stop_reason_ = stopped_inside_band_ ? "every KPI mean within stop_max_abs_z sigma"
+                                          : std::string("nlopt: ") + e.what();
     }
     if (failure) std::rethrow_exception(failure);
   }
 
+  /// Whether every KPI mean of a complete evaluation lies within the optimizer's stop band
+  /// (stop_max_abs_z experimental standard deviations of its target; never when it is 0).
+  bool inside_stop_band(const Evaluation& e) const {
+    return spec_.stop_max_abs_z > 0 && e.unfinished == 0 && e.max_abs_z <= spec_.stop_max_abs_z;
+  }
+
+  /// The evaluation reported as the result: the lowest objective among those inside the stop
+  /// band when any is, else the lowest objective.
   std::size_t best() const {
     std::size_t b = 0;
-    for (std::size_t i = 1; i < history_.size(); ++i)
-      if (history_[i].objective < history_[b].objective) b = i;
+    for (std::size_t i = 1; i < history_.size(); ++i) {
+      const bool in_i = inside_stop_band(history_[i]), in_b = inside_stop_band(history_[b]);
+      if ((in_i && !in_b) || (in_i == in_b && history_[i].objective < history_[b].objective)) b = i;
+    }
     return b;
   }
 
@@ -457,6 +474,7 @@ class Calibrator {
   std::vector<Evaluation> history_;
   std::vector<std::vector<double>> screening_unit_;
   std::string stop_reason_ = "screening only";
+  bool stopped_inside_band_ = false;
 };
 
 }  // namespace

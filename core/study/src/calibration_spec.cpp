@@ -84,6 +84,7 @@ CalibrationSpec load_calibration_file(const fs::path& file, PluginRegistry& regi
   spec.initial_step = o["initial_step"].get<double>();
   spec.xtol = o["xtol"].get<double>();
   spec.stop_objective = o["stop_objective"].get<double>();
+  spec.stop_max_abs_z = o["stop_max_abs_z"].get<double>();
   // A factor becomes one absolute value per pointer in calibration.json: the tests' base values
   // must agree.
   for (std::size_t j = 0; j < spec.parameters.size(); ++j) {

@@ -38,6 +38,7 @@ struct CalibrationSpec {
   std::string algorithm;
   std::size_t max_evaluations = 0;
   double initial_step = 0.15, xtol = 0.01, stop_objective = 0.0;
+  double stop_max_abs_z = 0.0;  ///< stop once every KPI mean is within this many sigma (0: off)
   nlohmann::json document;
 };
 
