@@ -3,10 +3,13 @@
 // by more than any bond reaches, rotations are uniform, the seed decides everything, and a
 // region too small is refused naming the count; in a scenario the copies bond inside themselves
 // only.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <pelletdem/error.hpp>
 #include <pelletdem/pellet_copies.hpp>
+#include <pelletdem/spatial_order.hpp>
+#include <set>
 
 #include "test_support.hpp"
 
@@ -50,6 +53,36 @@ TEST_CASE("each copy is its pellet turned rigidly, and copies stay apart", "[cop
         closest = std::min(
             closest, (bed[a].position - bed[b].position).norm() - bed[a].radius - bed[b].radius);
   CHECK(closest >= 4.0 * 1e-3 * (1.0 - 1e-12));  // four largest radii
+}
+
+TEST_CASE("a bed is stored pellet by pellet, not in one whole-bed Morton order", "[copies]") {
+  // A rod of 12 spheres, like a pellet many cells long: whole-bed Morton cells cut through it.
+  std::vector<Sphere> rod;
+  for (int i = 0; i < 12; ++i) rod.push_back({Vec3(1.9e-3 * i, 0, 0), 1e-3});
+  std::vector<std::uint64_t> ids;
+  const auto bed = pelletdem::copy_pellets(rod, ids, box(64, 0.12));
+  const std::size_t n = rod.size();
+  // How many memory blocks of n spheres hold more than one copy under an order.
+  const auto mixed_blocks = [&](const std::vector<std::size_t>& order) {
+    std::size_t mixed = 0;
+    for (std::size_t b = 0; b < 64; ++b)
+      for (std::size_t i = b * n + 1; i < (b + 1) * n; ++i)
+        if (order[i] / n != order[b * n] / n) {
+          ++mixed;
+          break;
+        }
+    return mixed;
+  };
+  const std::vector<std::size_t> order = pelletdem::bed_order(rod, bed);
+  REQUIRE(order.size() == bed.size());
+  std::vector<std::size_t> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) REQUIRE(sorted[i] == i);  // a permutation
+  CHECK(mixed_blocks(order) == 0);
+  // The case discriminates: the whole bed in one Morton order splits copies.
+  std::vector<Vec3> positions;
+  for (const auto& s : bed) positions.push_back(s.position);
+  CHECK(mixed_blocks(pelletdem::spatial_order(positions, 2e-3)) > 0);
 }
 
 TEST_CASE("copies are turned uniformly at random, by the seed alone", "[copies]") {
@@ -98,13 +131,26 @@ TEST_CASE("/particles/copies: a bed of a generator's pellet, bonded inside each 
                                      {"porosity", 0.55}}}};
   doc["particles"]["target_mass"] = 1e-5;
   auto one = pelletdem::test::build(doc);
-  doc["particles"]["copies"] = {{"count", 5}, {"min", {0, 0, 0}}, {"max", {0.02, 0.02, 0.01}}};
+  constexpr std::size_t kCopies = 20;  // of 32 slots
+  doc["particles"]["copies"] = {
+      {"count", kCopies}, {"min", {0, 0, 0}}, {"max", {0.02, 0.02, 0.01}}};
   auto bed = pelletdem::test::build(doc);
-  REQUIRE(bed->particles.size() == 5 * one->particles.size());
-  CHECK(bed->bonds.size() == 5 * one->bonds.size());  // none between copies
+  REQUIRE(bed->particles.size() == kCopies * one->particles.size());
+  CHECK(bed->bonds.size() == kCopies * one->bonds.size());  // none between copies
   double mass = 0.0;
   for (double m : bed->particles.mass) mass += m;
-  CHECK(mass == Approx(5e-5).epsilon(1e-12));  // target_mass is each copy's
+  CHECK(mass == Approx(kCopies * 1e-5).epsilon(1e-12));  // target_mass is each copy's
+  // Memory order is pellet by pellet: each block of n spheres is one copy (id / n), each copy
+  // once.
+  const std::size_t n = one->particles.size();
+  std::set<std::uint64_t> blocks;
+  for (std::size_t c = 0; c < kCopies; ++c) {
+    std::set<std::uint64_t> in_block;
+    for (std::size_t i = c * n; i < (c + 1) * n; ++i) in_block.insert(bed->particles.id[i] / n);
+    CHECK(in_block.size() == 1);
+    blocks.insert(*in_block.begin());
+  }
+  CHECK(blocks.size() == kCopies);
   SECTION("a region too small is refused naming the count") {
     doc["particles"]["copies"]["count"] = 500;
     CHECK(pelletdem::test::input_error_pointer([&] { pelletdem::test::build(doc); }) ==

@@ -7,10 +7,12 @@
 #include <limits>
 #include <numeric>
 #include <set>
+#include <stdexcept>
 
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
 #include "pelletdem/random.hpp"
+#include "pelletdem/spatial_order.hpp"
 
 namespace pelletdem {
 namespace {
@@ -109,6 +111,31 @@ std::vector<Sphere> copy_pellets(const std::vector<Sphere>& pellet, std::vector<
   }
   ids = std::move(out_ids);
   return out;
+}
+
+std::vector<std::size_t> bed_order(const std::vector<Sphere>& pellet,
+                                   const std::vector<Sphere>& bed) {
+  const std::size_t n = pellet.size();
+  if (n == 0 || bed.size() % n != 0)
+    throw std::logic_error("bed_order: the bed is not whole copies of the pellet");
+  const std::size_t count = bed.size() / n;
+  std::vector<Vec3> positions(n);
+  double r_max = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    positions[j] = pellet[j].position;
+    r_max = std::max(r_max, pellet[j].radius);
+  }
+  const std::vector<std::size_t> within = spatial_order(positions, 2.0 * r_max);
+  std::vector<Vec3> centres(count, Vec3::Zero());
+  for (std::size_t k = 0; k < count; ++k) {
+    for (std::size_t j = 0; j < n; ++j) centres[k] += bed[k * n + j].position;
+    centres[k] /= static_cast<double>(n);
+  }
+  std::vector<std::size_t> order;
+  order.reserve(bed.size());
+  for (const std::size_t k : spatial_order(centres, pellet_slot(pellet)))
+    for (const std::size_t j : within) order.push_back(k * n + j);
+  return order;
 }
 
 }  // namespace pelletdem

@@ -98,18 +98,22 @@ ParticleInputs packed_inputs(const ParticlesDefinition& def, const fs::path& bas
                              const PluginRegistry& registry, Index default_material) {
   ParticleInputs in;
   std::vector<Sphere> spheres = packed_spheres(def, base_dir, registry, in);
+  std::vector<Sphere> pellet;  // the copied pellet, for a bed's pellet-by-pellet order
   if (def.copies > 0) {
     if (!in.bond_ids.empty())
       throw InputError("/particles/copies",
                        "a file's bond list is not copied: give no copies "
                        "with a LAMMPS file that has Bonds");
+    pellet = spheres;
     spheres = copy_pellets(spheres, in.file_ids,
                            {def.copies, def.copies_min, def.copies_max, def.packing_seed});
   }
   for (const auto& s : spheres)
     in.inits.push_back(
         ParticleInit{s.position, s.radius, Vec3::Zero(), Vec3::Zero(), default_material, false});
-  if (def.spatial_order) {
+  if (def.spatial_order && def.copies > 0) {
+    in.order = bed_order(pellet, spheres);
+  } else if (def.spatial_order) {
     std::vector<Vec3> positions;
     double r_max = 0.0;
     for (const auto& s : spheres) {

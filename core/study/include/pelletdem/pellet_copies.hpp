@@ -29,4 +29,12 @@ double pellet_slot(const std::vector<Sphere>& pellet);
 std::vector<Sphere> copy_pellets(const std::vector<Sphere>& pellet, std::vector<std::uint64_t>& ids,
                                  const PelletCopies& copies);
 
+/// The memory order of a bed of `copy_pellets` output: pellet by pellet, each copy's spheres kept
+/// together in the pellet's own Morton order (cells of 2·r_max), the copies visited in Morton
+/// order of their centroids (cells of one slot). A whole-bed Morton order interleaves the copies
+/// and splits every pellet's bonds over the bed's memory (docs/performance.md, "Beds of
+/// pellets"). Returns a permutation of [0, bed.size()).
+std::vector<std::size_t> bed_order(const std::vector<Sphere>& pellet,
+                                   const std::vector<Sphere>& bed);
+
 }  // namespace pelletdem
