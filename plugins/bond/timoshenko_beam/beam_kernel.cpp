@@ -125,7 +125,6 @@ template <BendingMoment kMoment>
   double* const __restrict e1c = col(kE1);
   double* const __restrict e2c = col(kE2);
   double* const __restrict fc = col(kF);
-  double* const __restrict uc = col(kU);
   const double* const __restrict l0c = col(kL0);
   const double* const __restrict rbc = col(kRb);
   const double* const __restrict ltc = col(kLimitT);
@@ -229,16 +228,11 @@ template <BendingMoment kMoment>
       double kdu[12];
       stiffness_times(stiffness, du, kdu);
 
-      double f[12], u[12];
+      double f[12];
 #pragma GCC unroll 12
-      for (int c = 0; c < 12; ++c) {
-        f[c] = fc[c * n_b + b] - kdu[c];
-        u[c] = uc[c * n_b + b] + du[c];
-      }
-      const double stretch = length - l0c[b];
-      f[0] = select_bits(total_form, ka * stretch, f[0]);
+      for (int c = 0; c < 12; ++c) f[c] = fc[c * n_b + b] - kdu[c];
+      f[0] = select_bits(total_form, ka * (length - l0c[b]), f[0]);
       f[6] = select_bits(total_form, -f[0], f[6]);
-      u[6] = select_bits(total_form, u[0] + stretch, u[6]);
 
       // Stresses and break flags (docs/theory.md §3.5).
       const auto [sigma_t, sigma_c, tau] = beam_stresses<kMoment>(f, rbc[b], shear_factor);
@@ -250,10 +244,7 @@ template <BendingMoment kMoment>
 
       // Broken bonds keep their state.
 #pragma GCC unroll 12
-      for (int c = 0; c < 12; ++c) {
-        fc[c * n_b + b] = blend(live, f[c], fc[c * n_b + b]);
-        uc[c * n_b + b] = blend(live, u[c], uc[c * n_b + b]);
-      }
+      for (int c = 0; c < 12; ++c) fc[c * n_b + b] = blend(live, f[c], fc[c * n_b + b]);
       rt[b] = blend(live, sigma_t / lim_t, rt[b]);
       rc[b] = blend(live, sigma_c / lim_c, rc[b]);
       rs[b] = blend(live, tau / lim_s, rs[b]);

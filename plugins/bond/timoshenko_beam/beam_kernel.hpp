@@ -15,20 +15,20 @@ namespace pelletdem::timoshenko_beam {
 enum Column : std::size_t {
   kE1 = 0,  // bond axis of the previous step (3)
   kE2 = 3,  // second frame vector (3); e3 = e1 × e2
-  kF = 6,   // accumulated loads on the particles, local [F_α M_α F_β M_β] (12)
-  kU = 18,  // accumulated local deformation (12), for the stored energy
-  kL0 = 30,
-  kRb = 31,
-  kLimitT = 32,
-  kLimitC = 33,
-  kLimitS = 34,
-  kKAxial = 35,
-  kKShear = 36,
-  kKCoupling = 37,
-  kKTorsion = 38,
-  kKNear = 39,
-  kKFar = 40,
-  kColumns = 41
+  kF = 6,   // accumulated loads on the particles, local [F_α M_α F_β M_β] (12); f = −K·u, so
+            // they also give the stored energy (beam_law.hpp, strain_energy_of_loads)
+  kL0 = 18,
+  kRb = 19,
+  kLimitT = 20,
+  kLimitC = 21,
+  kLimitS = 22,
+  kKAxial = 23,
+  kKShear = 24,
+  kKCoupling = 25,
+  kKTorsion = 26,
+  kKNear = 27,
+  kKFar = 28,
+  kColumns = 29
 };
 
 /// Everything one kernel call reads and writes. Particle arrays are xyz-interleaved

@@ -56,6 +56,22 @@ struct BeamStiffness {
   out[11] = k2z + k.bend_far * u[5] + k.bend_near * u[11];
 }
 
+/// The strain energy ½ uᵀK u of a bond whose accumulated loads on the particles are f = −K·u,
+/// from f alone (the deformation is not stored): K is singular only in the six rigid-body modes,
+/// so u may be taken with end α held (d_α = θ_α = 0), and the energy is ½ f_βᵀ K_β⁻¹ f_β with
+/// K_β the 6×6 block of end β, which splits into axial, torsion and the two bending planes:
+///   ½ [ F_x²/k_a + M_x²/k_t + (k_n F_y² + 2 k_c F_y M_z + k_s M_z²)/det
+///       + (k_n F_z² − 2 k_c F_z M_y + k_s M_y²)/det ],   det = k_s k_n − k_c² = 12k²/(L0²(1+Φ))
+/// with F = f[6..8], M = f[9..11] (docs/theory.md §3.3).
+inline double strain_energy_of_loads(const BeamStiffness& k, const double* f) {
+  const double det = k.shear * k.bend_near - k.coupling * k.coupling;
+  const double fy = f[7], fz = f[8], mx = f[9], my = f[10], mz = f[11];
+  return 0.5 * (f[6] * f[6] / k.axial + mx * mx / k.torsion +
+                (k.bend_near * (fy * fy + fz * fz) + 2.0 * k.coupling * (fy * mz - fz * my) +
+                 k.shear * (my * my + mz * mz)) /
+                    det);
+}
+
 /// Which bending moment enters the failure stress.
 enum class BendingMoment : std::uint8_t { larger_end, mean_of_ends, mid_span };
 

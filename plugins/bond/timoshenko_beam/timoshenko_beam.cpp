@@ -260,13 +260,12 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
     const Vec12 f = column_block(s, kF, b);
     const BeamStresses st =
         beam_stresses(f.data(), s(kRb, b), params_.moment, params_.shear_stress_factor);
-    const Vec12 u = column_block(s, kU, b);
     BreakEvent e;
     e.bond = b;
     e.modes = static_cast<std::uint8_t>(broke_now_[b]);
     e.measure = {st.sigma_t, st.sigma_c, st.tau};
     e.limit = {s(kLimitT, b), s(kLimitC, b), s(kLimitS, b)};
-    e.released_energy = 0.5 * u.dot(apply_stiffness(load_stiffness(s, b), u));
+    e.released_energy = strain_energy_of_loads(load_stiffness(s, b), f.data());
     breaks.push_back(e);
   }
 }
@@ -276,8 +275,8 @@ double TimoshenkoBeam::strain_energy(const BondStore& bonds) const {
   double energy = 0.0;
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (!bonds.intact()[b]) continue;
-    const Vec12 u = column_block(s, kU, b);
-    energy += 0.5 * u.dot(apply_stiffness(load_stiffness(s, b), u));
+    const Vec12 f = column_block(s, kF, b);
+    energy += strain_energy_of_loads(load_stiffness(s, b), f.data());
   }
   return energy;
 }

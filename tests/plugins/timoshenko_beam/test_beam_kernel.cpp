@@ -67,10 +67,7 @@ struct KernelCase {
         at(kE1 + a, b) = e1[a];
         at(kE2 + a, b) = e2[a] / n2;
       }
-      for (std::size_t c = 0; c < 12; ++c) {
-        at(kF + c, b) = u(-1.0, 1.0) * (c % 6 < 3 ? 1.0 : 1e-4);
-        at(kU + c, b) = u(-1e-6, 1e-6);
-      }
+      for (std::size_t c = 0; c < 12; ++c) at(kF + c, b) = u(-1.0, 1.0) * (c % 6 < 3 ? 1.0 : 1e-4);
       at(kL0, b) = len * (1.0 + u(-1e-3, 1e-3));
       at(kRb, b) = u(0.1e-3, 0.3e-3);
       at(kLimitT, b) = u(1e6, 60e6);
@@ -184,4 +181,32 @@ TEST_CASE("The bond kernel is bit-identical on every instruction set and for any
   check_kernel_identity(BendingMoment::larger_end, 1.0);
   check_kernel_identity(BendingMoment::mean_of_ends, 4.0 / 3.0);
   check_kernel_identity(BendingMoment::mid_span, 1.0);
+}
+
+TEST_CASE("The stored energy from the loads alone equals 1/2 u^T K u", "[bond][energy]") {
+  // A physical beam (E_b 1 GPa, nu_b 0.3, r_b 0.1 mm, L0 0.3 mm, f_s 10/9: Phi = 1.04) and
+  // random deformations, including rigid-body parts that load nothing.
+  const double e_b = 1e9, nu = 0.3, r_b = 1e-4, length = 3e-4;
+  const double area = kPi * r_b * r_b, inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
+  const double g_b = e_b / (2.0 * (1.0 + nu)), kb = e_b * inertia / length;
+  const double phi = 12.0 * e_b * inertia * (10.0 / 9.0) / (g_b * area * length * length);
+  const BeamStiffness k{e_b * area / length,
+                        12.0 * kb / (length * length * (1.0 + phi)),
+                        6.0 * kb / (length * (1.0 + phi)),
+                        kb / (1.0 + nu),
+                        kb * (4.0 + phi) / (1.0 + phi),
+                        kb * (2.0 - phi) / (1.0 + phi)};
+  Rng rng(17);
+  for (int trial = 0; trial < 200; ++trial) {
+    double u[12], ku[12], f[12];
+    for (int c = 0; c < 12; ++c) u[c] = rng.uniform(-1e-6, 1e-6) * (c % 6 < 3 ? 1.0 : 1e3);
+    stiffness_times(k, u, ku);
+    double energy = 0.0;
+    for (int c = 0; c < 12; ++c) {
+      f[c] = -ku[c];
+      energy += 0.5 * u[c] * ku[c];
+    }
+    REQUIRE(energy > 0.0);
+    CHECK(strain_energy_of_loads(k, f) == Approx(energy).epsilon(1e-10));
+  }
 }
