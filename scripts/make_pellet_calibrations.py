@@ -23,10 +23,6 @@ def mean_of_tests(e, key):
     return 0.5 * (e["uniaxial"][key][0] + e["diametrical"][key][0])
 
 
-def clamp(v, lo, hi):
-    return min(max(v, lo), hi)
-
-
 overrides = {k: v for k, v in tmw["parameters"].items() if not k.startswith("/particles/")}
 for code, e in experiments.items():
     if code == "TMW":
@@ -49,13 +45,17 @@ for code, e in experiments.items():
                       round(tmw_mass * e["density_kg_m3"][0] / tmw_density, 9)},
         "targets": {"file": "../../data/paper_tables.json", "pellet": code},
         "kpis": ["peak_stress", "strain_at_peak", "youngs_modulus"],
+        # E and the strengths on a log scale from a third to three times the start, so the
+        # start sits mid-range (BOBYQA's first step must fit between it and the bounds).
         "parameters": [
             {"name": "bond_E_factor", "multiply": ["/bond/params/youngs_modulus"],
-             "min": 0.2, "max": 3.0, "start": round(clamp(e_factor, 0.2, 3.0), 3)},
+             "min": round(e_factor / 3, 4), "max": round(e_factor * 3, 4),
+             "start": round(e_factor, 4), "scale": "log"},
             {"name": "strength_factor",
              "multiply": ["/bond/params/tensile_strength", "/bond/params/compressive_strength",
                           "/bond/params/shear_strength"],
-             "min": 0.3, "max": 3.0, "start": round(clamp(s_factor, 0.3, 3.0), 3)},
+             "min": round(s_factor / 3, 4), "max": round(s_factor * 3, 4),
+             "start": round(s_factor, 4), "scale": "log"},
             {"name": "cov_factor",
              "multiply": ["/bond/params/tensile_cov", "/bond/params/compressive_cov",
                           "/bond/params/shear_cov"],

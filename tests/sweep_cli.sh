@@ -183,4 +183,25 @@ full = json.load(open(os.path.join(sys.argv[2], "calibration.json")))
 assert len(z) < full["evaluations"], (len(z), full["evaluations"])
 EOF
 
+# (h) A start closer to a bound than the first step stays the first evaluation (BOBYQA would
+# move it): start 1.2e8 Pa in [1e8, 1e9] on a log scale, 0.079 of the range from the bound.
+python3 - "$fixtures" "$work/near_bound.json" <<'EOF'
+import json, os, sys
+c = json.load(open(os.path.join(sys.argv[1], "block_calibration.json")))
+c["tests"]["uniaxial"] = os.path.join(sys.argv[1], "cubic_block_uniaxial.json")
+c["screening"] = {"points": 0}
+c["parameters"][0]["start"] = 1.2e8
+c["optimizer"]["max_evaluations"] = 1
+json.dump(c, open(sys.argv[2], "w"))
+EOF
+"$pelletdem" calibrate "$work/near_bound.json" --out "$work/cal_near" --jobs 1 >"$work/cal_near.log" 2>&1 ||
+  fail "calibrate with a start near a bound exited with $?: $(tail -5 "$work/cal_near.log")"
+python3 - "$work/cal_near" <<'EOF' || fail "start near a bound: $(cat "$work/cal_near/history.csv")"
+import csv, os, sys
+rows = list(csv.DictReader(open(os.path.join(sys.argv[1], "history.csv"))))
+assert abs(float(rows[0]["bond_E_Pa"]) / 1.2e8 - 1) < 1e-6, rows[0]["bond_E_Pa"]
+EOF
+grep -q "first step 0.0792 of the range, to keep the start" "$work/cal_near.log" ||
+  fail "no first-step message: $(cat "$work/cal_near.log")"
+
 echo "sweep_cli: all checks passed"

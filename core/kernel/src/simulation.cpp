@@ -159,6 +159,7 @@ void Simulation::create_bonds() {
   } catch (const std::invalid_argument& e) {
     throw RunError(steps_, e.what());
   }
+  bonds.reserve(bonds.size() + pairs.size());
   for (const auto& [i, j] : pairs) {
     // α is the particle with the lower stable id.
     if (particles.id[i] < particles.id[j])
@@ -166,6 +167,7 @@ void Simulation::create_bonds() {
     else
       bonds.add(j, i);
   }
+  pairs = {};  // freed before the model allocates its per-bond state
   failure_modes_ = checked_failure_modes(*bond_model, bond_info.name);
   bonds.set_failure_modes(failure_modes_.size());
   bond_model->initialize(particles, bonds, seed);

@@ -14,6 +14,16 @@ void BondStore::add(Index a, Index b) {
   ratios_.assign(modes_ * size(), 0.0);
 }
 
+void BondStore::reserve(std::size_t n) {
+  first.reserve(n);
+  second.reserve(n);
+  intact_.reserve(n);
+  force_on_first.reserve(n);
+  torque_on_first.reserve(n);
+  force_on_second.reserve(n);
+  torque_on_second.reserve(n);
+}
+
 void BondStore::set_failure_modes(std::size_t modes) {
   modes_ = modes;
   ratios_.assign(modes_ * size(), 0.0);

@@ -218,9 +218,26 @@ class Calibrator {
     opt.set_maxeval(static_cast<int>(spec_.max_evaluations));
     opt.set_xtol_abs(spec_.xtol);
     if (spec_.stop_objective > 0) opt.set_stopval(spec_.stop_objective);
-    // BOBYQA's trust region must fit twice inside the bounds.
-    const double first_step =
-        alg == nlopt::LN_BOBYQA ? std::min(spec_.initial_step, 0.49) : spec_.initial_step;
+    // BOBYQA's trust region must fit twice inside the bounds, and BOBYQA moves a start that
+    // lies closer than its first step to a bound: shrink the step to keep the start (down to
+    // 0.05 of the range), and say so when the start must still move.
+    double first_step = spec_.initial_step;
+    if (alg == nlopt::LN_BOBYQA) {
+      first_step = std::min(first_step, 0.49);
+      double room = 1.0;
+      for (double u : x) room = std::min({room, u, 1.0 - u});
+      constexpr double kSmallestStep = 0.05;
+      if (room < first_step) {
+        first_step = std::max(room, kSmallestStep);
+        if (room < kSmallestStep)
+          spdlog::warn(
+              "calibrate: the start lies within {:.3g} of a bound (in units of the range); "
+              "BOBYQA moves it {:.3g} inside. Widen the bounds to keep it.",
+              room, kSmallestStep);
+        else
+          spdlog::info("calibrate: first step {:.3g} of the range, to keep the start", first_step);
+      }
+    }
     opt.set_initial_step(std::vector<double>(d, first_step));
     // NLopt turns any exception of the objective into a bare "nlopt failure": keep the real one
     // and stop the optimiser, then rethrow it.

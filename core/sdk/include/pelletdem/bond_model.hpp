@@ -58,6 +58,8 @@ class BondStore {
 
   std::size_t size() const { return first.size(); }
   void add(Index a, Index b);
+  /// Room for `n` bonds in every column, so that adding them reallocates nothing.
+  void reserve(std::size_t n);
   /// 0 once broken; never re-formed. Only the kernel marks breaks.
   const std::vector<std::uint8_t>& intact() const { return intact_; }
   /// Number of declared failure modes (the ratio columns).
