@@ -183,14 +183,16 @@ full = json.load(open(os.path.join(sys.argv[2], "calibration.json")))
 assert len(z) < full["evaluations"], (len(z), full["evaluations"])
 EOF
 
-# (h) A start closer to a bound than the first step stays the first evaluation (BOBYQA would
-# move it): start 1.2e8 Pa in [1e8, 1e9] on a log scale, 0.079 of the range from the bound.
+# (h) A start closer to a bound than the first step stays BOBYQA's first evaluation (BOBYQA
+# itself would move it): start 1.2e8 Pa in [1e8, 1e9] on a log scale, 0.079 of the range from the bound.
 python3 - "$fixtures" "$work/near_bound.json" <<'EOF'
 import json, os, sys
 c = json.load(open(os.path.join(sys.argv[1], "block_calibration.json")))
 c["tests"]["uniaxial"] = os.path.join(sys.argv[1], "cubic_block_uniaxial.json")
 c["screening"] = {"points": 0}
 c["parameters"][0]["start"] = 1.2e8
+# A second parameter, so that BOBYQA runs (with one, Subplex does, which keeps any start).
+c["parameters"].append({"name": "cov", "pointer": "/bond/params/tensile_cov", "min": 0.1, "max": 0.5})
 c["optimizer"]["max_evaluations"] = 1
 json.dump(c, open(sys.argv[2], "w"))
 EOF
