@@ -112,6 +112,29 @@ void NeighborList::rebuild(const ParticleStore& p, const std::vector<std::uint64
   rolling_spring = std::move(new_rolling);
   reference_position_ = p.position;
   ++rebuilds_;
+  index_particles(n);
+}
+
+void NeighborList::index_particles(std::size_t particles) {
+  const std::size_t pairs = first.size();
+  for (std::size_t k = 0; k < pairs; ++k) {
+    if (!(first[k] < second[k] && second[k] < particles) ||
+        (k > 0 && key(first[k - 1], second[k - 1]) >= key(first[k], second[k])))
+      throw StateFormatError("the neighbour list is not sorted pairs i < j of known particles");
+  }
+  first_offset.assign(particles + 1, 0);
+  second_offset.assign(particles + 1, 0);
+  for (std::size_t k = 0; k < pairs; ++k) {
+    ++first_offset[first[k] + 1];
+    ++second_offset[second[k] + 1];
+  }
+  for (std::size_t i = 0; i < particles; ++i) {
+    first_offset[i + 1] += first_offset[i];
+    second_offset[i + 1] += second_offset[i];
+  }
+  as_second.resize(pairs);
+  std::vector<std::size_t> fill(second_offset.begin(), second_offset.end() - 1);
+  for (std::size_t k = 0; k < pairs; ++k) as_second[fill[second[k]]++] = static_cast<std::uint32_t>(k);
 }
 
 void NeighborList::save_state(StateWriter& out) const {

@@ -281,27 +281,67 @@ std::vector<std::size_t> Simulation::breaks_by_mode() const {
   return n;
 }
 
+namespace {
+constexpr std::uint32_t kNoContact = std::numeric_limits<std::uint32_t>::max();
+constexpr std::size_t kGatherChunk = 4096;  // slots per chunk: fixed, so the thread count
+                                            // cannot change the batch order (slot order)
+}  // namespace
+
 void Simulation::gather_pairs() {
-  pairs_.clear();
-  pair_source_.clear();
+  // Two parallel passes over fixed chunks of neighbour slots: count the touching pairs (and
+  // forget the history of the others), then fill the batch in slot order at each chunk's offset.
   const auto& x = particles.position;
   const auto& r = particles.radius;
-  for (std::size_t k = 0; k < neighbors.size(); ++k) {
-    const Index i = neighbors.first[k];
-    const Index j = neighbors.second[k];
-    const Vec3 dx = x[j] - x[i];
+  const std::size_t slots = neighbors.size();
+  const std::size_t chunks = (slots + kGatherChunk - 1) / kGatherChunk;
+  contact_of_slot_.resize(slots);
+  chunk_contacts_.assign(chunks + 1, 0);
+  const auto touching = [&](std::size_t k) {
+    const Index i = neighbors.first[k], j = neighbors.second[k];
     const double reach = r[i] + r[j];
-    const double d2 = dx.squaredNorm();
-    if (d2 >= reach * reach || (removed_ > 0 && (is_removed(i) || is_removed(j)))) {
-      // Contact ended (or never began): history starts afresh at the next touch.
-      neighbors.tangential_spring[k].setZero();
-      neighbors.rolling_spring[k].setZero();
-      continue;
+    // Written as the negation of "apart", so a NaN distance counts as touching (and the health
+    // check names it).
+    return !((x[j] - x[i]).squaredNorm() >= reach * reach ||
+             (removed_ > 0 && (is_removed(i) || is_removed(j))));
+  };
+  const auto n_chunks = static_cast<std::ptrdiff_t>(chunks);
+#pragma omp parallel for schedule(static) if (n_chunks > 1)
+  for (std::ptrdiff_t c = 0; c < n_chunks; ++c) {
+    const std::size_t k0 = static_cast<std::size_t>(c) * kGatherChunk;
+    const std::size_t k1 = std::min(k0 + kGatherChunk, slots);
+    std::size_t count = 0;
+    for (std::size_t k = k0; k < k1; ++k) {
+      if (touching(k)) {
+        contact_of_slot_[k] = 0;  // numbered below
+        ++count;
+      } else {
+        // Contact ended (or never began): history starts afresh at the next touch.
+        contact_of_slot_[k] = kNoContact;
+        neighbors.tangential_spring[k].setZero();
+        neighbors.rolling_spring[k].setZero();
+      }
     }
-    const double d = std::sqrt(d2);
-    pairs_.push(i, j, dx / d, d, reach - d, neighbors.tangential_spring[k],
-                neighbors.rolling_spring[k]);
-    pair_source_.push_back(static_cast<std::uint32_t>(k));
+    chunk_contacts_[static_cast<std::size_t>(c) + 1] = count;
+  }
+  for (std::size_t c = 0; c < chunks; ++c) chunk_contacts_[c + 1] += chunk_contacts_[c];
+  pairs_.resize(chunk_contacts_[chunks]);
+  pair_source_.resize(chunk_contacts_[chunks]);
+#pragma omp parallel for schedule(static) if (n_chunks > 1)
+  for (std::ptrdiff_t c = 0; c < n_chunks; ++c) {
+    const std::size_t k0 = static_cast<std::size_t>(c) * kGatherChunk;
+    const std::size_t k1 = std::min(k0 + kGatherChunk, slots);
+    std::size_t at = chunk_contacts_[static_cast<std::size_t>(c)];
+    for (std::size_t k = k0; k < k1; ++k) {
+      if (contact_of_slot_[k] == kNoContact) continue;
+      const Index i = neighbors.first[k], j = neighbors.second[k];
+      const Vec3 dx = x[j] - x[i];
+      const double d = std::sqrt(dx.squaredNorm());
+      pairs_.set(at, i, j, dx / d, d, r[i] + r[j] - d, neighbors.tangential_spring[k],
+                 neighbors.rolling_spring[k]);
+      pair_source_[at] = static_cast<std::uint32_t>(k);
+      contact_of_slot_[k] = static_cast<std::uint32_t>(at);
+      ++at;
+    }
   }
 }
 
@@ -327,17 +367,46 @@ void Simulation::gather_walls() {
 void Simulation::scatter() {
   auto& f = particles.force;
   auto& t = particles.torque;
-  // Fixed order (neighbour-list order, then geometry order): no atomics, reproducible sums.
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const Index i = pairs_.first[k];
-    const Index j = pairs_.second[k];
-    f[i] += pairs_.force_on_first[k];
-    f[j] -= pairs_.force_on_first[k];
-    t[i] += pairs_.torque_on_first[k];
-    t[j] += pairs_.torque_on_second[k];
-    const std::uint32_t slot = pair_source_[k];
-    neighbors.tangential_spring[slot] = pairs_.tangential_spring[k];
-    neighbors.rolling_spring[slot] = pairs_.rolling_spring[k];
+  // Each particle adds its contacts' loads in neighbour-slot order, merging the slots where it
+  // is first with those where it is second: the order a serial loop over the batch would add
+  // them in, so the sums are the same bit for bit, in parallel over particles, with no atomics.
+  const auto indexed = static_cast<std::ptrdiff_t>(
+      neighbors.first_offset.empty()
+          ? 0
+          : std::min(particles.size(), neighbors.first_offset.size() - 1));
+  const auto& fo = neighbors.first_offset;
+  const auto& so = neighbors.second_offset;
+  const auto& as_second = neighbors.as_second;
+#pragma omp parallel for schedule(static) if (indexed > 2048)
+  for (std::ptrdiff_t pi = 0; pi < indexed; ++pi) {
+    const auto p = static_cast<std::size_t>(pi);
+    std::size_t a = fo[p], b = so[p];
+    const std::size_t a_end = fo[p + 1], b_end = so[p + 1];
+    if (a == a_end && b == b_end) continue;
+    Vec3 fp = f[p], tp = t[p];
+    while (a < a_end || b < b_end) {
+      const bool take_first = b == b_end || (a < a_end && a < as_second[b]);
+      const std::size_t slot = take_first ? a++ : as_second[b++];
+      const std::uint32_t c = contact_of_slot_[slot];
+      if (c == kNoContact) continue;
+      if (take_first) {
+        fp += pairs_.force_on_first[c];
+        tp += pairs_.torque_on_first[c];
+      } else {
+        fp -= pairs_.force_on_first[c];
+        tp += pairs_.torque_on_second[c];
+      }
+    }
+    f[p] = fp;
+    t[p] = tp;
+  }
+  const auto contacts = static_cast<std::ptrdiff_t>(pairs_.size());
+#pragma omp parallel for schedule(static) if (contacts > 4096)
+  for (std::ptrdiff_t ci = 0; ci < contacts; ++ci) {
+    const auto c = static_cast<std::size_t>(ci);
+    const std::uint32_t slot = pair_source_[c];
+    neighbors.tangential_spring[slot] = pairs_.tangential_spring[c];
+    neighbors.rolling_spring[slot] = pairs_.rolling_spring[c];
   }
   for (auto& g : geometry) {
     g.reaction_force.setZero();

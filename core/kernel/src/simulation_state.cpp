@@ -192,6 +192,7 @@ void Simulation::restore_state(StateReader& in) {
   if (!in_range(neighbors.first) || !in_range(neighbors.second) ||
       removed_flag_.size() > particles.size())
     throw StateFormatError("a particle index is out of range");
+  neighbors.index_particles(particles.size());
 
   const bool bonded = in.get<std::uint8_t>() != 0;
   if (bonded != static_cast<bool>(bond_model))

@@ -24,6 +24,16 @@ void PairContactBatch::push(Index i, Index j, const Vec3& n, double d, double de
   rolling_spring.push_back(rolling);
 }
 
+void PairContactBatch::resize(std::size_t n) {
+  first.resize(n);
+  second.resize(n);
+  normal.resize(n);
+  distance.resize(n);
+  overlap.resize(n);
+  tangential_spring.resize(n);
+  rolling_spring.resize(n);
+}
+
 void PairContactBatch::resize_outputs() {
   force_on_first.assign(size(), Vec3::Zero());
   torque_on_first.assign(size(), Vec3::Zero());

@@ -38,6 +38,17 @@ class NeighborList {
 
   static std::uint64_t key(Index i, Index j) { return (static_cast<std::uint64_t>(i) << 32) | j; }
 
+  /// The pairs of each particle, for a scatter that runs in parallel over particles and still
+  /// adds every particle's loads in pair order: the pairs with particle i first are the slots
+  /// [first_offset[i], first_offset[i+1]) (the list is sorted by key), those with i second are
+  /// as_second[second_offset[i] .. second_offset[i+1]), in ascending slot order. Built by
+  /// rebuild(), and by index_particles() after a restore.
+  std::vector<std::size_t> first_offset, second_offset;
+  std::vector<std::uint32_t> as_second;
+  /// Builds the per-particle index for `particles` particles; throws StateFormatError if the
+  /// pairs are not sorted by key with i < j < particles (a restored list).
+  void index_particles(std::size_t particles);
+
  private:
   double skin_ = 0.0;
   std::uint64_t rebuilds_ = 0;

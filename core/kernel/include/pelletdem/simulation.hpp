@@ -193,6 +193,8 @@ class Simulation {
   PairContactBatch pairs_;
   WallContactBatch walls_;
   std::vector<std::uint32_t> pair_source_;  // neighbour-list slot of each batch entry
+  std::vector<std::uint32_t> contact_of_slot_;  // batch entry of each slot (kNoContact: none)
+  std::vector<std::size_t> chunk_contacts_;     // gather_pairs: contacts before each chunk
   std::vector<Index> wall_material_;
   std::vector<std::uint64_t> excluded_pairs_;
   // Bonds of each particle in bond order (CSR; entry = 2·bond + 1 if it is the β end), so the
