@@ -101,7 +101,8 @@ lines = ["# TMW on the 961 packing: failure criterion, realisation spread and ti
 # Section 3: the options.
 lines += ["## Failure-criterion and strength-draw options (section 3)", "",
           "One option changed at a time from the default (larger end moment, τ = V/A + M_t r/J, "
-          "independent draws, truncation by rejection); seeds 1–2.", ""]
+          "independent draws, truncation by rejection); seeds 1–2 (`tmw_961_criteria_*` and "
+          "`tmw_961_criteria_more_*`).", ""]
 option_columns = ["bending_moment", "shear_stress", "shared_normal_draw", "strength_truncation"]
 defaults = {"bending_moment": "larger_end", "shear_stress": "mean",
             "shared_normal_draw": "false", "strength_truncation": "reject"}
@@ -110,13 +111,16 @@ header = ("| option | test | n | σ_f (MPa) | ε_f | E (MPa) | z σ_f | z ε_f |
 lines += [header, "|" + "---|" * 10]
 criteria_found = False
 for test in tests:
-    rows = load(f"tmw_961_criteria_{test}")
-    if rows is None:
-        continue
-    criteria_found = True
+    # The first three options, then the other three (a second sweep, run later at the same
+    # parameters and seeds).
     points = {}
-    for r in rows:
-        points.setdefault(int(r["point"]), []).append(r)
+    for sweep in ("criteria", "criteria_more"):
+        rows = load(f"tmw_961_{sweep}_{test}")
+        if rows is None:
+            continue
+        criteria_found = True
+        for r in rows:
+            points.setdefault((sweep, int(r["point"])), []).append(r)
     for point in sorted(points):
         members = points[point]
         changed = [f"{c} = {members[0][c]}" for c in option_columns

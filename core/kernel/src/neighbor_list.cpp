@@ -134,7 +134,8 @@ void NeighborList::index_particles(std::size_t particles) {
   }
   as_second.resize(pairs);
   std::vector<std::size_t> fill(second_offset.begin(), second_offset.end() - 1);
-  for (std::size_t k = 0; k < pairs; ++k) as_second[fill[second[k]]++] = static_cast<std::uint32_t>(k);
+  for (std::size_t k = 0; k < pairs; ++k)
+    as_second[fill[second[k]]++] = static_cast<std::uint32_t>(k);
 }
 
 void NeighborList::save_state(StateWriter& out) const {

@@ -192,7 +192,7 @@ class Simulation {
 
   PairContactBatch pairs_;
   WallContactBatch walls_;
-  std::vector<std::uint32_t> pair_source_;  // neighbour-list slot of each batch entry
+  std::vector<std::uint32_t> pair_source_;      // neighbour-list slot of each batch entry
   std::vector<std::uint32_t> contact_of_slot_;  // batch entry of each slot (kNoContact: none)
   std::vector<std::size_t> chunk_contacts_;     // gather_pairs: contacts before each chunk
   std::vector<Index> wall_material_;
