@@ -34,11 +34,15 @@ KPIS = [("peak_stress_Pa", "σ_f (MPa)", 1e-6, 2, "stress_MPa"),
 
 
 def load(name):
-    """Finished rows of a sweep (copied to docs/), or None if it has not run."""
+    """Finished rows of a sweep (copied to docs/), the committed copy in docs/ of a sweep run on
+    another machine, or None if it has not run."""
     f = out_root / name / "sweep.csv"
-    if not f.exists():
+    if f.exists():
+        shutil.copy(f, docs / f"{name}.csv")
+    elif (docs / f"{name}.csv").exists():
+        f = docs / f"{name}.csv"
+    else:
         return None
-    shutil.copy(f, docs / f"{name}.csv")
     return [r for r in csv.DictReader(f.open()) if r["status"] in ("failure", "no_failure")]
 
 
