@@ -189,10 +189,9 @@ void Simulation::restore_state(StateReader& in) {
   const auto in_range = [&](const std::vector<Index>& v) {
     return std::all_of(v.begin(), v.end(), [&](Index i) { return i < particles.size(); });
   };
-  if (!in_range(neighbors.first) || !in_range(neighbors.second) ||
-      removed_flag_.size() > particles.size())
+  if (removed_flag_.size() > particles.size())
     throw StateFormatError("a particle index is out of range");
-  neighbors.index_particles(particles.size());
+  neighbors.index_particles(particles.size());  // refuses pairs of unknown particles
 
   const bool bonded = in.get<std::uint8_t>() != 0;
   if (bonded != static_cast<bool>(bond_model))

@@ -113,19 +113,24 @@ std::vector<Sphere> copy_pellets(const std::vector<Sphere>& pellet, std::vector<
   return out;
 }
 
+std::vector<std::size_t> packing_order(const std::vector<Sphere>& spheres) {
+  std::vector<Vec3> positions;
+  positions.reserve(spheres.size());
+  double r_max = 0.0;
+  for (const auto& s : spheres) {
+    positions.push_back(s.position);
+    r_max = std::max(r_max, s.radius);
+  }
+  return spatial_order(positions, 2.0 * r_max);
+}
+
 std::vector<std::size_t> bed_order(const std::vector<Sphere>& pellet,
                                    const std::vector<Sphere>& bed) {
   const std::size_t n = pellet.size();
   if (n == 0 || bed.size() % n != 0)
     throw std::logic_error("bed_order: the bed is not whole copies of the pellet");
   const std::size_t count = bed.size() / n;
-  std::vector<Vec3> positions(n);
-  double r_max = 0.0;
-  for (std::size_t j = 0; j < n; ++j) {
-    positions[j] = pellet[j].position;
-    r_max = std::max(r_max, pellet[j].radius);
-  }
-  const std::vector<std::size_t> within = spatial_order(positions, 2.0 * r_max);
+  const std::vector<std::size_t> within = packing_order(pellet);
   std::vector<Vec3> centres(count, Vec3::Zero());
   for (std::size_t k = 0; k < count; ++k) {
     for (std::size_t j = 0; j < n; ++j) centres[k] += bed[k * n + j].position;

@@ -11,7 +11,6 @@
 #include "pelletdem/packing_generator.hpp"
 #include "pelletdem/pellet_copies.hpp"
 #include "pelletdem/scenario.hpp"
-#include "pelletdem/spatial_order.hpp"
 #include "pelletdem/timestep.hpp"
 
 namespace pelletdem {
@@ -111,17 +110,8 @@ ParticleInputs packed_inputs(const ParticlesDefinition& def, const fs::path& bas
   for (const auto& s : spheres)
     in.inits.push_back(
         ParticleInit{s.position, s.radius, Vec3::Zero(), Vec3::Zero(), default_material, false});
-  if (def.spatial_order && def.copies > 0) {
-    in.order = bed_order(pellet, spheres);
-  } else if (def.spatial_order) {
-    std::vector<Vec3> positions;
-    double r_max = 0.0;
-    for (const auto& s : spheres) {
-      positions.push_back(s.position);
-      r_max = std::max(r_max, s.radius);
-    }
-    in.order = spatial_order(positions, 2.0 * r_max);
-  }
+  if (def.spatial_order)
+    in.order = def.copies > 0 ? bed_order(pellet, spheres) : packing_order(spheres);
   return in;
 }
 

@@ -29,6 +29,10 @@ double pellet_slot(const std::vector<Sphere>& pellet);
 std::vector<Sphere> copy_pellets(const std::vector<Sphere>& pellet, std::vector<std::uint64_t>& ids,
                                  const PelletCopies& copies);
 
+/// The Morton order of a packing's spheres (cells of twice the largest radius): a permutation
+/// of [0, spheres.size()).
+std::vector<std::size_t> packing_order(const std::vector<Sphere>& spheres);
+
 /// The memory order of a bed of `copy_pellets` output: pellet by pellet, each copy's spheres kept
 /// together in the pellet's own Morton order (cells of 2·r_max), the copies visited in Morton
 /// order of their centroids (cells of one slot). A whole-bed Morton order interleaves the copies
