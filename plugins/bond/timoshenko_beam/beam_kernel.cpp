@@ -293,24 +293,6 @@ void update_baseline(const KernelArgs& a, std::size_t begin, std::size_t end) {
 
 }  // namespace
 
-bool kernel_isa_supported(KernelIsa isa) {
-  switch (isa) {
-    case KernelIsa::avx512:
-      return __builtin_cpu_supports("avx512f");
-    case KernelIsa::avx2:
-      return __builtin_cpu_supports("avx2");
-    case KernelIsa::baseline:
-      return true;
-  }
-  return false;
-}
-
-KernelIsa best_kernel_isa() {
-  if (kernel_isa_supported(KernelIsa::avx512)) return KernelIsa::avx512;
-  if (kernel_isa_supported(KernelIsa::avx2)) return KernelIsa::avx2;
-  return KernelIsa::baseline;
-}
-
 void update_bonds(KernelIsa isa, const KernelArgs& a, std::size_t begin, std::size_t end) {
   switch (isa) {
     case KernelIsa::avx512:

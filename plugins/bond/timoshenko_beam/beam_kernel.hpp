@@ -5,6 +5,7 @@
 /// compiler vectorises the bond loop. Equations at the top of timoshenko_beam.cpp.
 #include <cstddef>
 #include <cstdint>
+#include <pelletdem/kernel_isa.hpp>
 #include <pelletdem/types.hpp>
 
 #include "beam_law.hpp"
@@ -57,13 +58,6 @@ struct KernelArgs {
   BendingMoment moment;        ///< the bending moment of the failure check
   double shear_stress_factor;  ///< c_V in τ = c_V V/A + M_t r_b/J
 };
-
-/// Instruction sets the kernel is compiled for (one function each, chosen at run time).
-enum class KernelIsa { baseline, avx2, avx512 };
-
-bool kernel_isa_supported(KernelIsa isa);
-/// The widest instruction set this CPU runs.
-KernelIsa best_kernel_isa();
 
 /// Updates the intact bonds in [begin, end): frame, accumulated loads, stresses, break
 /// flags and the loads at the particle centres. Broken bonds are left untouched.

@@ -15,16 +15,10 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <pelletdem/select_bits.hpp>
 #include <pelletdem/types.hpp>
 
 namespace pelletdem::timoshenko_beam {
-
-/// c ? a : b through a bit mask, so the compiler keeps the loop free of branches.
-[[gnu::always_inline]] inline double select_bits(bool c, double a, double b) {
-  const std::uint64_t mask = std::uint64_t{0} - std::uint64_t{c};
-  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) |
-                               (std::bit_cast<std::uint64_t>(b) & ~mask));
-}
 
 /// The six distinct entries of the local stiffness matrix.
 struct BeamStiffness {

@@ -27,6 +27,9 @@
 //
 // Plates: R* = r_i, m* = m_i, the wall's E and ν enter E*, G*; v_c subtracts the
 // wall velocity.
+//
+// The sphere–sphere contacts go through the vectorised kernel of pair_kernel.cpp; the plates and
+// the EPSD moments use the scalar law of contact_law.hpp, which the kernel equals bit for bit.
 #include "hertz_mindlin.hpp"
 
 #include <cmath>
@@ -34,69 +37,20 @@
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_stability.hpp>
 
+#include "contact_law.hpp"
+#include "pair_kernel.hpp"
+
 namespace pelletdem::hertz_mindlin {
 namespace {
 
-const double kSqrt56 = std::sqrt(5.0 / 6.0);
+// Fixed-size chunks of the pair kernels: each contact writes only its own slots and every kernel
+// variant computes the same IEEE operations, so neither the split nor the thread count changes a
+// result.
+constexpr std::size_t kPairChunk = 1024;
 
 double beta_from_restitution(double e) {
   const double l = std::log(e);
   return l / std::sqrt(l * l + kPi * kPi);
-}
-
-/// Keeps the spring in the plane normal to n and its length unchanged (docs/theory.md §2.3 step 1).
-Vec3 reproject(const Vec3& spring, const Vec3& n) {
-  const double len2 = spring.squaredNorm();
-  if (len2 == 0.0) return spring;
-  Vec3 s = spring - spring.dot(n) * n;
-  const double s2 = s.squaredNorm();
-  if (s2 == 0.0) return Vec3::Zero();
-  return s * std::sqrt(len2 / s2);
-}
-
-/// Everything the normal and tangential parts share for one contact.
-struct Kinematics {
-  Vec3 n;        // unit normal from the first body to the second
-  double delta;  // overlap
-  double r_eff;  // R*
-  double m_eff;  // m*
-  Vec3 v_c;      // relative velocity of the first body w.r.t. the second at the contact point
-};
-
-struct Loads {
-  Vec3 force_on_first;  // N
-  double f_n;           // scalar normal force (repulsive positive)
-  double s_n;           // tangent normal stiffness
-};
-
-/// Normal and tangential force on the first body; updates the tangential spring.
-Loads normal_and_tangential(const Kinematics& k, const PairConstants& c, const Parameters& p,
-                            double dt, Vec3& spring) {
-  const double sqrt_rd = std::sqrt(k.r_eff * k.delta);
-  const double s_n = 2.0 * c.e_star * sqrt_rd;
-  const double v_n = k.v_c.dot(k.n);
-  const double c_n = -2.0 * kSqrt56 * c.beta * std::sqrt(s_n * k.m_eff);
-  double f_n = (2.0 / 3.0) * s_n * k.delta + c_n * v_n;
-  if (p.clip_attractive_normal) f_n = std::max(f_n, 0.0);
-
-  const Vec3 v_t = k.v_c - v_n * k.n;
-  spring = reproject(spring, k.n) + v_t * dt;
-  const double s_t = 8.0 * c.g_star * sqrt_rd;
-  Vec3 f_s = -s_t * spring;
-  Vec3 f_d = (2.0 * kSqrt56 * c.beta * std::sqrt(s_t * k.m_eff)) * v_t;  // −c_t v_t
-  const double cap = c.mu_s * std::max(f_n, 0.0);
-  const double f_s_norm = f_s.norm();
-  if (f_s_norm > cap || cap == 0.0) {  // no friction (μ_s = 0 or F_n ≤ 0): no tangential load
-    spring *= (f_s_norm > 0.0 ? cap / f_s_norm : 0.0);
-    f_s = -s_t * spring;
-    f_d.setZero();
-  }
-  return Loads{-f_n * k.n + f_s + f_d, f_n, s_n};
-}
-
-/// CDT rolling torque magnitude on one side of a contact, μ_r max(F_n, 0) R (before the limit).
-double cdt_magnitude(double mu_r, double f_n, double lever) {
-  return mu_r * std::max(f_n, 0.0) * lever;
 }
 
 /// EPSD rolling torque on the first body; updates the rolling spring.
@@ -166,6 +120,16 @@ void HertzMindlin::prepare(const MaterialTable& materials) {
       }
     }
   }
+  const auto column = [&](double PairConstants::*field) {
+    std::vector<double> out;
+    for (const PairConstants& c : table_) out.push_back(c.*field);
+    return out;
+  };
+  e_star_ = column(&PairConstants::e_star);
+  g_star_ = column(&PairConstants::g_star);
+  beta_ = column(&PairConstants::beta);
+  mu_s_ = column(&PairConstants::mu_s);
+  mu_r_ = column(&PairConstants::mu_r);
 }
 
 void HertzMindlin::evaluate(const ContactContext& ctx, PairContactBatch& pairs,
@@ -178,6 +142,13 @@ void HertzMindlin::evaluate(const ContactContext& ctx, PairContactBatch& pairs,
 void HertzMindlin::apply_cdt(const ContactContext& ctx, PairContactBatch& pairs,
                              WallContactBatch& walls) {
   const ParticleStore& p = ctx.particles;
+  const auto n_particles = static_cast<std::ptrdiff_t>(p.size());
+  cdt_spin_.resize(p.size());
+#pragma omp parallel for schedule(static) if (n_particles > 4096)
+  for (std::ptrdiff_t ii = 0; ii < n_particles; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    cdt_spin_[i] = p.angular_velocity[i].norm();
+  }
   // Per-particle scale: the torques of all contacts together stop a rotation at most.
   cdt_scale_.assign(p.size(), 1.0);
   if (params_.limit_rolling_torque && ctx.step_dt > 0.0) {
@@ -188,70 +159,99 @@ void HertzMindlin::apply_cdt(const ContactContext& ctx, PairContactBatch& pairs,
     }
     for (std::size_t k = 0; k < walls.size(); ++k) cdt_demand_[walls.particle[k]] += cdt_wall_[k];
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const double stop = p.inertia[i] * p.angular_velocity[i].norm() / ctx.step_dt;
+      const double stop = p.inertia[i] * cdt_spin_[i] / ctx.step_dt;
       if (cdt_demand_[i] > stop) cdt_scale_[i] = stop / cdt_demand_[i];
     }
   }
-  const auto torque = [&](Index i, double magnitude) -> Vec3 {
-    const Vec3& w = p.angular_velocity[i];
-    const double w_norm = w.norm();
-    if (w_norm < 1e-12 || magnitude == 0.0) return Vec3::Zero();
-    return (-magnitude * cdt_scale_[i] / w_norm) * w;
-  };
-  const auto n_pairs = static_cast<std::ptrdiff_t>(pairs.size());
-#pragma omp parallel for schedule(static) if (n_pairs > 64)
-  for (std::ptrdiff_t kk = 0; kk < n_pairs; ++kk) {
-    const auto k = static_cast<std::size_t>(kk);
-    pairs.torque_on_first[k] += torque(pairs.first[k], cdt_first_[k]);
-    pairs.torque_on_second[k] += torque(pairs.second[k], cdt_second_[k]);
+  const CdtKernelArgs args{pairs.first.data(),
+                           pairs.second.data(),
+                           p.angular_velocity.data()->data(),
+                           cdt_spin_.data(),
+                           cdt_scale_.data(),
+                           cdt_first_.data(),
+                           cdt_second_.data(),
+                           pairs.torque_on_first.data()->data(),
+                           pairs.torque_on_second.data()->data()};
+  const std::size_t n = pairs.size();
+  const auto chunks = static_cast<std::ptrdiff_t>((n + kPairChunk - 1) / kPairChunk);
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const auto begin = static_cast<std::size_t>(c) * kPairChunk;
+    add_cdt_range(isa_, args, begin, std::min(begin + kPairChunk, n));
   }
-  for (std::size_t k = 0; k < walls.size(); ++k)
-    walls.torque_on_particle[k] += torque(walls.particle[k], cdt_wall_[k]);
+  for (std::size_t k = 0; k < walls.size(); ++k) {  // the same law as add_cdt_range's
+    const Index i = walls.particle[k];
+    const double magnitude = cdt_wall_[k];
+    const bool none = cdt_spin_[i] < 1e-12 || magnitude == 0.0;
+    walls.torque_on_particle[k] +=
+        none ? Vec3::Zero()
+             : Vec3((-magnitude * cdt_scale_[i] / cdt_spin_[i]) * p.angular_velocity[i]);
+  }
 }
 
 void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b) {
   const ParticleStore& p = ctx.particles;
-  b.resize_outputs();
-  if (params_.rolling == RollingModel::cdt) {
-    cdt_first_.resize(b.size());
-    cdt_second_.resize(b.size());
+  const std::size_t n = b.size();
+  // The kernel writes every output slot, so they are sized, not zeroed.
+  b.force_on_first.resize(n);
+  b.torque_on_first.resize(n);
+  b.torque_on_second.resize(n);
+  normal_force_.resize(n);
+  cdt_first_.resize(n);
+  cdt_second_.resize(n);
+  const PairKernelArgs args{b.first.data(),
+                            b.second.data(),
+                            b.normal.data()->data(),
+                            b.overlap.data(),
+                            b.tangential_spring.data()->data(),
+                            p.velocity.data()->data(),
+                            p.angular_velocity.data()->data(),
+                            p.radius.data(),
+                            p.mass.data(),
+                            p.material.data(),
+                            n_materials_,
+                            e_star_.data(),
+                            g_star_.data(),
+                            beta_.data(),
+                            mu_s_.data(),
+                            mu_r_.data(),
+                            ctx.dt,
+                            params_.clip_attractive_normal,
+                            b.force_on_first.data()->data(),
+                            b.torque_on_first.data()->data(),
+                            b.torque_on_second.data()->data(),
+                            normal_force_.data(),
+                            cdt_first_.data(),
+                            cdt_second_.data()};
+  const auto chunks = static_cast<std::ptrdiff_t>((n + kPairChunk - 1) / kPairChunk);
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const auto begin = static_cast<std::size_t>(c) * kPairChunk;
+    evaluate_pair_range(isa_, args, begin, std::min(begin + kPairChunk, n));
   }
+  if (params_.rolling == RollingModel::epsd) add_epsd_pairs(ctx, b);
+}
+
+void HertzMindlin::add_epsd_pairs(const ContactContext& ctx, PairContactBatch& b) {
+  const ParticleStore& p = ctx.particles;
   const auto count = static_cast<std::ptrdiff_t>(b.size());
-  // Each contact writes only its own slots: the result is independent of the thread count.
 #pragma omp parallel for schedule(static) if (count > 64)
   for (std::ptrdiff_t kk = 0; kk < count; ++kk) {
     const auto k = static_cast<std::size_t>(kk);
     const Index i = b.first[k];
     const Index j = b.second[k];
     const PairConstants& c = constants(p.material[i], p.material[j]);
+    if (!(c.mu_r > 0.0)) continue;
     const Vec3& n = b.normal[k];
-    const double delta = b.overlap[k];
-    const double lever_i = p.radius[i] - 0.5 * delta;
-    const double lever_j = p.radius[j] - 0.5 * delta;
-    const Vec3 v_c = (p.velocity[i] + p.angular_velocity[i].cross(lever_i * n)) -
-                     (p.velocity[j] + p.angular_velocity[j].cross(-lever_j * n));
-    const Kinematics kin{n, delta, p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]),
-                         p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]), v_c};
-    const Loads loads = normal_and_tangential(kin, c, params_, ctx.dt, b.tangential_spring[k]);
-    const Vec3 f_t = loads.force_on_first + loads.f_n * n;  // tangential part only
-    b.force_on_first[k] = loads.force_on_first;
-    Vec3 t_i = (lever_i * n).cross(f_t);
-    Vec3 t_j = (lever_j * n).cross(f_t);  // (x_c − x_j) × (−F_t) with x_c − x_j = −R_j n
-    if (params_.rolling == RollingModel::cdt) {
-      cdt_first_[k] = cdt_magnitude(c.mu_r, loads.f_n, lever_i);
-      cdt_second_[k] = cdt_magnitude(c.mu_r, loads.f_n, lever_j);
-    } else if (c.mu_r > 0.0) {
-      const double r_roll = kin.r_eff;
-      const double i_roll = 1.0 / (1.0 / (p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i]) +
-                                   1.0 / (p.inertia[j] + p.mass[j] * p.radius[j] * p.radius[j]));
-      const Vec3 m = epsd_torque(c.mu_r, loads.f_n, loads.s_n, r_roll, i_roll, n,
-                                 p.angular_velocity[i] - p.angular_velocity[j], ctx.dt,
-                                 params_.rolling_damping_ratio, b.rolling_spring[k]);
-      t_i += m;
-      t_j -= m;
-    }
-    b.torque_on_first[k] = t_i;
-    b.torque_on_second[k] = t_j;
+    const double r_roll = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);  // R*
+    const double s_n = 2.0 * c.e_star * std::sqrt(r_roll * b.overlap[k]);  // as in the kernel
+    const double i_roll = 1.0 / (1.0 / (p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i]) +
+                                 1.0 / (p.inertia[j] + p.mass[j] * p.radius[j] * p.radius[j]));
+    const Vec3 m = epsd_torque(c.mu_r, normal_force_[k], s_n, r_roll, i_roll, n,
+                               p.angular_velocity[i] - p.angular_velocity[j], ctx.dt,
+                               params_.rolling_damping_ratio, b.rolling_spring[k]);
+    b.torque_on_first[k] += m;
+    b.torque_on_second[k] -= m;
   }
 }
 
@@ -270,7 +270,8 @@ void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b
     const double lever = p.radius[i] - 0.5 * delta;
     const Vec3 v_c = p.velocity[i] + p.angular_velocity[i].cross(lever * n) - b.wall_velocity[k];
     const Kinematics kin{n, delta, p.radius[i], p.mass[i], v_c};
-    const Loads loads = normal_and_tangential(kin, c, params_, ctx.dt, b.tangential_spring[k]);
+    const Loads loads = normal_and_tangential(kin, c, params_.clip_attractive_normal, ctx.dt,
+                                              b.tangential_spring[k]);
     const Vec3 f_t = loads.force_on_first + loads.f_n * n;
     b.force_on_particle[k] = loads.force_on_first;
     Vec3 t = (lever * n).cross(f_t);

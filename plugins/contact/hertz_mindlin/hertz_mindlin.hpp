@@ -4,6 +4,7 @@
 /// tangential spring with a Coulomb cap, and rolling friction, for unbonded
 /// particle–particle and particle–plate contacts. Equations in hertz_mindlin.cpp.
 #include <pelletdem/contact_model.hpp>
+#include <pelletdem/kernel_isa.hpp>
 #include <vector>
 
 namespace pelletdem::hertz_mindlin {
@@ -39,7 +40,10 @@ class HertzMindlin final : public ContactModel {
   const PairConstants& constants(Index a, Index b) const { return table_[a * n_materials_ + b]; }
 
  private:
+  /// The sphere–sphere law through the vectorised kernel (pair_kernel.hpp).
   void evaluate_pairs(const ContactContext& ctx, PairContactBatch& pairs);
+  /// Adds the EPSD rolling moments of the sphere–sphere contacts (after the kernel).
+  void add_epsd_pairs(const ContactContext& ctx, PairContactBatch& pairs);
   void evaluate_walls(const ContactContext& ctx, WallContactBatch& walls);
   /// Adds the CDT rolling torques, limited per particle over all its contacts.
   void apply_cdt(const ContactContext& ctx, PairContactBatch& pairs, WallContactBatch& walls);
@@ -47,8 +51,13 @@ class HertzMindlin final : public ContactModel {
   Parameters params_;
   std::size_t n_materials_ = 0;
   std::vector<PairConstants> table_;
+  // The table's fields as columns, for the kernel.
+  std::vector<double> e_star_, g_star_, beta_, mu_s_, mu_r_;
+  KernelIsa isa_ = best_kernel_isa();  ///< instruction set of the pair kernel
+  std::vector<double> normal_force_;   ///< F_n per pair contact (kernel output), N
   // CDT scratch, reused between steps: magnitudes per contact side, per-particle sums and scales.
   std::vector<double> cdt_first_, cdt_second_, cdt_wall_, cdt_demand_, cdt_scale_;
+  std::vector<double> cdt_spin_;  ///< |ω| per particle, rad/s
 };
 
 }  // namespace pelletdem::hertz_mindlin
