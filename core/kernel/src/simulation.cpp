@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -76,9 +78,9 @@ void Simulation::initialize() {
   wall_material_.clear();
   for (auto& g : geometry) {
     wall_material_.push_back(g.material);
-    g.spring.assign(particles.size(), Vec3::Zero());
-    g.rolling.assign(particles.size(), Vec3::Zero());
-    g.touched.assign(particles.size(), 0);
+    g.history_particle.clear();
+    g.history_spring.clear();
+    g.history_rolling.clear();
   }
   contact_model->prepare(materials);
   if (bond_model) failure_modes_ = checked_failure_modes(*bond_model, bond_info.name);
@@ -283,6 +285,30 @@ std::vector<std::size_t> Simulation::breaks_by_mode() const {
 
 namespace {
 constexpr std::uint32_t kNoContact = std::numeric_limits<std::uint32_t>::max();
+
+/// Orders a geometry's contact histories by particle (a plate detects in particle order, so this
+/// is a check; a plugin geometry may not). Where a particle touched it twice in the evaluation,
+/// the later contact's history is kept.
+void sort_wall_history(GeometryEntry& g) {
+  const auto& p = g.history_particle;
+  if (std::adjacent_find(p.begin(), p.end(), std::greater_equal<>()) == p.end()) return;
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<Index> particle;
+  std::vector<Vec3> spring, rolling;
+  for (std::size_t n = 0; n < order.size(); ++n) {
+    const std::size_t k = order[n];
+    if (n + 1 < order.size() && p[order[n + 1]] == p[k]) continue;  // a later contact follows
+    particle.push_back(p[k]);
+    spring.push_back(g.history_spring[k]);
+    rolling.push_back(g.history_rolling[k]);
+  }
+  g.history_particle = std::move(particle);
+  g.history_spring = std::move(spring);
+  g.history_rolling = std::move(rolling);
+}
 constexpr std::size_t kGatherChunk = 4096;  // slots per chunk: fixed, so the thread count
                                             // cannot change the batch order (slot order)
 }  // namespace
@@ -354,13 +380,17 @@ void Simulation::gather_walls() {
   if (removed_ > 0) walls_.drop_particles(removed_flag_);
   walls_.tangential_spring.resize(walls_.size());
   walls_.rolling_spring.resize(walls_.size());
+  // A contact that was there at the last evaluation continues with its history; a new one
+  // starts from zero.
   for (std::size_t k = 0; k < walls_.size(); ++k) {
-    GeometryEntry& g = geometry[walls_.wall[k]];
+    const GeometryEntry& g = geometry[walls_.wall[k]];
     const Index p = walls_.particle[k];
-    const bool continuing = g.touched[p] + 1 == evaluation_;
-    walls_.tangential_spring[k] = continuing ? g.spring[p] : Vec3::Zero();
-    walls_.rolling_spring[k] = continuing ? g.rolling[p] : Vec3::Zero();
-    g.touched[p] = evaluation_;
+    const auto& touched = g.history_particle;
+    const auto at = std::lower_bound(touched.begin(), touched.end(), p);
+    const bool continuing = at != touched.end() && *at == p;
+    const auto h = static_cast<std::size_t>(at - touched.begin());
+    walls_.tangential_spring[k] = continuing ? g.history_spring[h] : Vec3::Zero();
+    walls_.rolling_spring[k] = continuing ? g.history_rolling[h] : Vec3::Zero();
   }
 }
 
@@ -412,6 +442,9 @@ void Simulation::scatter() {
     g.reaction_force.setZero();
     g.max_overlap = 0.0;
     g.contacts = 0;
+    g.history_particle.clear();
+    g.history_spring.clear();
+    g.history_rolling.clear();
   }
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const Index p = walls_.particle[k];
@@ -421,9 +454,11 @@ void Simulation::scatter() {
     g.reaction_force -= walls_.force_on_particle[k];
     g.max_overlap = std::max(g.max_overlap, walls_.overlap[k]);
     ++g.contacts;
-    g.spring[p] = walls_.tangential_spring[k];
-    g.rolling[p] = walls_.rolling_spring[k];
+    g.history_particle.push_back(p);
+    g.history_spring.push_back(walls_.tangential_spring[k]);
+    g.history_rolling.push_back(walls_.rolling_spring[k]);
   }
+  for (auto& g : geometry) sort_wall_history(g);
 }
 
 std::size_t Simulation::remove_escaped_particles() {

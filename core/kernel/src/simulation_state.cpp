@@ -3,6 +3,7 @@
 // The order of the writes is the format: a change here changes kCheckpointFormat (study).
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "pelletdem/simulation.hpp"
 
@@ -106,9 +107,9 @@ void Simulation::save_state(StateWriter& out) const {
     out.put(g.reaction_force);
     out.put(g.max_overlap);
     out.put(g.contacts);
-    out.put(g.spring);
-    out.put(g.rolling);
-    out.put(g.touched);
+    out.put(g.history_particle);
+    out.put(g.history_spring);
+    out.put(g.history_rolling);
   }
   neighbors.save_state(out);
 
@@ -181,9 +182,17 @@ void Simulation::restore_state(StateReader& in) {
     in.get(g.reaction_force);
     in.get(g.max_overlap);
     in.get(g.contacts);
-    in.get_same_size(g.spring, "geometry histories");
-    in.get_same_size(g.rolling, "geometry histories");
-    in.get_same_size(g.touched, "geometry histories");
+    in.get(g.history_particle);
+    in.get(g.history_spring);
+    in.get(g.history_rolling);
+    const auto& touched = g.history_particle;
+    if (g.history_spring.size() != touched.size() || g.history_rolling.size() != touched.size() ||
+        std::adjacent_find(touched.begin(), touched.end(), std::greater_equal<>()) !=
+            touched.end() ||
+        (!touched.empty() && touched.back() >= particles.size()))
+      throw StateFormatError("geometry '" + g.name +
+                             "' has contact histories of unknown, unordered or repeated "
+                             "particles, or of unequal lengths");
   }
   neighbors.restore_state(in);
   const auto in_range = [&](const std::vector<Index>& v) {

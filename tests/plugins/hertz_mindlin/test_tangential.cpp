@@ -10,22 +10,34 @@
 using namespace pelletdem;
 using test::sphere;
 
-TEST_CASE("T3 tangential stiffness and Coulomb limit", "[hertz][T3]") {
-  const double r = 1e-3, delta = 1e-6, speed = 2e-3, mu = 0.5, dt = 1e-8;
+namespace {
+
+/// Kinematic spheres on a plate of their own material at z = 0 (normal +z), friction mu, no
+/// damping (e = 1), a fixed step dt.
+nlohmann::json spheres_on_plate(const nlohmann::json& spheres, double mu, double dt) {
   auto doc = test::minimal_scenario();
   doc["materials"]["plate"] = doc["materials"]["grain"];  // like-material pair: G* = 1.7143 GPa
   doc["interactions"][1] = {{"materials", {"grain", "plate"}},
                             {"friction", mu},
                             {"rolling_friction", 0.0},
                             {"restitution", 1.0}};  // e = 1: no damping
-  doc["particles"]["inline"] = {
-      sphere(Vec3(0, 0, r - delta), r, Vec3(speed, 0, 0), Vec3::Zero(), true)};
+  doc["particles"]["inline"] = spheres;
   doc["geometry"] = {{{"name", "plate"},
                       {"model", "plane"},
                       {"material", "plate"},
                       {"params", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}}};
   doc["time_step"] = {{"mode", "fixed"}, {"value", dt}};
-  auto sim = test::build(doc);
+  return doc;
+}
+
+}  // namespace
+
+TEST_CASE("T3 tangential stiffness and Coulomb limit", "[hertz][T3]") {
+  const double r = 1e-3, delta = 1e-6, speed = 2e-3, mu = 0.5, dt = 1e-8;
+  auto sim = test::build(spheres_on_plate(
+      nlohmann::json::array(
+          {sphere(Vec3(0, 0, r - delta), r, Vec3(speed, 0, 0), Vec3::Zero(), true)}),
+      mu, dt));
 
   const double g_star = 1.0 / (2.0 * 2.0 * (2.0 - 0.25) * (1.0 + 0.25) / 15e9);
   CHECK(g_star == Approx(1.7143e9).epsilon(3e-5));
@@ -52,4 +64,31 @@ TEST_CASE("T3 tangential stiffness and Coulomb limit", "[hertz][T3]") {
   CHECK(reached_plateau);
   CHECK(worst_pre < 1e-9);
   CHECK(worst_plateau < 1e-9);
+}
+
+TEST_CASE("A plate keeps the tangential history of the spheres touching it, and only theirs",
+          "[hertz][T3][history]") {
+  // Three spheres slide along a plate at a fixed overlap; the middle one is lifted off for one
+  // step after 100 steps. Its spring restarts from zero (50 steps of sliding after the return),
+  // its neighbours' springs keep all 151 steps (all far below the Coulomb limit).
+  const double r = 1e-3, delta = 1e-6, speed = 2e-3, dt = 1e-8;
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int k = 0; k < 3; ++k)
+    spheres.push_back(
+        sphere(Vec3(3.0 * r * k, 0, r - delta), r, Vec3(speed, 0, 0), Vec3::Zero(), true));
+  auto sim = test::build(spheres_on_plate(spheres, 0.5, dt));
+  const double g_star = 1.0 / (2.0 * 2.0 * (2.0 - 0.25) * (1.0 + 0.25) / 15e9);
+  const double per_step = 8.0 * g_star * std::sqrt(r * delta) * speed * dt;  // S_t v Δt, N
+
+  for (int n = 0; n < 100; ++n) sim->step();
+  sim->particles.position[1].z() += 3.0 * delta;  // off the plate for one step
+  sim->step();
+  sim->particles.position[1].z() -= 3.0 * delta;
+  for (int n = 0; n < 50; ++n) sim->step();
+  const auto steps_of_history = [&](std::size_t i) {
+    return -sim->particles.force[i].x() / per_step;
+  };
+  CHECK(steps_of_history(0) == Approx(151.0).margin(1.0));
+  CHECK(steps_of_history(1) == Approx(50.0).margin(1.0));
+  CHECK(steps_of_history(2) == Approx(151.0).margin(1.0));
 }

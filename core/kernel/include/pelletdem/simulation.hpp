@@ -31,9 +31,11 @@ struct GeometryEntry {
   Vec3 reaction_force = Vec3::Zero();  ///< force the particles exert on it this step, N
   double max_overlap = 0.0;            ///< deepest particle overlap this step, m
   Index contacts = 0;
-  std::vector<Vec3> spring;            ///< tangential history per particle
-  std::vector<Vec3> rolling;           ///< rolling history per particle
-  std::vector<std::uint64_t> touched;  ///< evaluation counter of the last contact per particle
+  // The histories of the contacts of the last evaluation, sparse (only the particles that
+  // touched it then), by particle index ascending: the tangential and the rolling spring.
+  std::vector<Index> history_particle;
+  std::vector<Vec3> history_spring;
+  std::vector<Vec3> history_rolling;
 
   /// The reference point (m): the plate's point, or the plugin's anchor.
   Vec3 anchor() const { return plate ? plate->point : object->anchor(); }

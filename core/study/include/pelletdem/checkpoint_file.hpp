@@ -22,7 +22,8 @@ namespace pelletdem {
 /// 2: the kernel state adds the bonds removed with debris (1 is refused).
 /// 3: the run driver keeps its output cadences (ThinningCadence) and the VTK frame counter.
 /// 4: each sphere's orientation. 5: the Timoshenko bond state drops its 12 deformation columns.
-inline constexpr std::uint32_t kCheckpointFormat = 5;
+/// 6: the plate contact histories are sparse (the touching particles only).
+inline constexpr std::uint32_t kCheckpointFormat = 6;
 inline constexpr const char* kCheckpointName = "checkpoint.bin";
 
 /// FNV-1a, 64 bit.
