@@ -24,36 +24,12 @@
 
 #include "beam_law.hpp"
 #include "pelletdem/bond_model.hpp"
+#include "pelletdem/kernel_v3.hpp"
 
 namespace pelletdem::timoshenko_beam {
 namespace {
 
-struct V3 {
-  double x, y, z;
-};
-[[gnu::always_inline]] inline V3 operator+(V3 a, V3 b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-[[gnu::always_inline]] inline V3 operator-(V3 a, V3 b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-[[gnu::always_inline]] inline V3 operator*(V3 a, double s) {
-  return {a.x * s, a.y * s, a.z * s};
-}
-[[gnu::always_inline]] inline double dot(V3 a, V3 b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-[[gnu::always_inline]] inline V3 cross(V3 a, V3 b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-[[gnu::always_inline]] inline V3 load3(const double* p, std::size_t k) {
-  return {p[3 * k], p[3 * k + 1], p[3 * k + 2]};
-}
-[[gnu::always_inline]] inline void store3(double* p, std::size_t k, V3 v) {
-  p[3 * k] = v.x;
-  p[3 * k + 1] = v.y;
-  p[3 * k + 2] = v.z;
-}
+using namespace pelletdem::kernel;
 
 /// The smallest rotation taking unit `from` to unit `to`, applied to v ((1−c)/s² = 1/(1+c)).
 [[gnu::always_inline]] inline V3 swing(V3 v, V3 from, V3 to) {
@@ -294,17 +270,7 @@ void update_baseline(const KernelArgs& a, std::size_t begin, std::size_t end) {
 }  // namespace
 
 void update_bonds(KernelIsa isa, const KernelArgs& a, std::size_t begin, std::size_t end) {
-  switch (isa) {
-    case KernelIsa::avx512:
-      update_avx512(a, begin, end);
-      return;
-    case KernelIsa::avx2:
-      update_avx2(a, begin, end);
-      return;
-    case KernelIsa::baseline:
-      update_baseline(a, begin, end);
-      return;
-  }
+  call_for_isa(isa, &update_avx512, &update_avx2, &update_baseline, a, begin, end);
 }
 
 }  // namespace pelletdem::timoshenko_beam

@@ -16,40 +16,13 @@
 #include "pair_kernel.hpp"
 
 #include <cmath>
-#include <pelletdem/select_bits.hpp>
+#include <pelletdem/kernel_v3.hpp>
 
 namespace pelletdem::hertz_mindlin {
 namespace {
 
-struct V3 {
-  double x, y, z;
-};
-[[gnu::always_inline]] inline V3 operator+(V3 a, V3 b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-[[gnu::always_inline]] inline V3 operator-(V3 a, V3 b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-[[gnu::always_inline]] inline V3 operator*(V3 a, double s) {
-  return {a.x * s, a.y * s, a.z * s};
-}
-[[gnu::always_inline]] inline double dot(V3 a, V3 b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-[[gnu::always_inline]] inline V3 cross(V3 a, V3 b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-[[gnu::always_inline]] inline V3 select3(bool c, V3 a, V3 b) {
-  return {select_bits(c, a.x, b.x), select_bits(c, a.y, b.y), select_bits(c, a.z, b.z)};
-}
-[[gnu::always_inline]] inline V3 load3(const double* p, std::size_t k) {
-  return {p[3 * k], p[3 * k + 1], p[3 * k + 2]};
-}
-[[gnu::always_inline]] inline void store3(double* p, std::size_t k, V3 v) {
-  p[3 * k] = v.x;
-  p[3 * k + 1] = v.y;
-  p[3 * k + 2] = v.z;
-}
+using namespace pelletdem::kernel;
+
 /// std::max(x, 0.0) as a select: (x < 0) ? 0 : x.
 [[gnu::always_inline]] inline double positive_part(double x) {
   return select_bits(x < 0.0, 0.0, x);
@@ -203,31 +176,11 @@ void evaluate_baseline(const PairKernelArgs& a, std::size_t begin, std::size_t e
 
 void evaluate_pair_range(KernelIsa isa, const PairKernelArgs& a, std::size_t begin,
                          std::size_t end) {
-  switch (isa) {
-    case KernelIsa::avx512:
-      evaluate_avx512(a, begin, end);
-      return;
-    case KernelIsa::avx2:
-      evaluate_avx2(a, begin, end);
-      return;
-    case KernelIsa::baseline:
-      evaluate_baseline(a, begin, end);
-      return;
-  }
+  call_for_isa(isa, &evaluate_avx512, &evaluate_avx2, &evaluate_baseline, a, begin, end);
 }
 
 void add_cdt_range(KernelIsa isa, const CdtKernelArgs& a, std::size_t begin, std::size_t end) {
-  switch (isa) {
-    case KernelIsa::avx512:
-      add_cdt_avx512(a, begin, end);
-      return;
-    case KernelIsa::avx2:
-      add_cdt_avx2(a, begin, end);
-      return;
-    case KernelIsa::baseline:
-      add_cdt_baseline(a, begin, end);
-      return;
-  }
+  call_for_isa(isa, &add_cdt_avx512, &add_cdt_avx2, &add_cdt_baseline, a, begin, end);
 }
 
 }  // namespace pelletdem::hertz_mindlin

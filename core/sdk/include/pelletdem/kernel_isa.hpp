@@ -4,6 +4,8 @@
 /// (`__attribute__((target(...)))`), chosen at run time. Every variant must run the same IEEE
 /// operations in the same order (-ffp-contract=off), so the choice never changes a result.
 
+#include <utility>
+
 namespace pelletdem {
 
 enum class KernelIsa { baseline, avx2, avx512 };
@@ -25,6 +27,23 @@ inline KernelIsa best_kernel_isa() {
   if (kernel_isa_supported(KernelIsa::avx512)) return KernelIsa::avx512;
   if (kernel_isa_supported(KernelIsa::avx2)) return KernelIsa::avx2;
   return KernelIsa::baseline;
+}
+
+/// Calls a kernel's variant for `isa`: three functions of one signature, each compiled for its
+/// instruction set.
+template <class Fn, class... Args>
+void call_for_isa(KernelIsa isa, Fn avx512, Fn avx2, Fn baseline, Args&&... args) {
+  switch (isa) {
+    case KernelIsa::avx512:
+      avx512(std::forward<Args>(args)...);
+      return;
+    case KernelIsa::avx2:
+      avx2(std::forward<Args>(args)...);
+      return;
+    case KernelIsa::baseline:
+      baseline(std::forward<Args>(args)...);
+      return;
+  }
 }
 
 }  // namespace pelletdem
