@@ -7,7 +7,7 @@ JOBS       ?= $(shell nproc)
 SCENARIO   ?= scenarios/paper/tmw_961_uniaxial_crm1.2.json
 OUT        ?= out/tmw_961_uniaxial
 
-.PHONY: deps configure build run test test-asan fuzz tidy format format-check clean study calibrate-all
+.PHONY: deps configure build run test test-asan fuzz tidy format format-check clean study calibrate-all calibration-progress
 
 deps:
 	./scripts/install-deps.sh
@@ -62,9 +62,17 @@ study: build
 	python3 scripts/reproduction_study.py --pelletdem $(BUILD_DIR)/bin/pelletdem --threads $(JOBS) --reuse --sensitivity
 
 # Calibrates every pellet of scenarios/calibration/ (Table 4 on the 961 packing; about 1.5 h
-# each on 2 cores), reusing finished runs, and collects the results into docs/calibration/.
+# each on 2 cores), reusing finished runs (those of out/calibration/ and the ones an earlier
+# session kept in docs/calibration/progress/), and collects the results into docs/calibration/.
+# `make calibration-progress` keeps the finished runs of unfinished calibrations for the next
+# session (scripts/save_calibration_progress.py).
 calibrate-all: build
 	for f in scenarios/calibration/*.json; do \
-	  $(BUILD_DIR)/bin/pelletdem calibrate $$f --out out/calibration/$$(basename $$f .json) --jobs $(JOBS) || exit 1; \
+	  name=$$(basename $$f .json); reuse=""; \
+	  if [ -d docs/calibration/progress/$$name ]; then reuse="--reuse docs/calibration/progress/$$name"; fi; \
+	  $(BUILD_DIR)/bin/pelletdem calibrate $$f --out out/calibration/$$name --jobs $(JOBS) $$reuse || exit 1; \
 	done
 	python3 scripts/collect_calibration.py
+
+calibration-progress:
+	python3 scripts/save_calibration_progress.py
