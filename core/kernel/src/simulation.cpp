@@ -381,7 +381,8 @@ void Simulation::gather_walls() {
   walls_.tangential_spring.resize(walls_.size());
   walls_.rolling_spring.resize(walls_.size());
   // A contact that was there at the last evaluation continues with its history; a new one
-  // starts from zero.
+  // starts from zero. (A geometry reports each touching particle once; should a plugin report
+  // one twice, both entries continue from its history, and the later one's is kept.)
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const GeometryEntry& g = geometry[walls_.wall[k]];
     const Index p = walls_.particle[k];

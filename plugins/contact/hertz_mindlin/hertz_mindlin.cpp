@@ -163,6 +163,19 @@ void HertzMindlin::apply_cdt(const ContactContext& ctx, PairContactBatch& pairs,
       if (cdt_demand_[i] > stop) cdt_scale_[i] = stop / cdt_demand_[i];
     }
   }
+  if (pairs.size() > 0) add_cdt_pairs(ctx, pairs);
+  for (std::size_t k = 0; k < walls.size(); ++k) {  // the same law as add_cdt_range's
+    const Index i = walls.particle[k];
+    const double magnitude = cdt_wall_[k];
+    const bool none = cdt_spin_[i] < 1e-12 || magnitude == 0.0;
+    walls.torque_on_particle[k] +=
+        none ? Vec3::Zero()
+             : Vec3((-magnitude * cdt_scale_[i] / cdt_spin_[i]) * p.angular_velocity[i]);
+  }
+}
+
+void HertzMindlin::add_cdt_pairs(const ContactContext& ctx, PairContactBatch& pairs) {
+  const ParticleStore& p = ctx.particles;
   const CdtKernelArgs args{pairs.first.data(),
                            pairs.second.data(),
                            p.angular_velocity.data()->data(),
@@ -179,14 +192,6 @@ void HertzMindlin::apply_cdt(const ContactContext& ctx, PairContactBatch& pairs,
     const auto begin = static_cast<std::size_t>(c) * kPairChunk;
     add_cdt_range(isa_, args, begin, std::min(begin + kPairChunk, n));
   }
-  for (std::size_t k = 0; k < walls.size(); ++k) {  // the same law as add_cdt_range's
-    const Index i = walls.particle[k];
-    const double magnitude = cdt_wall_[k];
-    const bool none = cdt_spin_[i] < 1e-12 || magnitude == 0.0;
-    walls.torque_on_particle[k] +=
-        none ? Vec3::Zero()
-             : Vec3((-magnitude * cdt_scale_[i] / cdt_spin_[i]) * p.angular_velocity[i]);
-  }
 }
 
 void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b) {
@@ -199,6 +204,7 @@ void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b
   normal_force_.resize(n);
   cdt_first_.resize(n);
   cdt_second_.resize(n);
+  if (n == 0) return;  // no arrays to point into (never allocated before the first contact)
   const PairKernelArgs args{b.first.data(),
                             b.second.data(),
                             b.normal.data()->data(),

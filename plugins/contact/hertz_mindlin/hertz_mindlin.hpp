@@ -47,6 +47,8 @@ class HertzMindlin final : public ContactModel {
   void evaluate_walls(const ContactContext& ctx, WallContactBatch& walls);
   /// Adds the CDT rolling torques, limited per particle over all its contacts.
   void apply_cdt(const ContactContext& ctx, PairContactBatch& pairs, WallContactBatch& walls);
+  /// The sphere–sphere half of apply_cdt, through the CDT kernel (pairs not empty).
+  void add_cdt_pairs(const ContactContext& ctx, PairContactBatch& pairs);
 
   Parameters params_;
   std::size_t n_materials_ = 0;

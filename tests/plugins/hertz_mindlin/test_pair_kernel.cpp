@@ -18,10 +18,11 @@ namespace {
 
 /// Random overlapping pairs among random particles of two materials, with springs that are
 /// zero, along the normal (no tangent part left), small (sticking) or large (sliding); a few
-/// contacts pull apart fast enough for an attractive normal force, and one material pair has
-/// no friction.
+/// contacts pull apart fast enough for an attractive normal force; one material pair has no
+/// friction, and the last contacts are between two resting particles of that pair (no spring,
+/// no tangential velocity, no friction: a zero tangential force to scale).
 struct PairCase {
-  static constexpr std::size_t kParticles = 150, kContacts = 777;
+  static constexpr std::size_t kParticles = 150, kContacts = 777, kResting = 5;
   std::vector<Index> first, second, material;
   std::vector<double> normal, overlap, spring, velocity, angular_velocity, radius, mass;
   std::vector<double> e_star, g_star, beta, mu_s, mu_r;
@@ -33,18 +34,19 @@ struct PairCase {
     for (std::size_t p = 0; p < kParticles; ++p) {
       radius.push_back(u(0.1e-3, 0.4e-3));
       mass.push_back(1200.0 * 4.0 / 3.0 * kPi * std::pow(radius.back(), 3));
-      material.push_back(static_cast<Index>(p % 3 == 0));
+      material.push_back(static_cast<Index>(p % 4 < 2));  // all four ordered material pairs occur
       for (int a = 0; a < 3; ++a) {
         velocity.push_back(u(-0.5, 0.5));
         angular_velocity.push_back(u(-3e3, 3e3));
       }
     }
-    // Material pairs (0,0), (0,1), (1,0), (1,1); (1,1) frictionless, sliding and rolling.
-    e_star = {3.0e8, 1.1e9, 1.1e9, 4.0e9};
-    g_star = {1.2e8, 4.0e8, 4.0e8, 1.5e9};
-    beta = {-0.30, -0.45, -0.45, -0.05};
-    mu_s = {0.5, 0.3, 0.3, 0.0};
-    mu_r = {0.05, 0.01, 0.01, 0.0};
+    // Material pairs (0,0), (0,1), (1,0), (1,1); (1,1) frictionless in sliding and rolling.
+    // (0,1) and (1,0) differ, so a transposed index would show.
+    e_star = {3.0e8, 1.1e9, 0.9e9, 4.0e9};
+    g_star = {1.2e8, 4.0e8, 3.5e8, 1.5e9};
+    beta = {-0.30, -0.45, -0.40, -0.05};
+    mu_s = {0.5, 0.3, 0.35, 0.0};
+    mu_r = {0.05, 0.01, 0.02, 0.0};
     for (std::size_t k = 0; k < kContacts; ++k) {
       const auto i = static_cast<Index>(k % kParticles);
       const auto j = static_cast<Index>((k * 11 + 5) % kParticles == i ? (i + 1) % kParticles
@@ -68,6 +70,15 @@ struct PairCase {
       if (k % 17 == 0) {  // fast separation: F_n < 0 before the clip
         for (int a = 0; a < 3; ++a) velocity[3 * i + a] = -50.0 * normal[3 * k + a];
       }
+    }
+    // Particles 145 and 148 (both material 1) at rest; the last kResting contacts join them.
+    for (const std::size_t p : {145, 148}) {
+      for (std::size_t a = 0; a < 3; ++a) velocity[3 * p + a] = angular_velocity[3 * p + a] = 0.0;
+    }
+    for (std::size_t k = kContacts - kResting; k < kContacts; ++k) {
+      first[k] = 145;
+      second[k] = 148;
+      for (std::size_t a = 0; a < 3; ++a) spring[3 * k + a] = 0.0;
     }
   }
 
@@ -145,7 +156,7 @@ std::size_t check_against_scalar_law(const PairCase& initial, const PairCase& x,
                       same_bits(cdt_magnitude(pc.mu_r, loads.f_n, lever_i), x.cdt_i[k]) &&
                       same_bits(cdt_magnitude(pc.mu_r, loads.f_n, lever_j), x.cdt_j[k]);
     mismatches += !same;
-    attractive += loads.f_n < 0.0;
+    attractive += x.f_n[k] < 0.0;  // the kernel's
     const double cap = pc.mu_s * std::max(loads.f_n, 0.0);
     const double s_t = 8.0 * pc.g_star * std::sqrt(kin.r_eff * delta);
     sliding += cap > 0.0 && std::abs(s_t * spring.norm() - cap) <= 1e-9 * cap;
@@ -153,6 +164,15 @@ std::size_t check_against_scalar_law(const PairCase& initial, const PairCase& x,
     along_normal += old.squaredNorm() > 0.0 && (old - old.dot(n) * n).squaredNorm() == 0.0;
   }
   CHECK(along_normal > 0);
+  // The resting frictionless contacts: no tangential load, the zero spring stays zero.
+  for (std::size_t k = PairCase::kContacts - PairCase::kResting; k < PairCase::kContacts; ++k) {
+    CHECK(vec(x.spring, k).squaredNorm() == 0.0);
+    CHECK((vec(x.force, k) + x.f_n[k] * vec(x.normal, k)).norm() <= 1e-15 * std::abs(x.f_n[k]));
+  }
+  std::size_t pair_kinds[4] = {0, 0, 0, 0};
+  for (std::size_t k = 0; k < PairCase::kContacts; ++k)
+    ++pair_kinds[x.material[x.first[k]] * 2 + x.material[x.second[k]]];
+  for (const std::size_t count : pair_kinds) CHECK(count > 20);  // every material pair
   CHECK(mismatches == 0);
   // The case reaches the branches it should: sliding contacts, and attraction without the clip.
   CHECK(sliding > 50);
@@ -193,7 +213,11 @@ void check_pair_kernel(bool clip) {
   }
   CHECK(same_bits(split.spring, reference.spring));
   CHECK(same_bits(split.force, reference.force));
+  CHECK(same_bits(split.torque_i, reference.torque_i));
   CHECK(same_bits(split.torque_j, reference.torque_j));
+  CHECK(same_bits(split.f_n, reference.f_n));
+  CHECK(same_bits(split.cdt_i, reference.cdt_i));
+  CHECK(same_bits(split.cdt_j, reference.cdt_j));
 }
 
 }  // namespace

@@ -68,14 +68,17 @@ TEST_CASE("T3 tangential stiffness and Coulomb limit", "[hertz][T3]") {
 
 TEST_CASE("A plate keeps the tangential history of the spheres touching it, and only theirs",
           "[hertz][T3][history]") {
-  // Three spheres slide along a plate at a fixed overlap; the middle one is lifted off for one
-  // step after 100 steps. Its spring restarts from zero (50 steps of sliding after the return),
-  // its neighbours' springs keep all 151 steps (all far below the Coulomb limit).
+  // Three spheres slide along a plate at a fixed overlap, each at its own speed (so their
+  // springs differ); the middle one is lifted off for one step after 100 steps. Its spring
+  // restarts from zero (50 steps of sliding after the return), its neighbours' springs keep all
+  // 151 steps (all far below the Coulomb limit).
   const double r = 1e-3, delta = 1e-6, speed = 2e-3, dt = 1e-8;
   nlohmann::json spheres = nlohmann::json::array();
-  for (int k = 0; k < 3; ++k)
+  const double speeds[3] = {speed, 1.5 * speed, 2.0 * speed};
+  for (int k = 0; k < 3; ++k) {
     spheres.push_back(
-        sphere(Vec3(3.0 * r * k, 0, r - delta), r, Vec3(speed, 0, 0), Vec3::Zero(), true));
+        sphere(Vec3(3.0 * r * k, 0, r - delta), r, Vec3(speeds[k], 0, 0), Vec3::Zero(), true));
+  }
   auto sim = test::build(spheres_on_plate(spheres, 0.5, dt));
   const double g_star = 1.0 / (2.0 * 2.0 * (2.0 - 0.25) * (1.0 + 0.25) / 15e9);
   const double per_step = 8.0 * g_star * std::sqrt(r * delta) * speed * dt;  // S_t v Δt, N
@@ -86,7 +89,7 @@ TEST_CASE("A plate keeps the tangential history of the spheres touching it, and 
   sim->particles.position[1].z() -= 3.0 * delta;
   for (int n = 0; n < 50; ++n) sim->step();
   const auto steps_of_history = [&](std::size_t i) {
-    return -sim->particles.force[i].x() / per_step;
+    return -sim->particles.force[i].x() / (per_step * speeds[i] / speed);
   };
   CHECK(steps_of_history(0) == Approx(151.0).margin(1.0));
   CHECK(steps_of_history(1) == Approx(50.0).margin(1.0));
