@@ -253,24 +253,10 @@ template <BendingMoment kMoment>
   }
 }
 
-__attribute__((target("avx512f"))) void update_avx512(const KernelArgs& a, std::size_t begin,
-                                                      std::size_t end) {
-  dispatch_moment(a, begin, end);
-}
-
-__attribute__((target("avx2"))) void update_avx2(const KernelArgs& a, std::size_t begin,
-                                                 std::size_t end) {
-  dispatch_moment(a, begin, end);
-}
-
-void update_baseline(const KernelArgs& a, std::size_t begin, std::size_t end) {
-  dispatch_moment(a, begin, end);
-}
-
 }  // namespace
 
 void update_bonds(KernelIsa isa, const KernelArgs& a, std::size_t begin, std::size_t end) {
-  call_for_isa(isa, &update_avx512, &update_avx2, &update_baseline, a, begin, end);
+  KernelVariants<KernelArgs, dispatch_moment>::run(isa, a, begin, end);
 }
 
 }  // namespace pelletdem::timoshenko_beam

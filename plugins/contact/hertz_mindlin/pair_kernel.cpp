@@ -144,43 +144,15 @@ using namespace pelletdem::kernel;
   }
 }
 
-__attribute__((target("avx512f"))) void add_cdt_avx512(const CdtKernelArgs& a, std::size_t begin,
-                                                       std::size_t end) {
-  add_cdt_body(a, begin, end);
-}
-
-__attribute__((target("avx2"))) void add_cdt_avx2(const CdtKernelArgs& a, std::size_t begin,
-                                                  std::size_t end) {
-  add_cdt_body(a, begin, end);
-}
-
-void add_cdt_baseline(const CdtKernelArgs& a, std::size_t begin, std::size_t end) {
-  add_cdt_body(a, begin, end);
-}
-
-__attribute__((target("avx512f"))) void evaluate_avx512(const PairKernelArgs& a, std::size_t begin,
-                                                        std::size_t end) {
-  evaluate_body(a, begin, end);
-}
-
-__attribute__((target("avx2"))) void evaluate_avx2(const PairKernelArgs& a, std::size_t begin,
-                                                   std::size_t end) {
-  evaluate_body(a, begin, end);
-}
-
-void evaluate_baseline(const PairKernelArgs& a, std::size_t begin, std::size_t end) {
-  evaluate_body(a, begin, end);
-}
-
 }  // namespace
 
 void evaluate_pair_range(KernelIsa isa, const PairKernelArgs& a, std::size_t begin,
                          std::size_t end) {
-  call_for_isa(isa, &evaluate_avx512, &evaluate_avx2, &evaluate_baseline, a, begin, end);
+  KernelVariants<PairKernelArgs, evaluate_body>::run(isa, a, begin, end);
 }
 
 void add_cdt_range(KernelIsa isa, const CdtKernelArgs& a, std::size_t begin, std::size_t end) {
-  call_for_isa(isa, &add_cdt_avx512, &add_cdt_avx2, &add_cdt_baseline, a, begin, end);
+  KernelVariants<CdtKernelArgs, add_cdt_body>::run(isa, a, begin, end);
 }
 
 }  // namespace pelletdem::hertz_mindlin

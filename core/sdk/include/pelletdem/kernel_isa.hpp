@@ -4,6 +4,7 @@
 /// (`__attribute__((target(...)))`), chosen at run time. Every variant must run the same IEEE
 /// operations in the same order (-ffp-contract=off), so the choice never changes a result.
 
+#include <cstddef>
 #include <utility>
 
 namespace pelletdem {
@@ -45,5 +46,24 @@ void call_for_isa(KernelIsa isa, Fn avx512, Fn avx2, Fn baseline, Args&&... args
       return;
   }
 }
+
+/// The three variants of a kernel body `Body(args, begin, end)` (an always-inline function, so
+/// each variant is its own compilation of it for its instruction set), and the call of the one
+/// for `isa`.
+template <class Args, void (*Body)(const Args&, std::size_t, std::size_t)>
+struct KernelVariants {
+  __attribute__((target("avx512f"))) static void avx512(const Args& a, std::size_t begin,
+                                                        std::size_t end) {
+    Body(a, begin, end);
+  }
+  __attribute__((target("avx2"))) static void avx2(const Args& a, std::size_t begin,
+                                                   std::size_t end) {
+    Body(a, begin, end);
+  }
+  static void baseline(const Args& a, std::size_t begin, std::size_t end) { Body(a, begin, end); }
+  static void run(KernelIsa isa, const Args& a, std::size_t begin, std::size_t end) {
+    call_for_isa(isa, &avx512, &avx2, &baseline, a, begin, end);
+  }
+};
 
 }  // namespace pelletdem
