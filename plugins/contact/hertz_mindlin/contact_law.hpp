@@ -67,4 +67,11 @@ inline double cdt_magnitude(double mu_r, double f_n, double lever) {
   return mu_r * std::max(f_n, 0.0) * lever;
 }
 
+/// CDT rolling torque of one contact side, −(m s/|ω|) ω for magnitude m, limit scale s and the
+/// particle's spin |ω|; zero while |ω| < 1e-12 or m = 0 (add_cdt_range is its vectorised twin).
+inline Vec3 cdt_torque(const Vec3& w, double spin, double magnitude, double scale) {
+  if (spin < 1e-12 || magnitude == 0.0) return Vec3::Zero();
+  return (-magnitude * scale / spin) * w;
+}
+
 }  // namespace pelletdem::hertz_mindlin

@@ -48,6 +48,17 @@ namespace {
 // result.
 constexpr std::size_t kPairChunk = 1024;
 
+/// Calls range(begin, end) for the fixed chunks of [0, n), spread over the OpenMP threads.
+template <class Range>
+void for_each_pair_chunk(std::size_t n, const Range& range) {
+  const auto chunks = static_cast<std::ptrdiff_t>((n + kPairChunk - 1) / kPairChunk);
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const auto begin = static_cast<std::size_t>(c) * kPairChunk;
+    range(begin, std::min(begin + kPairChunk, n));
+  }
+}
+
 double beta_from_restitution(double e) {
   const double l = std::log(e);
   return l / std::sqrt(l * l + kPi * kPi);
@@ -164,13 +175,10 @@ void HertzMindlin::apply_cdt(const ContactContext& ctx, PairContactBatch& pairs,
     }
   }
   if (pairs.size() > 0) add_cdt_pairs(ctx, pairs);
-  for (std::size_t k = 0; k < walls.size(); ++k) {  // the same law as add_cdt_range's
+  for (std::size_t k = 0; k < walls.size(); ++k) {
     const Index i = walls.particle[k];
-    const double magnitude = cdt_wall_[k];
-    const bool none = cdt_spin_[i] < 1e-12 || magnitude == 0.0;
     walls.torque_on_particle[k] +=
-        none ? Vec3::Zero()
-             : Vec3((-magnitude * cdt_scale_[i] / cdt_spin_[i]) * p.angular_velocity[i]);
+        cdt_torque(p.angular_velocity[i], cdt_spin_[i], cdt_wall_[k], cdt_scale_[i]);
   }
 }
 
@@ -185,13 +193,9 @@ void HertzMindlin::add_cdt_pairs(const ContactContext& ctx, PairContactBatch& pa
                            cdt_second_.data(),
                            pairs.torque_on_first.data()->data(),
                            pairs.torque_on_second.data()->data()};
-  const std::size_t n = pairs.size();
-  const auto chunks = static_cast<std::ptrdiff_t>((n + kPairChunk - 1) / kPairChunk);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-    const auto begin = static_cast<std::size_t>(c) * kPairChunk;
-    add_cdt_range(isa_, args, begin, std::min(begin + kPairChunk, n));
-  }
+  for_each_pair_chunk(pairs.size(), [&](std::size_t begin, std::size_t end) {
+    add_cdt_range(isa_, args, begin, end);
+  });
 }
 
 void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b) {
@@ -229,12 +233,8 @@ void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b
                             normal_force_.data(),
                             cdt_first_.data(),
                             cdt_second_.data()};
-  const auto chunks = static_cast<std::ptrdiff_t>((n + kPairChunk - 1) / kPairChunk);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-    const auto begin = static_cast<std::size_t>(c) * kPairChunk;
-    evaluate_pair_range(isa_, args, begin, std::min(begin + kPairChunk, n));
-  }
+  for_each_pair_chunk(
+      n, [&](std::size_t begin, std::size_t end) { evaluate_pair_range(isa_, args, begin, end); });
   if (params_.rolling == RollingModel::epsd) add_epsd_pairs(ctx, b);
 }
 

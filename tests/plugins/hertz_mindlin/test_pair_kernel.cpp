@@ -255,8 +255,7 @@ TEST_CASE("The CDT torque kernel equals the scalar rolling law on every instruct
   }
   const auto scalar_side = [&](const Vec3& t, Index i, double m) -> Vec3 {
     const Vec3 w = vec(omega, i);
-    const double w_norm = w.norm();
-    return t + ((w_norm < 1e-12 || m == 0.0) ? Vec3::Zero() : Vec3((-m * scale[i] / w_norm) * w));
+    return t + cdt_torque(w, w.norm(), m, scale[i]);
   };
   std::vector<double> expect_i(t_i), expect_j(t_j);
   std::size_t turning = 0;

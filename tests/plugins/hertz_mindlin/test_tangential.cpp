@@ -91,7 +91,7 @@ TEST_CASE("A plate keeps the tangential history of the spheres touching it, and 
   const auto steps_of_history = [&](std::size_t i) {
     return -sim->particles.force[i].x() / (per_step * speeds[i] / speed);
   };
-  CHECK(steps_of_history(0) == Approx(151.0).margin(1.0));
-  CHECK(steps_of_history(1) == Approx(50.0).margin(1.0));
-  CHECK(steps_of_history(2) == Approx(151.0).margin(1.0));
+  CHECK(steps_of_history(0) == Approx(151.0).epsilon(1e-9));
+  CHECK(steps_of_history(1) == Approx(50.0).epsilon(1e-9));
+  CHECK(steps_of_history(2) == Approx(151.0).epsilon(1e-9));
 }
