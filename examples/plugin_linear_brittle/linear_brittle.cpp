@@ -43,7 +43,7 @@ class LinearBrittleLaw {
     const Vec3 n = d / length;
     s[kStretch] = length - s[kLength];
     const double force = k_ * s[kStretch];
-    return BondLoads{force * n, Vec3::Zero(), -force * n, Vec3::Zero()};
+    return BondLoads{force * n, Vec3::Zero(), Vec3::Zero()};  // fa, ma, mb (the force on β is −fa)
   }
   void measure(const double* s, pelletdem::BondMeasure& m) const {
     const double force = k_ * s[kStretch];

@@ -3,13 +3,24 @@
 // version, fingerprint, checksum) and, bypassing the checksum, as the payload restored into a
 // bonded two-plate run, which then takes steps: a restored state is either refused or runs (a
 // RunError is a valid outcome of a nonsense state; a crash is not).
+#include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <pelletdem/checkpoint_file.hpp>
 #include <pelletdem/error.hpp>
 #include <pelletdem/plugin_registry.hpp>
 #include <pelletdem/scenario.hpp>
 
 #include "fuzz_support.hpp"
+
+namespace {
+/// PELLETDEM_FUZZ_TRACE=1 prints each input's outcome (for keeping the corpus: a seed meant to
+/// restore must say "restored", one meant to be refused must name its reason).
+void trace(const char* what) {
+  static const bool on = std::getenv("PELLETDEM_FUZZ_TRACE") != nullptr;
+  if (on) std::cerr << what << '\n';
+}
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static pelletdem::PluginRegistry& registry = *[] {
@@ -26,7 +37,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto file = pelletdem::fuzz::write_scratch(data, size, ".ckpt");
   try {
     (void)pelletdem::read_checkpoint_file(file, fingerprint);
-  } catch (const pelletdem::InputError&) {
+    trace("file: accepted");
+  } catch (const pelletdem::InputError& e) {
+    trace((std::string("file: refused: ") + e.what()).c_str());
   }
   // As a payload (a whole checkpoint file's header and checksum skipped), restored and stepped.
   std::size_t offset = 0, length = size;
@@ -43,8 +56,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       run.simulation->step();
       run.protocol->after_step(*run.simulation);
     }
-  } catch (const pelletdem::StateFormatError&) {
-  } catch (const pelletdem::RunError&) {
+    trace("payload: restored, 3 steps taken");
+  } catch (const pelletdem::StateFormatError& e) {
+    trace((std::string("payload: refused: ") + e.what()).c_str());
+  } catch (const pelletdem::RunError& e) {
+    trace((std::string("payload: run error: ") + e.what()).c_str());
   }
   return 0;
 }

@@ -29,7 +29,7 @@ struct SpringLaw {
     const Vec3 d = e.b.x - e.a.x;
     s[1] = d.norm() - s[0];
     const Vec3 f = k * s[1] * d.normalized();
-    return {f, Vec3::Zero(), -f, Vec3::Zero()};
+    return {f, Vec3::Zero(), Vec3::Zero()};
   }
   void measure(const double* s, BondMeasure& m) const {
     m.value[0] = k * s[1];
@@ -113,6 +113,9 @@ class BreaksTwice final : public BondModel {
   }
   double critical_timestep(const ParticleStore&, const BondStore&) const override { return 1.0; }
   double strain_energy(const BondStore&) const override { return 0.0; }
+  void stress_ratios(const BondStore& bonds, std::size_t, std::vector<double>& out) const override {
+    out.assign(bonds.size(), 0.0);
+  }
   std::vector<double> save_state() const override { return {}; }
   void restore_state(const std::vector<double>&, const BondStore&) override {}
 };

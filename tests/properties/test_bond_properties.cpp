@@ -63,11 +63,13 @@ TEST_CASE("Every bond plugin: zero load at rest, Newton's third law, no load und
       double worst = 0.0, scale = 0.0;
       for (int n = 0; n < 2000; ++n) {
         sim->step();
-        for (std::size_t b = 0; b < sim->bonds.size(); ++b) {
-          worst = std::max(worst,
-                           (sim->bonds.force_on_first[b] + sim->bonds.force_on_second[b]).norm());
+        // The particles' forces (bond loads only here) sum to zero: each bond's second end
+        // gets the negative of the first's force.
+        Vec3 total = Vec3::Zero();
+        for (const Vec3& f : sim->particles.force) total += f;
+        worst = std::max(worst, total.norm());
+        for (std::size_t b = 0; b < sim->bonds.size(); ++b)
           scale = std::max(scale, sim->bonds.force_on_first[b].norm());
-        }
       }
       CHECK(scale > 0.0);
       CHECK(worst <= 1e-12 * scale);

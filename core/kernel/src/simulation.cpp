@@ -221,8 +221,10 @@ void Simulation::compute_bonds(double history_dt) {
   auto& f = particles.force;
   auto& t = particles.torque;
   const auto n = static_cast<std::ptrdiff_t>(particles.size());
-  const Vec3* const force_of[2] = {bonds.force_on_first.data(), bonds.force_on_second.data()};
+  const Vec3* const force_first = bonds.force_on_first.data();
   const Vec3* const torque_of[2] = {bonds.torque_on_first.data(), bonds.torque_on_second.data()};
+  // The second end's force is −F (an exact negation, so the same bits as a stored −F).
+  constexpr double kForceSign[2] = {1.0, -1.0};
   // Each particle sums its own bonds in bond order: no shared writes, thread-count independent.
 #pragma omp parallel for schedule(static) if (n > 512)
   for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
@@ -231,7 +233,7 @@ void Simulation::compute_bonds(double history_dt) {
     for (std::size_t k = bond_offsets_[i]; k < bond_offsets_[i + 1]; ++k) {
       const std::size_t b = bond_entries_[k] >> 1, end = bond_entries_[k] & 1;
       if (!bonds.intact()[b]) continue;
-      fi += force_of[end][b];  // indexed by the end, not branched on it (unpredictable)
+      fi += kForceSign[end] * force_first[b];  // indexed by the end, not branched on it
       ti += torque_of[end][b];
     }
     f[i] = fi;

@@ -122,10 +122,8 @@ void Simulation::save_state(StateWriter& out) const {
     out.put(bonds.state);
     out.put(bonds.force_on_first);
     out.put(bonds.torque_on_first);
-    out.put(bonds.force_on_second);
     out.put(bonds.torque_on_second);
     out.put(bonds.intact_);
-    out.put(bonds.ratios_);
     out.put<std::uint64_t>(bonds.modes_);
     out.put(bond_model->save_state());
     out.put(excluded_pairs_);
@@ -213,18 +211,16 @@ void Simulation::restore_state(StateReader& in) {
   in.get(bonds.state);
   in.get(bonds.force_on_first);
   in.get(bonds.torque_on_first);
-  in.get(bonds.force_on_second);
   in.get(bonds.torque_on_second);
   in.get(bonds.intact_);
-  in.get(bonds.ratios_);
   bonds.modes_ = in.get<std::uint64_t>();
   const std::size_t n = bonds.first.size();
   if (bonds.second.size() != n || bonds.intact_.size() != n || bonds.force_on_first.size() != n ||
-      bonds.modes_ != failure_modes_.size() || bonds.ratios_.size() != n * bonds.modes_)
+      bonds.modes_ != failure_modes_.size())
     throw StateFormatError("the bond columns differ in length or in failure modes");
   if (!in_range(bonds.first) || !in_range(bonds.second) ||
       bonds.state.size() % std::max<std::size_t>(n, 1) != 0 || bonds.torque_on_first.size() != n ||
-      bonds.force_on_second.size() != n || bonds.torque_on_second.size() != n)
+      bonds.torque_on_second.size() != n)
     throw StateFormatError("a bond column is out of range");
   std::vector<double> model_state;
   in.get(model_state);

@@ -9,9 +9,7 @@ void BondStore::add(Index a, Index b) {
   intact_.push_back(1);
   force_on_first.emplace_back(Vec3::Zero());
   torque_on_first.emplace_back(Vec3::Zero());
-  force_on_second.emplace_back(Vec3::Zero());
   torque_on_second.emplace_back(Vec3::Zero());
-  ratios_.assign(modes_ * size(), 0.0);
 }
 
 void BondStore::reserve(std::size_t n) {
@@ -20,13 +18,11 @@ void BondStore::reserve(std::size_t n) {
   intact_.reserve(n);
   force_on_first.reserve(n);
   torque_on_first.reserve(n);
-  force_on_second.reserve(n);
   torque_on_second.reserve(n);
 }
 
 void BondStore::set_failure_modes(std::size_t modes) {
   modes_ = modes;
-  ratios_.assign(modes_ * size(), 0.0);
 }
 
 bool BondStore::mark_broken(std::size_t b) {

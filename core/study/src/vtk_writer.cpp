@@ -59,8 +59,9 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
 }
 
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
-                     const BondStore& bonds, const std::vector<FailureMode>& modes,
-                     const std::vector<std::uint8_t>& debris, VtkEncoding encoding) {
+                     const BondStore& bonds, const BondModel& model,
+                     const std::vector<FailureMode>& modes, const std::vector<std::uint8_t>& debris,
+                     VtkEncoding encoding) {
   // The line set: the bonds not broken (intact, or removed whole with debris).
   std::vector<std::size_t> kept;
   for (std::size_t b = 0; b < bonds.size(); ++b) {
@@ -105,8 +106,9 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
   out.array("twisting_moment_Nm", twist);
   out.array("bending_moment_first_Nm", bend_first);
   out.array("bending_moment_second_Nm", bend_second);
+  std::vector<double> ratio;
   for (std::size_t m = 0; m < modes.size() && m < bonds.failure_modes(); ++m) {
-    const double* ratio = bonds.ratio(m);
+    model.stress_ratios(bonds, m, ratio);
     std::vector<double> r(n);
     for (std::size_t k = 0; k < n; ++k) r[k] = ratio[kept[k]];
     out.array("ratio_" + modes[m].name, r);
@@ -239,7 +241,7 @@ void VtkSeries::write_frame(const Simulation& sim) {
   write_pvd(dir_.file("particles.pvd"), entries_);
   if (sim.bonds_created()) {
     std::snprintf(name, sizeof name, "bonds_%06llu.vtp", number);
-    write_bonds_vtp(dir_.file(name), sim.particles, sim.bonds, modes_,
+    write_bonds_vtp(dir_.file(name), sim.particles, sim.bonds, *sim.bond_model, modes_,
                     sim.bond_removed_with_debris(), encoding_);
     bond_entries_.emplace_back(time, name);
     write_pvd(dir_.file("bonds.pvd"), bond_entries_);

@@ -110,10 +110,10 @@ BondLoads advance(double* s, const Vec3& xa, double ra, const Vec3& va, const Ve
     s[kMb + a] = mb[a];
   }
   BondLoads l;
-  l.fb = -s[kN] * n + fs;
-  l.fa = -l.fb;
+  const Vec3 fb = -s[kN] * n + fs;  // on β; the store keeps fa = −fb
+  l.fa = -fb;
   const Vec3 moment = s[kMt] * n + mb;
-  l.mb = moment + (xc - xb).cross(l.fb);
+  l.mb = moment + (xc - xb).cross(fb);
   l.ma = -moment + (xc - xa).cross(l.fa);
   return l;
 }

@@ -55,6 +55,11 @@ using namespace pelletdem::kernel;
                                (std::bit_cast<std::uint64_t>(b) & ~mask));
 }
 
+/// All ones for an intact bond (flag non-zero), zero for a broken one.
+[[gnu::always_inline]] inline std::uint64_t live_mask_of(std::uint8_t intact) {
+  return std::uint64_t{0} - std::uint64_t{intact != 0};
+}
+
 /// x rounded to the nearest integer (ties to even) for |x| < 2^51, without a libm call.
 [[gnu::always_inline]] inline double round_near(double x) {
   constexpr double kShift = 6755399441055744.0;  // 1.5 · 2^52
@@ -106,41 +111,36 @@ template <BendingMoment kMoment>
   const double* const __restrict ltc = col(kLimitT);
   const double* const __restrict lcc = col(kLimitC);
   const double* const __restrict lsc = col(kLimitS);
-  const double* const __restrict kac = col(kKAxial);
-  const double* const __restrict ksc = col(kKShear);
-  const double* const __restrict kcc = col(kKCoupling);
-  const double* const __restrict ktc = col(kKTorsion);
-  const double* const __restrict knc = col(kKNear);
-  const double* const __restrict kfc = col(kKFar);
   const Index* const __restrict first = a.first;
   const Index* const __restrict second = a.second;
-  const std::uint64_t* const __restrict live_mask = a.live_mask;
+  const std::uint8_t* const __restrict intact = a.intact;
   const double* const __restrict pos = a.position;
   const double* const __restrict vel = a.velocity;
   const double* const __restrict omg = a.angular_velocity;
   double* const __restrict ffa = a.force_on_first;
   double* const __restrict tfa = a.torque_on_first;
-  double* const __restrict ffb = a.force_on_second;
   double* const __restrict tfb = a.torque_on_second;
-  double* const __restrict rt = a.ratio_tension;
-  double* const __restrict rc = a.ratio_compression;
-  double* const __restrict rs = a.ratio_shear;
-  std::uint64_t* const __restrict broke = a.broke_now;
+  std::uint8_t* const __restrict broke = a.broke_now;
   const double dt = a.dt;
   const double damp = a.damping_per_dt;
   const bool total_form = a.axial_total_form;
   const bool breakage = a.breakage;
   const double shear_factor = a.shear_stress_factor;
+  const BeamMaterial material = a.material;
 
   // Two passes over blocks that stay in L1: fewer live values per loop, so fewer register spills.
   constexpr std::size_t kBlock = 256;
   alignas(64) double scratch[13][kBlock];  // Δu (12) and the bond length of each bond in the block
+  // The flags in and out as 64-bit lanes: a byte in the main loops would set their vector length
+  // by the byte (64 lanes) and stop GCC vectorising them.
+  alignas(64) std::uint64_t live_block[kBlock], broke_block[kBlock];
   for (std::size_t b0 = begin; b0 < end; b0 += kBlock) {
     const std::size_t b1 = std::min(b0 + kBlock, end);
-    // Pass 1: the mid-step and new frames, and the increments in the mid-step frame.
+    for (std::size_t b = b0; b < b1; ++b) live_block[b - b0] = live_mask_of(intact[b]);
+      // Pass 1: the mid-step and new frames, and the increments in the mid-step frame.
 #pragma GCC ivdep
     for (std::size_t b = b0; b < b1; ++b) {
-      const std::uint64_t live = live_mask[b];
+      const std::uint64_t live = live_block[b - b0];
       const std::size_t i = first[b], j = second[b];
       const V3 e1{e1c[b], e1c[n_b + b], e1c[2 * n_b + b]};
       const V3 e2{e2c[b], e2c[n_b + b], e2c[2 * n_b + b]};
@@ -184,11 +184,12 @@ template <BendingMoment kMoment>
       e2c[2 * n_b + b] = blend(live, e2n.z, e2c[2 * n_b + b]);
     }
 
-    // Pass 2: accumulated loads, stresses, break flags and the loads at the particle centres.
+    // Pass 2: accumulated loads, stresses, break flags and the loads at the particle centres
+    // (the force on the second particle is the negative of the first's: l[6..8] = −l[0..2]).
 #pragma GCC ivdep
     for (std::size_t b = b0; b < b1; ++b) {
-      const std::uint64_t live = live_mask[b];
       const std::size_t k = b - b0;
+      const std::uint64_t live = live_block[k];
       double du[12];
 #pragma GCC unroll 12
       for (int c = 0; c < 12; ++c) du[c] = scratch[c][k];
@@ -198,8 +199,9 @@ template <BendingMoment kMoment>
       const V3 e2n{e2c[b], e2c[n_b + b], e2c[2 * n_b + b]};
       const V3 e3n = cross(n, e2n);
 
-      // K·Δu in block form (docs/theory.md §3.2).
-      const BeamStiffness stiffness{kac[b], ksc[b], kcc[b], ktc[b], knc[b], kfc[b]};
+      // K·Δu in block form (docs/theory.md §3.2), the stiffnesses recomputed from r_b and L0.
+      const double r_b = rbc[b];
+      const BeamStiffness stiffness = beam_stiffness(material, r_b, l0c[b]);
       const double ka = stiffness.axial;
       double kdu[12];
       stiffness_times(stiffness, du, kdu);
@@ -211,19 +213,16 @@ template <BendingMoment kMoment>
       f[6] = select_bits(total_form, -f[0], f[6]);
 
       // Stresses and break flags (docs/theory.md §3.5).
-      const auto [sigma_t, sigma_c, tau] = beam_stresses<kMoment>(f, rbc[b], shear_factor);
+      const auto [sigma_t, sigma_c, tau] = beam_stresses<kMoment>(f, r_b, shear_factor);
       const double lim_t = ltc[b], lim_c = lcc[b], lim_s = lsc[b];
       const std::uint64_t modes = (std::uint64_t{sigma_t >= lim_t} * kTension) |
                                   (std::uint64_t{sigma_c >= lim_c} * kCompression) |
                                   (std::uint64_t{tau >= lim_s} * kShear);
-      broke[b] = modes & live & (breakage ? std::uint64_t{7} : std::uint64_t{0});
+      broke_block[k] = modes & live & (breakage ? std::uint64_t{7} : std::uint64_t{0});
 
       // Broken bonds keep their state.
 #pragma GCC unroll 12
       for (int c = 0; c < 12; ++c) fc[c * n_b + b] = blend(live, f[c], fc[c * n_b + b]);
-      rt[b] = blend(live, sigma_t / lim_t, rt[b]);
-      rc[b] = blend(live, sigma_c / lim_c, rc[b]);
-      rs[b] = blend(live, tau / lim_s, rs[b]);
 
       // Loads at the particle centres, in the new frame (read only for intact bonds).
       double l[12];
@@ -231,9 +230,9 @@ template <BendingMoment kMoment>
       for (int c = 0; c < 12; ++c) l[c] = f[c] - damp * kdu[c];
       store3(ffa, b, n * l[0] + e2n * l[1] + e3n * l[2]);
       store3(tfa, b, n * l[3] + e2n * l[4] + e3n * l[5]);
-      store3(ffb, b, n * l[6] + e2n * l[7] + e3n * l[8]);
       store3(tfb, b, n * l[9] + e2n * l[10] + e3n * l[11]);
     }
+    for (std::size_t b = b0; b < b1; ++b) broke[b] = static_cast<std::uint8_t>(broke_block[b - b0]);
   }
 }
 

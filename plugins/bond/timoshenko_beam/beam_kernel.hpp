@@ -12,7 +12,9 @@
 
 namespace pelletdem::timoshenko_beam {
 
-/// State columns; component c of bond b lives at state[c * bond_count + b].
+/// State columns; component c of bond b lives at state[c * bond_count + b]. The six stiffnesses
+/// are not stored: each step recomputes them from r_b and L0 (beam_law.hpp, beam_stiffness),
+/// which costs a few divisions per bond and saves 48 bytes of memory and of traffic per bond.
 enum Column : std::size_t {
   kE1 = 0,  // bond axis of the previous step (3)
   kE2 = 3,  // second frame vector (3); e3 = e1 × e2
@@ -23,13 +25,7 @@ enum Column : std::size_t {
   kLimitT = 20,
   kLimitC = 21,
   kLimitS = 22,
-  kKAxial = 23,
-  kKShear = 24,
-  kKCoupling = 25,
-  kKTorsion = 26,
-  kKNear = 27,
-  kKFar = 28,
-  kColumns = 29
+  kColumns = 23
 };
 
 /// Everything one kernel call reads and writes. Particle arrays are xyz-interleaved
@@ -37,30 +33,27 @@ enum Column : std::size_t {
 struct KernelArgs {
   const Index* first;
   const Index* second;
-  const std::uint64_t* live_mask;  ///< all ones for an intact bond, 0 for a broken one
+  const std::uint8_t* intact;  ///< the BondStore's flags: non-zero for an intact bond
   const double* position;
   const double* velocity;
   const double* angular_velocity;
   double* state;            ///< kColumns columns of bond_count entries
   std::size_t bond_count;   ///< column length
-  double* force_on_first;   ///< 3 per bond
+  double* force_on_first;   ///< 3 per bond (the force on the second particle is its negative)
   double* torque_on_first;  ///< 3 per bond
-  double* force_on_second;  ///< 3 per bond
   double* torque_on_second;
-  double* ratio_tension;
-  double* ratio_compression;
-  double* ratio_shear;
-  std::uint64_t* broke_now;  ///< BreakMode flags of the bonds that break in this step
-  double dt;                 ///< s (0: initial evaluation, no increment)
-  double damping_per_dt;     ///< β_R/Δt (0 without stiffness-proportional damping)
+  std::uint8_t* broke_now;  ///< BreakMode flags of the bonds that break in this step
+  BeamMaterial material;    ///< E_b, ν_b, f_s of the stiffnesses
+  double dt;                ///< s (0: initial evaluation, no increment)
+  double damping_per_dt;    ///< β_R/Δt (0 without stiffness-proportional damping)
   bool axial_total_form;
   bool breakage;
   BendingMoment moment;        ///< the bending moment of the failure check
   double shear_stress_factor;  ///< c_V in τ = c_V V/A + M_t r_b/J
 };
 
-/// Updates the intact bonds in [begin, end): frame, accumulated loads, stresses, break
-/// flags and the loads at the particle centres. Broken bonds are left untouched.
+/// Updates the intact bonds in [begin, end): frame, accumulated loads, break flags and the
+/// loads at the particle centres. Broken bonds are left untouched.
 /// Bit-identical on every instruction set (no contraction, no approximate reciprocals,
 /// the same operations in the same order), so results depend neither on the CPU nor on
 /// the split into ranges; tests/plugins/timoshenko_beam/test_beam_kernel.cpp checks this.

@@ -30,6 +30,31 @@ struct BeamStiffness {
   double bend_far;   ///< k (2−Φ)/(1+Φ)
 };
 
+/// The bond material of the stiffnesses.
+struct BeamMaterial {
+  double youngs_modulus;     ///< E_b, Pa
+  double poisson_ratio;      ///< ν_b
+  double shear_form_factor;  ///< f_s (10/9 solid circle, or Cowper's 1/κ)
+};
+
+/// The stiffnesses of a bond of radius r_b and length L0 (docs/theory.md §3.2, paper Eqs. 8–16):
+///   A = π r_b², I = π r_b⁴/4, G_b = E_b/(2(1+ν_b)), Φ = 12 E_b I f_s/(G_b A L0²), k = E_b I/L0.
+/// The kernel recomputes them every step with these same operations, so the scalar paths
+/// (energy, break records, stability bound) and the kernel agree bit for bit.
+[[gnu::always_inline]] inline BeamStiffness beam_stiffness(const BeamMaterial& m, double r_b,
+                                                           double length) {
+  const double e = m.youngs_modulus;
+  const double area = kPi * r_b * r_b;
+  const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
+  const double g = e / (2.0 * (1.0 + m.poisson_ratio));
+  const double phi = 12.0 * e * inertia * m.shear_form_factor / (g * area * length * length);
+  const double k = e * inertia / length;
+  const double c = 1.0 + phi;
+  return BeamStiffness{e * area / length,      12.0 * k / (length * length * c),
+                       6.0 * k / (length * c), k / (1.0 + m.poisson_ratio),
+                       k * (4.0 + phi) / c,    k * (2.0 - phi) / c};
+}
+
 /// out = K·u without forming K.
 [[gnu::always_inline]] inline void stiffness_times(const BeamStiffness& k, const double* u,
                                                    double* out) {

@@ -55,9 +55,13 @@ struct Columns {
   }
 };
 
-BeamStiffness load_stiffness(const Columns& s, std::size_t b) {
-  return BeamStiffness{s(kKAxial, b),   s(kKShear, b), s(kKCoupling, b),
-                       s(kKTorsion, b), s(kKNear, b),  s(kKFar, b)};
+BeamMaterial material_of(const Parameters& p) {
+  return BeamMaterial{p.youngs_modulus, p.poisson_ratio, p.shear_form_factor};
+}
+
+/// The stiffnesses of bond b, as the kernel recomputes them.
+BeamStiffness stiffness_of(const Parameters& p, const Columns& s, std::size_t b) {
+  return beam_stiffness(material_of(p), s(kRb, b), s(kL0, b));
 }
 
 Vec12 column_block(const Columns& s, std::size_t first_column, std::size_t b) {
@@ -83,19 +87,7 @@ Vec3 perpendicular(const Vec3& e) {
 }  // namespace
 
 BeamStiffness beam_stiffness(const Parameters& p, double r_b, double length) {
-  const double area = kPi * r_b * r_b;
-  const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
-  const double g = p.youngs_modulus / (2.0 * (1.0 + p.poisson_ratio));
-  const double phi =
-      12.0 * p.youngs_modulus * inertia * p.shear_form_factor / (g * area * length * length);
-  const double k = p.youngs_modulus * inertia / length;
-  const double c = 1.0 + phi;
-  return BeamStiffness{p.youngs_modulus * area / length,
-                       12.0 * k / (length * length * c),
-                       6.0 * k / (length * c),
-                       k / (1.0 + p.poisson_ratio),
-                       k * (4.0 + phi) / c,
-                       k * (2.0 - phi) / c};
+  return beam_stiffness(material_of(p), r_b, length);
 }
 
 Eigen::Matrix<double, 12, 12> stiffness_matrix(const BeamStiffness& k) {
@@ -152,12 +144,6 @@ void TimoshenkoBeam::initialize(const ParticleStore& p, BondStore& bonds, std::u
     s(kL0, b) = length;
     s(kRb, b) = r_b;
     const BeamStiffness k = beam_stiffness(params_, r_b, length);
-    s(kKAxial, b) = k.axial;
-    s(kKShear, b) = k.shear;
-    s(kKCoupling, b) = k.coupling;
-    s(kKTorsion, b) = k.torsion;
-    s(kKNear, b) = k.bend_near;
-    s(kKFar, b) = k.bend_far;
 
     // Strengths from a stream keyed by the bond's geometry: independent of numbering and order.
     KeyedRng rng(bond_stream_seed(seed, p.position[i], p.radius[i], p.position[j], p.radius[j]));
@@ -217,12 +203,9 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   if (bonds.size() == 0) return;  // nothing to load (and no arrays to point into)
   const ParticleStore& p = ctx.particles;
   broke_now_.resize(bonds.size());
-  live_mask_.resize(bonds.size());
-  for (std::size_t b = 0; b < bonds.size(); ++b)
-    live_mask_[b] = std::uint64_t{0} - std::uint64_t{bonds.intact()[b] != 0};
   const KernelArgs args{bonds.first.data(),
                         bonds.second.data(),
-                        live_mask_.data(),
+                        bonds.intact().data(),
                         p.position.data()->data(),
                         p.velocity.data()->data(),
                         p.angular_velocity.data()->data(),
@@ -230,12 +213,9 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
                         bonds.size(),
                         bonds.force_on_first.data()->data(),
                         bonds.torque_on_first.data()->data(),
-                        bonds.force_on_second.data()->data(),
                         bonds.torque_on_second.data()->data(),
-                        bonds.ratio(0),
-                        bonds.ratio(1),
-                        bonds.ratio(2),
                         broke_now_.data(),
+                        material_of(params_),
                         ctx.dt,
                         ctx.dt > 0.0 ? stiffness_damping_beta_ / ctx.dt : 0.0,
                         params_.axial_total_form,
@@ -265,7 +245,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
     e.modes = static_cast<std::uint8_t>(broke_now_[b]);
     e.measure = {st.sigma_t, st.sigma_c, st.tau};
     e.limit = {s(kLimitT, b), s(kLimitC, b), s(kLimitS, b)};
-    e.released_energy = strain_energy_of_loads(load_stiffness(s, b), f.data());
+    e.released_energy = strain_energy_of_loads(stiffness_of(params_, s, b), f.data());
     breaks.push_back(e);
   }
 }
@@ -276,9 +256,23 @@ double TimoshenkoBeam::strain_energy(const BondStore& bonds) const {
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (!bonds.intact()[b]) continue;
     const Vec12 f = column_block(s, kF, b);
-    energy += strain_energy_of_loads(load_stiffness(s, b), f.data());
+    energy += strain_energy_of_loads(stiffness_of(params_, s, b), f.data());
   }
   return energy;
+}
+
+void TimoshenkoBeam::stress_ratios(const BondStore& bonds, std::size_t mode,
+                                   std::vector<double>& out) const {
+  const Columns s{const_cast<double*>(bonds.state.data()), bonds.size()};
+  const std::size_t limit_column = mode == 0 ? kLimitT : mode == 1 ? kLimitC : kLimitS;
+  out.resize(bonds.size());
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    const Vec12 f = column_block(s, kF, b);
+    const BeamStresses st =
+        beam_stresses(f.data(), s(kRb, b), params_.moment, params_.shear_stress_factor);
+    const double measure = mode == 0 ? st.sigma_t : mode == 1 ? st.sigma_c : st.tau;
+    out[b] = measure / s(limit_column, b);
+  }
 }
 
 }  // namespace pelletdem::timoshenko_beam

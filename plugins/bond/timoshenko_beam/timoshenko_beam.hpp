@@ -42,6 +42,9 @@ class TimoshenkoBeam final : public BondModel {
   void evaluate(const BondContext& ctx, BondStore& bonds, std::vector<BreakEvent>& breaks) override;
   double critical_timestep(const ParticleStore& particles, const BondStore& bonds) const override;
   double strain_energy(const BondStore& bonds) const override;
+  /// σ_t/S_T, σ_c/S_C, τ/S_S (modes 0, 1, 2) from the accumulated loads, as the kernel's check.
+  void stress_ratios(const BondStore& bonds, std::size_t mode,
+                     std::vector<double>& out) const override;
   /// The frequency bound and the stiffness-damping coefficient of initialize().
   std::vector<double> save_state() const override;
   void restore_state(const std::vector<double>& state, const BondStore& bonds) override;
@@ -49,9 +52,8 @@ class TimoshenkoBeam final : public BondModel {
 
  private:
   Parameters params_;
-  std::vector<std::uint64_t> broke_now_;  ///< modes of bonds breaking in this step
-  std::vector<std::uint64_t> live_mask_;  ///< all ones for an intact bond (kernel input)
-  KernelIsa isa_ = best_kernel_isa();     ///< instruction set of the bond kernel
+  std::vector<std::uint8_t> broke_now_;  ///< modes of bonds breaking in this step
+  KernelIsa isa_ = best_kernel_isa();    ///< instruction set of the bond kernel
   double omega_max_ = 0.0;  ///< highest bond frequency bound, rad/s (set by initialize)
   double stiffness_damping_beta_ = 0.0;  ///< β_R = 2ξ/ω_max
 };

@@ -18,13 +18,16 @@ namespace {
 /// Random bonds between random particles, with a tenth of the bonds broken, strengths low
 /// enough that some bonds break, and a few twist increments large enough to need the
 /// quadrant reduction of the polynomial sine and cosine.
+/// E_b 1 GPa, ν_b 0.3, f_s 10/9: the kernel's stiffnesses, recomputed per bond from r_b and L0.
+constexpr BeamMaterial kMaterial{1e9, 0.3, 10.0 / 9.0};
+
 struct KernelCase {
   static constexpr std::size_t kParticles = 200, kBonds = 701;
   std::vector<Index> first, second;
-  std::vector<std::uint64_t> live;
+  std::vector<std::uint8_t> live;
   std::vector<double> position, velocity, angular_velocity, state;
-  std::vector<double> force_a, torque_a, force_b, torque_b, ratio_t, ratio_c, ratio_s;
-  std::vector<std::uint64_t> broke;
+  std::vector<double> force_a, torque_a, torque_b;
+  std::vector<std::uint8_t> broke;
 
   KernelCase() {
     Rng rng(2026);
@@ -46,7 +49,7 @@ struct KernelCase {
                                                                       : (b * 7 + 3) % kParticles);
       first.push_back(i);
       second.push_back(j);
-      live.push_back(b % 10 == 3 ? 0 : ~std::uint64_t{0});
+      live.push_back(b % 10 == 3 ? 0 : (b % 7 == 1 ? 2 : 1));  // any non-zero flag is intact
       double d[3], len2 = 0.0;
       for (int a = 0; a < 3; ++a) {
         d[a] = position[3 * j + a] - position[3 * i + a];
@@ -73,15 +76,8 @@ struct KernelCase {
       at(kLimitT, b) = u(1e6, 60e6);
       at(kLimitC, b) = u(1e6, 120e6);
       at(kLimitS, b) = u(1e6, 30e6);
-      at(kKAxial, b) = u(1e5, 1e6);
-      at(kKShear, b) = u(1e4, 1e5);
-      at(kKCoupling, b) = u(1.0, 10.0);
-      at(kKTorsion, b) = u(1e-3, 1e-2);
-      at(kKNear, b) = u(1e-3, 1e-2);
-      at(kKFar, b) = u(-1e-3, 1e-3);
     }
-    for (auto* v : {&force_a, &torque_a, &force_b, &torque_b}) v->assign(3 * kBonds, 0.0);
-    for (auto* v : {&ratio_t, &ratio_c, &ratio_s}) v->assign(kBonds, 0.0);
+    for (auto* v : {&force_a, &torque_a, &torque_b}) v->assign(3 * kBonds, 0.0);
     broke.assign(kBonds, 0);
   }
 
@@ -96,12 +92,9 @@ struct KernelCase {
                       kBonds,
                       force_a.data(),
                       torque_a.data(),
-                      force_b.data(),
                       torque_b.data(),
-                      ratio_t.data(),
-                      ratio_c.data(),
-                      ratio_s.data(),
                       broke.data(),
+                      kMaterial,
                       1e-7,
                       0.05,
                       true,
@@ -120,11 +113,7 @@ void require_identical(const KernelCase& x, const KernelCase& y) {
   CHECK(same_bits(x.state, y.state));
   CHECK(same_bits(x.force_a, y.force_a));
   CHECK(same_bits(x.torque_a, y.torque_a));
-  CHECK(same_bits(x.force_b, y.force_b));
   CHECK(same_bits(x.torque_b, y.torque_b));
-  CHECK(same_bits(x.ratio_t, y.ratio_t));
-  CHECK(same_bits(x.ratio_c, y.ratio_c));
-  CHECK(same_bits(x.ratio_s, y.ratio_s));
   CHECK(same_bits(x.broke, y.broke));
 }
 

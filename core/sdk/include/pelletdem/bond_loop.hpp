@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// The bond loop, written once (docs/theory.md §4): BondLoop<Law> turns a small per-bond law
-/// into a BondModel. The loop owns the OpenMP split, the intact skip, the mode ratios, the
-/// break records, the energy sum and the stability bound; the law owns one bond:
+/// into a BondModel. The loop owns the OpenMP split, the intact skip, the mode ratios (on
+/// demand, for output), the break records, the energy sum and the stability bound; the law owns one
+/// bond:
 ///
 ///   struct MyLaw {
 ///     static constexpr std::size_t state_size = ...;            // doubles per bond
@@ -46,9 +47,10 @@ struct BondEnd {
 struct BondEnds {
   BondEnd a, b;  ///< α (first) and β (second)
 };
-/// Loads on the particles, at their centres.
+/// Loads on the particles, at their centres: the force on α and the torques on α and β. The
+/// force on β is −fa (Newton's third law; the store keeps only fa).
 struct BondLoads {
-  Vec3 fa, ma, fb, mb;
+  Vec3 fa, ma, mb;
 };
 /// Per declared mode: the measure (a stress or a force, in the mode's unit) and the bond's limit.
 struct BondMeasure {
@@ -118,10 +120,8 @@ class BondLoop : public BondModel {
       BondMeasure m;
       law_.measure(s, m);
       std::uint8_t flags = 0;
-      for (std::size_t k = 0; k < modes_; ++k) {
-        bonds.ratio(k)[b] = m.value[k] / m.limit[k];
+      for (std::size_t k = 0; k < modes_; ++k)
         if (m.value[k] >= m.limit[k]) flags |= mode_flag(k);
-      }
       if (flags != 0 && breakage()) {
         broke_[b] = flags;
         measured_[b] = m;
@@ -129,7 +129,6 @@ class BondLoop : public BondModel {
       }
       bonds.force_on_first[b] = l.fa;
       bonds.torque_on_first[b] = l.ma;
-      bonds.force_on_second[b] = l.fb;
       bonds.torque_on_second[b] = l.mb;
     }
     for (std::size_t b = 0; b < bonds.size(); ++b) {
@@ -162,6 +161,16 @@ class BondLoop : public BondModel {
     return e;
   }
 
+  void stress_ratios(const BondStore& bonds, std::size_t mode,
+                     std::vector<double>& out) const override {
+    out.resize(bonds.size());
+    for (std::size_t b = 0; b < bonds.size(); ++b) {
+      BondMeasure m;
+      law_.measure(&bonds.state[b * kStride], m);
+      out[b] = m.value[mode] / m.limit[mode];
+    }
+  }
+
  protected:
   const Law& law() const {
     return law_;
@@ -190,7 +199,7 @@ class BondLoop : public BondModel {
                                                 {p.position[j] + u[2], u[2], u[3], p.radius[j]}},
                                        1.0, probe.data());
       Eigen::Matrix<double, 12, 1> col;
-      col << l.fa, l.ma, l.fb, l.mb;
+      col << l.fa, l.ma, -l.fa, l.mb;
       k.col(c) = -col / kProbe;
     }
     return k;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Bond-model plugin interface. The kernel owns the bond list (pairs, intact
-/// flags, a per-bond state block laid out by the model, output loads, per-mode stress
-/// ratios), creates the bonds and marks the breaks; a bond model owns the law, declares its
+/// flags, a per-bond state block laid out by the model, output loads), creates the bonds and
+/// marks the breaks; a bond model owns the law, declares its
 /// failure modes and processes every bond in one call per step. Most laws need not write the
 /// loop: pelletdem/bond_loop.hpp turns a small per-bond law into a BondModel.
 #include <array>
@@ -53,8 +53,10 @@ class BondStore {
   std::vector<Index> first;   ///< particle α (lower stable id)
   std::vector<Index> second;  ///< particle β
   std::vector<double> state;  ///< the model's per-bond state, in the model's own layout
-  // Loads on the particles, at their centres (written for intact bonds each step).
-  std::vector<Vec3> force_on_first, torque_on_first, force_on_second, torque_on_second;
+  // Loads on the particles, at their centres (written for intact bonds each step). The force on
+  // the second particle is −force_on_first (Newton's third law: a bond is a pair of particles
+  // with no load from outside), so it is not stored; the torques differ.
+  std::vector<Vec3> force_on_first, torque_on_first, torque_on_second;
 
   std::size_t size() const { return first.size(); }
   void add(Index a, Index b);
@@ -62,11 +64,8 @@ class BondStore {
   void reserve(std::size_t n);
   /// 0 once broken; never re-formed. Only the kernel marks breaks.
   const std::vector<std::uint8_t>& intact() const { return intact_; }
-  /// Number of declared failure modes (the ratio columns).
+  /// Number of declared failure modes.
   std::size_t failure_modes() const { return modes_; }
-  /// Stress / limit of declared mode m per bond (0 where the mode does not apply), for output.
-  double* ratio(std::size_t m) { return ratios_.data() + m * size(); }
-  const double* ratio(std::size_t m) const { return ratios_.data() + m * size(); }
 
  private:
   friend class Simulation;
@@ -75,7 +74,6 @@ class BondStore {
   bool mark_broken(std::size_t b);
 
   std::vector<std::uint8_t> intact_;
-  std::vector<double> ratios_;  ///< mode-major: ratios_[m · size() + b]
   std::size_t modes_ = 0;
 };
 
@@ -106,7 +104,7 @@ class BondModel : public PluginObject {
   /// Strengths must depend on `seed` and the bond's own geometry only, so they do not
   /// change when particles are renumbered.
   virtual void initialize(const ParticleStore& particles, BondStore& bonds, std::uint64_t seed) = 0;
-  /// Loads and mode ratios of every intact bond; a bond that fails is reported in `breaks`
+  /// Loads of every intact bond; a bond that fails is reported in `breaks`
   /// (in bond order, each once) and the kernel marks it broken and applies no load of it.
   virtual void evaluate(const BondContext& ctx, BondStore& bonds,
                         std::vector<BreakEvent>& breaks) = 0;
@@ -115,6 +113,11 @@ class BondModel : public PluginObject {
                                    const BondStore& bonds) const = 0;
   /// Elastic energy stored in the intact bonds (J).
   virtual double strain_energy(const BondStore& bonds) const = 0;
+  /// Measure / limit of declared mode `mode` for every bond, in bond order, from the state the
+  /// last evaluate() left (for a broken bond, the state of its breaking step; 0 where the mode
+  /// does not apply). For output only: the per-step loop keeps no ratio column.
+  virtual void stress_ratios(const BondStore& bonds, std::size_t mode,
+                             std::vector<double>& out) const = 0;
   /// Checkpoints: the model's own state beyond the BondStore (what initialize() set and
   /// evaluate() carries between steps), as doubles; restore_state() receives them on a model
   /// configured from the same parameters, with the restored `bonds`, so that the next

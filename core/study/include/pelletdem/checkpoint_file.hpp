@@ -23,7 +23,9 @@ namespace pelletdem {
 /// 3: the run driver keeps its output cadences (ThinningCadence) and the VTK frame counter.
 /// 4: each sphere's orientation. 5: the Timoshenko bond state drops its 12 deformation columns.
 /// 6: the plate contact histories are sparse (the touching particles only).
-inline constexpr std::uint32_t kCheckpointFormat = 6;
+/// 7: the bond store drops the second end's force (−F of the first) and the per-mode ratios
+///    (computed for output only), and the Timoshenko state its six stiffness columns.
+inline constexpr std::uint32_t kCheckpointFormat = 7;
 inline constexpr const char* kCheckpointName = "checkpoint.bin";
 
 /// FNV-1a, 64 bit.

@@ -36,8 +36,10 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
 /// twisting_moment_Nm (signed about the axis), bending_moment_first_Nm / _second_Nm (magnitudes
 /// at each end) — and each declared failure mode's stress/limit ratio (`ratio_<mode>`, ≥ 0;
 /// a bond breaks when one reaches 1).
+/// The ratios come from `model` (BondModel::stress_ratios).
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& particles,
-                     const BondStore& bonds, const std::vector<FailureMode>& modes,
+                     const BondStore& bonds, const BondModel& model,
+                     const std::vector<FailureMode>& modes,
                      const std::vector<std::uint8_t>& debris = {},
                      VtkEncoding encoding = VtkEncoding::ascii);
 
