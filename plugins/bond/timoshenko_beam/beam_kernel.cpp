@@ -206,11 +206,18 @@ template <BendingMoment kMoment>
       double kdu[12];
       stiffness_times(stiffness, du, kdu);
 
+      // The stored components, then the four that follow from them (beam_law.hpp, expand_loads).
       double f[12];
-#pragma GCC unroll 12
-      for (int c = 0; c < 12; ++c) f[c] = fc[c * n_b + b] - kdu[c];
+#pragma GCC unroll 8
+      for (int c = 0; c < static_cast<int>(kStoredLoads); ++c) {
+        const int full = stored_load_index(c);
+        f[full] = fc[static_cast<std::size_t>(c) * n_b + b] - kdu[full];
+      }
       f[0] = select_bits(total_form, ka * (length - l0c[b]), f[0]);
-      f[6] = select_bits(total_form, -f[0], f[6]);
+      f[6] = -f[0];
+      f[7] = -f[1];
+      f[8] = -f[2];
+      f[9] = -f[3];
 
       // Stresses and break flags (docs/theory.md §3.5).
       const auto [sigma_t, sigma_c, tau] = beam_stresses<kMoment>(f, r_b, shear_factor);
@@ -221,8 +228,11 @@ template <BendingMoment kMoment>
       broke_block[k] = modes & live & (breakage ? std::uint64_t{7} : std::uint64_t{0});
 
       // Broken bonds keep their state.
-#pragma GCC unroll 12
-      for (int c = 0; c < 12; ++c) fc[c * n_b + b] = blend(live, f[c], fc[c * n_b + b]);
+#pragma GCC unroll 8
+      for (int c = 0; c < static_cast<int>(kStoredLoads); ++c) {
+        double& stored = fc[static_cast<std::size_t>(c) * n_b + b];
+        stored = blend(live, f[stored_load_index(c)], stored);
+      }
 
       // Loads at the particle centres, in the new frame (read only for intact bonds).
       double l[12];

@@ -18,14 +18,15 @@ namespace pelletdem::timoshenko_beam {
 enum Column : std::size_t {
   kE1 = 0,  // bond axis of the previous step (3)
   kE2 = 3,  // second frame vector (3); e3 = e1 × e2
-  kF = 6,   // accumulated loads on the particles, local [F_α M_α F_β M_β] (12); f = −K·u, so
-            // they also give the stored energy (beam_law.hpp, strain_energy_of_loads)
-  kL0 = 18,
-  kRb = 19,
-  kLimitT = 20,
-  kLimitC = 21,
-  kLimitS = 22,
-  kColumns = 23
+  kF = 6,   // accumulated loads on the particles, local: the stored components of
+           // [F_α M_α F_β M_β] (kStoredLoads; beam_law.hpp, expand_loads). f = −K·u, so they
+           // also give the stored energy (beam_law.hpp, strain_energy_of_loads)
+  kL0 = kF + kStoredLoads,
+  kRb,
+  kLimitT,
+  kLimitC,
+  kLimitS,
+  kColumns
 };
 
 /// Everything one kernel call reads and writes. Particle arrays are xyz-interleaved

@@ -30,6 +30,28 @@ struct BeamStiffness {
   double bend_far;   ///< k (2−Φ)/(1+Φ)
 };
 
+/// The accumulated loads f = [F_α M_α F_β M_β] (local, 12) have 8 independent components: every
+/// increment K·Δu has F_β = −F_α and M_β,x = −M_α,x (K's rows 7–10 are the negatives of rows 1–4),
+/// so from a zero start F_β = −F_α and M_β,x = −M_α,x hold exactly (IEEE negation and
+/// subtraction are symmetric). The state stores [F_α M_α M_β,y M_β,z]; expand_loads and
+/// stored_loads convert.
+inline constexpr std::size_t kStoredLoads = 8;
+
+[[gnu::always_inline]] inline void expand_loads(const double* stored, double* f) {
+  for (int c = 0; c < 6; ++c) f[c] = stored[c];
+  f[6] = -stored[0];
+  f[7] = -stored[1];
+  f[8] = -stored[2];
+  f[9] = -stored[3];
+  f[10] = stored[6];
+  f[11] = stored[7];
+}
+
+/// The stored component c (0–7) of the full load index: 0–5, then 10 and 11.
+constexpr int stored_load_index(int c) {
+  return c < 6 ? c : c + 4;
+}
+
 /// The bond material of the stiffnesses.
 struct BeamMaterial {
   double youngs_modulus;     ///< E_b, Pa

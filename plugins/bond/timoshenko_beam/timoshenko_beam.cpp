@@ -64,10 +64,13 @@ BeamStiffness stiffness_of(const Parameters& p, const Columns& s, std::size_t b)
   return beam_stiffness(material_of(p), s(kRb, b), s(kL0, b));
 }
 
-Vec12 column_block(const Columns& s, std::size_t first_column, std::size_t b) {
-  Vec12 v;
-  for (int c = 0; c < 12; ++c) v[c] = s(first_column + static_cast<std::size_t>(c), b);
-  return v;
+/// The full accumulated loads [F_α M_α F_β M_β] of bond b (beam_law.hpp, expand_loads).
+Vec12 loads_of(const Columns& s, std::size_t b) {
+  double stored[kStoredLoads];
+  for (std::size_t c = 0; c < kStoredLoads; ++c) stored[c] = s(kF + c, b);
+  Vec12 f;
+  expand_loads(stored, f.data());
+  return f;
 }
 
 /// K·u (beam_law.hpp, the kernel's own formula).
@@ -237,7 +240,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   const Columns s{bonds.state.data(), bonds.size()};
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (!broke_now_[b]) continue;
-    const Vec12 f = column_block(s, kF, b);
+    const Vec12 f = loads_of(s, b);
     const BeamStresses st =
         beam_stresses(f.data(), s(kRb, b), params_.moment, params_.shear_stress_factor);
     BreakEvent e;
@@ -255,7 +258,7 @@ double TimoshenkoBeam::strain_energy(const BondStore& bonds) const {
   double energy = 0.0;
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (!bonds.intact()[b]) continue;
-    const Vec12 f = column_block(s, kF, b);
+    const Vec12 f = loads_of(s, b);
     energy += strain_energy_of_loads(stiffness_of(params_, s, b), f.data());
   }
   return energy;
@@ -267,7 +270,7 @@ void TimoshenkoBeam::stress_ratios(const BondStore& bonds, std::size_t mode,
   const std::size_t limit_column = mode == 0 ? kLimitT : mode == 1 ? kLimitC : kLimitS;
   out.resize(bonds.size());
   for (std::size_t b = 0; b < bonds.size(); ++b) {
-    const Vec12 f = column_block(s, kF, b);
+    const Vec12 f = loads_of(s, b);
     const BeamStresses st =
         beam_stresses(f.data(), s(kRb, b), params_.moment, params_.shear_stress_factor);
     const double measure = mode == 0 ? st.sigma_t : mode == 1 ? st.sigma_c : st.tau;

@@ -70,7 +70,8 @@ struct KernelCase {
         at(kE1 + a, b) = e1[a];
         at(kE2 + a, b) = e2[a] / n2;
       }
-      for (std::size_t c = 0; c < 12; ++c) at(kF + c, b) = u(-1.0, 1.0) * (c % 6 < 3 ? 1.0 : 1e-4);
+      for (std::size_t c = 0; c < kStoredLoads; ++c)
+        at(kF + c, b) = u(-1.0, 1.0) * (c < 3 ? 1.0 : 1e-4);
       at(kL0, b) = len * (1.0 + u(-1e-3, 1e-3));
       at(kRb, b) = u(0.1e-3, 0.3e-3);
       at(kLimitT, b) = u(1e6, 60e6);

@@ -25,7 +25,8 @@ namespace pelletdem {
 /// 6: the plate contact histories are sparse (the touching particles only).
 /// 7: the bond store drops the second end's force (−F of the first) and the per-mode ratios
 ///    (computed for output only), and the Timoshenko state its six stiffness columns.
-inline constexpr std::uint32_t kCheckpointFormat = 7;
+/// 8: the Timoshenko state stores 8 of the 12 accumulated load components (the other 4 follow).
+inline constexpr std::uint32_t kCheckpointFormat = 8;
 inline constexpr const char* kCheckpointName = "checkpoint.bin";
 
 /// FNV-1a, 64 bit.
