@@ -7,6 +7,12 @@ absolute bond values and options, become the file's `overrides`) with the same t
 factors as tmw_961: bond Young's modulus, the three strengths together, their three CoVs
 together. The start factors scale the TMW point by the pellet's mean (uniaxial and diametrical)
 experimental E and sigma_f over TMW's; each pellet keeps its own density through the pellet mass.
+
+A pellet whose Table 4 strengths allow a diametrical-to-uniaxial ratio of at most 1.6 inside
+±1σ (RS, TA250, RA, TA265; docs/calibration/strength_ratio.md: the 961 packing gives 1.56–1.97
+with the three factors) gets a fourth factor, the tensile strength alone (0.3–1.5, log, start 1:
+the start point stays the one already run, so its kept runs are reused). It is the one lever
+found that lowers the ratio (docs/calibration.md).
 """
 import json
 import pathlib
@@ -17,6 +23,17 @@ tables = json.loads((root / "data" / "paper_tables.json").read_text())
 experiments = {e["code"]: e for e in tables["table4_experiments"]}
 # The pellet mass of a 6 x 20 mm cylinder at the pellet's density (TMW: 0.737 g at 1304 kg/m3).
 tmw_mass, tmw_density = 0.000737, experiments["TMW"]["density_kg_m3"][0]
+
+
+# Pellets whose ±1σ strength bands allow at most this diametrical-to-uniaxial ratio get the
+# tensile factor.
+RATIO_BOUND_FOR_TENSILE_FACTOR = 1.6
+
+
+def ratio_bound(e):
+    """The largest diametrical-to-uniaxial strength ratio with both strengths inside ±1σ."""
+    (mu, su), (md, sd) = e["uniaxial"]["stress_MPa"], e["diametrical"]["stress_MPa"]
+    return (md + sd) / (mu - su)
 
 
 def mean_of_tests(e, key):
@@ -38,7 +55,11 @@ for code, e in experiments.items():
             "CoVs) around the calibrated TMW point (its parameters are the overrides), started from "
             f"E x{e_factor:.3f} and strengths x{s_factor:.3f} (the pellet's mean experimental E and "
             f"sigma_f over TMW's), its density {e['density_kg_m3'][0]} kg/m3 through the pellet mass. "
-            "Written by scripts/make_pellet_calibrations.py."),
+            + ("Its Table 4 strengths allow a diametrical-to-uniaxial ratio of at most "
+               f"{ratio_bound(e):.2f}, below the packing's 1.56-1.97, so the tensile strength alone "
+               "is a fourth factor (start 1). "
+               if ratio_bound(e) <= RATIO_BOUND_FOR_TENSILE_FACTOR else "")
+            + "Written by scripts/make_pellet_calibrations.py."),
         "tests": {"uniaxial": "../paper/tmw_961_uniaxial_crm1.2.json",
                   "diametrical": "../paper/tmw_961_diametrical_crm1.2.json"},
         "overrides": {**overrides, "/particles/target_mass":
@@ -61,7 +82,9 @@ for code, e in experiments.items():
                           "/bond/params/shear_cov"],
              "min": 0.5, "max": 1.0 / max(tmw["parameters"].get("/bond/params/tensile_cov", 0.8),
                                           1e-9), "start": 1.0},
-        ],
+        ] + ([{"name": "tensile_factor", "multiply": ["/bond/params/tensile_strength"],
+                "min": 0.3, "max": 1.5, "start": 1.0, "scale": "log"}]
+             if ratio_bound(e) <= RATIO_BOUND_FOR_TENSILE_FACTOR else []),
         "realisations": {"seeds": [1, 2, 3]},
         "screening": {"points": 0},
         "optimizer": {"algorithm": "bobyqa", "max_evaluations": 12, "initial_step": 0.15,
