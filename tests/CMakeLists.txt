@@ -12,6 +12,7 @@ add_executable(pelletdem_tests
   test_support.cpp
   kernel/test_momentum.cpp
   kernel/test_contact_scatter.cpp
+  kernel/test_state_restore.cpp
   kernel/test_neighbor_list.cpp
   kernel/test_bond_creation.cpp
   kernel/test_domain.cpp

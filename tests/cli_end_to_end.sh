@@ -514,7 +514,16 @@ code=$?
 set -e
 [[ $code -eq 2 ]] && grep -q -- "--log-format" "$work/progress.err" || fail "--log-format yaml: exit $code"
 if command -v script >/dev/null; then
-  script -qec "$pelletdem run '$fixture' --out '$work/progress_tty'" /dev/null \
+  # The bar is redrawn every 2 s of wall time: the fixture at a fifth of its closing speed runs
+  # about 10 s here (the fixture itself, 2 s, can end before the first redraw).
+  python3 - "$fixture" "$work/tty.json" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["protocol"]["closing_speed"] /= 5
+d["output"] = {"vtk_frames": 0}
+json.dump(d, open(sys.argv[2], "w"))
+EOF
+  script -qec "$pelletdem run '$work/tty.json' --out '$work/progress_tty'" /dev/null \
     >"$work/progress.tty" 2>&1 || fail "run on a terminal"
   grep -q $'\r\\[#*-*\\] ' "$work/progress.tty" || fail "no progress bar redrawn in place on a terminal"
   grep -q "ETA at most [0-9?]* s\{0,1\} *(to max_strain 0.3;" "$work/progress.tty" ||

@@ -204,6 +204,8 @@ void Simulation::restore_state(StateReader& in) {
   if (bonded != static_cast<bool>(bond_model))
     throw StateFormatError("the checkpoint and the scenario differ in having a bond model");
   bonds_created_ = in.get<std::uint8_t>() != 0;
+  if (!bonded && bonds_created_)
+    throw StateFormatError("the checkpoint has bonds but the scenario no bond model");
   if (!bonded || !bonds_created_) return;
   in.get(bond_creation.contact_radius_multiplier);
   in.get(bonds.first);

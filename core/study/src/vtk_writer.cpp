@@ -109,6 +109,10 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
   std::vector<double> ratio;
   for (std::size_t m = 0; m < modes.size() && m < bonds.failure_modes(); ++m) {
     model.stress_ratios(bonds, m, ratio);
+    if (ratio.size() != bonds.size())
+      throw std::logic_error("the bond model gave " + std::to_string(ratio.size()) + " '" +
+                             modes[m].name + "' ratios for " + std::to_string(bonds.size()) +
+                             " bonds");
     std::vector<double> r(n);
     for (std::size_t k = 0; k < n; ++k) r[k] = ratio[kept[k]];
     out.array("ratio_" + modes[m].name, r);

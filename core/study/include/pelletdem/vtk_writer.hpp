@@ -34,8 +34,9 @@ void write_particles_vtp(const std::filesystem::path& file, const ParticleStore&
 /// debris), the two particles' stable ids, the end loads on the first particle in the bond's
 /// axis (first → second centre) — axial_force_N (tension positive), shear_force_N (magnitude),
 /// twisting_moment_Nm (signed about the axis), bending_moment_first_Nm / _second_Nm (magnitudes
-/// at each end) — and each declared failure mode's stress/limit ratio (`ratio_<mode>`, ≥ 0;
-/// a bond breaks when one reaches 1).
+/// at each end) — and each declared failure mode's measure/limit ratio (`ratio_<mode>`: signed
+/// for the normal modes, negative where the extreme fibre is compressed; a bond breaks when one
+/// reaches 1).
 /// The ratios come from `model` (BondModel::stress_ratios).
 void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& particles,
                      const BondStore& bonds, const BondModel& model,
