@@ -142,6 +142,23 @@ void check_kernel_identity(BendingMoment moment, double shear_factor) {
   CHECK(breaking > 10);
   CHECK(breaking + 100 < KernelCase::kBonds);  // and many that hold
 
+  // The kernel's break flags are exactly the modes whose stress, computed by the scalar path
+  // (beam_stresses on the stored loads, as stress_ratios and the break records compute it),
+  // reaches the bond's limit: the output ratios and the break decision cannot disagree.
+  const std::size_t n_b = KernelCase::kBonds;
+  for (std::size_t b = 0; b < n_b; ++b) {
+    if (reference.live[b] == 0) continue;
+    double stored[kStoredLoads], f[12];
+    for (std::size_t c = 0; c < kStoredLoads; ++c) stored[c] = reference.state[(kF + c) * n_b + b];
+    expand_loads(stored, f);
+    const BeamStresses st = beam_stresses(f, reference.state[kRb * n_b + b], moment, shear_factor);
+    const unsigned expected = (st.sigma_t >= reference.state[kLimitT * n_b + b] ? 1u : 0u) |
+                              (st.sigma_c >= reference.state[kLimitC * n_b + b] ? 2u : 0u) |
+                              (st.tau >= reference.state[kLimitS * n_b + b] ? 4u : 0u);
+    INFO("bond " << b);
+    CHECK(reference.broke[b] == expected);
+  }
+
   for (const KernelIsa isa : {KernelIsa::avx2, KernelIsa::avx512}) {
     if (!kernel_isa_supported(isa)) {
       WARN("instruction set " << static_cast<int>(isa) << " not available on this CPU");
