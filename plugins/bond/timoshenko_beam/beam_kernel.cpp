@@ -214,10 +214,7 @@ template <BendingMoment kMoment>
         f[full] = fc[static_cast<std::size_t>(c) * n_b + b] - kdu[full];
       }
       f[0] = select_bits(total_form, ka * (length - l0c[b]), f[0]);
-      f[6] = -f[0];
-      f[7] = -f[1];
-      f[8] = -f[2];
-      f[9] = -f[3];
+      derive_dependent_loads(f);
 
       // Stresses and break flags (docs/theory.md §3.5).
       const auto [sigma_t, sigma_c, tau] = beam_stresses<kMoment>(f, r_b, shear_factor);

@@ -37,14 +37,19 @@ struct BeamStiffness {
 /// stored_loads convert.
 inline constexpr std::size_t kStoredLoads = 8;
 
+/// Sets the four dependent components f[6..9] from f[0..3].
+[[gnu::always_inline]] inline void derive_dependent_loads(double* f) {
+  f[6] = -f[0];
+  f[7] = -f[1];
+  f[8] = -f[2];
+  f[9] = -f[3];
+}
+
 [[gnu::always_inline]] inline void expand_loads(const double* stored, double* f) {
   for (int c = 0; c < 6; ++c) f[c] = stored[c];
-  f[6] = -stored[0];
-  f[7] = -stored[1];
-  f[8] = -stored[2];
-  f[9] = -stored[3];
   f[10] = stored[6];
   f[11] = stored[7];
+  derive_dependent_loads(f);
 }
 
 /// The stored component c (0–7) of the full load index: 0–5, then 10 and 11.
