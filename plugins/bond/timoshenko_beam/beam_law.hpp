@@ -65,21 +65,30 @@ struct BeamMaterial {
 };
 
 /// The stiffnesses of a bond of radius r_b and length L0 (docs/theory.md §3.2, paper Eqs. 8–16):
-///   A = π r_b², I = π r_b⁴/4, G_b = E_b/(2(1+ν_b)), Φ = 12 E_b I f_s/(G_b A L0²), k = E_b I/L0.
-/// The kernel recomputes them every step with these same operations, so the scalar paths
+///   A = π r_b², I = π r_b⁴/4, G_b = E_b/(2(1+ν_b)), Φ = 12 E_b I f_s/(G_b A L0²), k = E_b I/L0,
+///   k_axial = E_b A/L0, k_shear = 12k/(L0²(1+Φ)), k_coupling = 6k/(L0(1+Φ)),
+///   k_torsion = G_b J/L0 = k/(1+ν_b), k_near = k(4+Φ)/(1+Φ), k_far = k(2−Φ)/(1+Φ).
+/// Since E_b/G_b = 2(1+ν_b) and I/A = r_b²/4, Φ = 6(1+ν_b) f_s r_b²/L0²: with 1/L0 and 1/(1+Φ)
+/// formed once, a bond costs two divisions (the material's constants are loop-invariant). The
+/// kernel recomputes the stiffnesses every step with these same operations, so the scalar paths
 /// (energy, break records, stability bound) and the kernel agree bit for bit.
 [[gnu::always_inline]] inline BeamStiffness beam_stiffness(const BeamMaterial& m, double r_b,
                                                            double length) {
   const double e = m.youngs_modulus;
-  const double area = kPi * r_b * r_b;
-  const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
-  const double g = e / (2.0 * (1.0 + m.poisson_ratio));
-  const double phi = 12.0 * e * inertia * m.shear_form_factor / (g * area * length * length);
-  const double k = e * inertia / length;
-  const double c = 1.0 + phi;
-  return BeamStiffness{e * area / length,      12.0 * k / (length * length * c),
-                       6.0 * k / (length * c), k / (1.0 + m.poisson_ratio),
-                       k * (4.0 + phi) / c,    k * (2.0 - phi) / c};
+  const double r2 = r_b * r_b;
+  const double area = kPi * r2;
+  const double inertia = 0.25 * area * r2;
+  const double inv_l = 1.0 / length;
+  const double phi = 6.0 * (1.0 + m.poisson_ratio) * m.shear_form_factor * r2 * (inv_l * inv_l);
+  const double k = e * inertia * inv_l;
+  const double inv_c = 1.0 / (1.0 + phi);
+  const double k_over_c = k * inv_c;
+  return BeamStiffness{e * area * inv_l,
+                       12.0 * k_over_c * (inv_l * inv_l),
+                       6.0 * k_over_c * inv_l,
+                       k * (1.0 / (1.0 + m.poisson_ratio)),
+                       k_over_c * (4.0 + phi),
+                       k_over_c * (2.0 - phi)};
 }
 
 /// out = K·u without forming K.
@@ -147,13 +156,17 @@ template <BendingMoment kMoment>
 template <BendingMoment kMoment>
 [[gnu::always_inline]] inline BeamStresses beam_stresses(const double* f, double r_b,
                                                          double shear_factor) {
-  const double area = kPi * r_b * r_b;
-  const double inertia = 0.25 * kPi * r_b * r_b * r_b * r_b;
+  // 1/I formed once: 1/A = r_b²/(4I), r_b/I and r_b/J = r_b/(2I) follow by multiplication.
+  const double r2 = r_b * r_b;
+  const double inv_inertia = 1.0 / (0.25 * kPi * r2 * r2);
+  const double inv_area = 0.25 * r2 * inv_inertia;
+  const double r_over_i = r_b * inv_inertia;
   const double shear = std::sqrt(f[1] * f[1] + f[2] * f[2]);
   const double twist = std::fabs(f[3]);
-  const double bending_stress = failure_moment<kMoment>(f) * r_b / inertia;
-  return BeamStresses{f[0] / area + bending_stress, -f[0] / area + bending_stress,
-                      shear / area * shear_factor + twist * r_b / (2.0 * inertia)};
+  const double bending_stress = failure_moment<kMoment>(f) * r_over_i;
+  const double axial_stress = f[0] * inv_area;
+  return BeamStresses{axial_stress + bending_stress, bending_stress - axial_stress,
+                      shear * inv_area * shear_factor + twist * (0.5 * r_over_i)};
 }
 
 /// The same, with the moment definition chosen at run time (the scalar paths).
