@@ -83,12 +83,9 @@ struct BeamMaterial {
   const double k = e * inertia * inv_l;
   const double inv_c = 1.0 / (1.0 + phi);
   const double k_over_c = k * inv_c;
-  return BeamStiffness{e * area * inv_l,
-                       12.0 * k_over_c * (inv_l * inv_l),
-                       6.0 * k_over_c * inv_l,
-                       k * (1.0 / (1.0 + m.poisson_ratio)),
-                       k_over_c * (4.0 + phi),
-                       k_over_c * (2.0 - phi)};
+  return BeamStiffness{e * area * inv_l,       12.0 * k_over_c * (inv_l * inv_l),
+                       6.0 * k_over_c * inv_l, k * (1.0 / (1.0 + m.poisson_ratio)),
+                       k_over_c * (4.0 + phi), k_over_c * (2.0 - phi)};
 }
 
 /// out = K·u without forming K.
