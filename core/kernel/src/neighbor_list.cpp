@@ -10,10 +10,14 @@ namespace pelletdem {
 bool NeighborList::needs_rebuild(const ParticleStore& p) const {
   if (reference_position_.size() != p.size()) return true;
   const double limit2 = 0.25 * skin_ * skin_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if ((p.position[i] - reference_position_[i]).squaredNorm() > limit2) return true;
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  // Every step scans all particles (a rebuild is rare), so the scan runs over the threads.
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (n > 2048)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    moved = moved || (p.position[i] - reference_position_[i]).squaredNorm() > limit2;
   }
-  return false;
+  return moved;
 }
 
 void NeighborList::rebuild(const ParticleStore& p, const std::vector<std::uint64_t>& excluded) {

@@ -123,8 +123,9 @@ void Simulation::compute_loads(double history_dt) {
   auto t0 = Clock::now();
   particles.zero_loads();
   if (gravity.squaredNorm() > 0.0) {
-    for (std::size_t i = 0; i < particles.size(); ++i)
-      particles.force[i] = particles.mass[i] * gravity;
+    const auto n = static_cast<std::ptrdiff_t>(particles.size());
+#pragma omp parallel for schedule(static) if (n > 2048)
+    for (std::ptrdiff_t i = 0; i < n; ++i) particles.force[i] = particles.mass[i] * gravity;
   }
   for (std::size_t i = 0; i < applied_force.size(); ++i) particles.force[i] += applied_force[i];
   for (std::size_t i = 0; i < applied_torque.size(); ++i) particles.torque[i] += applied_torque[i];
@@ -516,15 +517,16 @@ void Simulation::check_health() const {
     if (is_removed(static_cast<Index>(i))) continue;
     const bool finite =
         p.position[i].allFinite() && p.velocity[i].allFinite() && p.angular_velocity[i].allFinite();
-    const std::string who = "particle " + std::to_string(p.id[i]);
+    // The message is formed only for a particle that fails (this runs every 16 steps).
+    const auto who = [&] { return "particle " + std::to_string(p.id[i]); };
     if (!finite)
       throw RunError(steps_,
-                     who + " has a non-finite position or velocity (numerical instability)");
+                     who() + " has a non-finite position or velocity (numerical instability)");
     if (outside_domain(i))
-      throw RunError(steps_, who + " left the domain " + format_vec(domain_min) + "-" +
+      throw RunError(steps_, who() + " left the domain " + format_vec(domain_min) + "-" +
                                  format_vec(domain_max) + " at " + format_vec(p.position[i]));
     if (dt > 0.0 && p.velocity[i].norm() * dt > 0.5 * p.radius[i]) {
-      throw RunError(steps_, who + " moves more than half its radius per step (speed " +
+      throw RunError(steps_, who() + " moves more than half its radius per step (speed " +
                                  format_number(p.velocity[i].norm()) +
                                  " m/s): unstable, reduce the time step");
     }

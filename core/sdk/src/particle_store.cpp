@@ -39,8 +39,12 @@ void ParticleStore::reserve(std::size_t n) {
 }
 
 void ParticleStore::zero_loads() {
-  for (auto& f : force) f.setZero();
-  for (auto& t : torque) t.setZero();
+  const auto n = static_cast<std::ptrdiff_t>(force.size());
+#pragma omp parallel for schedule(static) if (n > 2048)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    force[i].setZero();
+    torque[i].setZero();
+  }
 }
 
 }  // namespace pelletdem

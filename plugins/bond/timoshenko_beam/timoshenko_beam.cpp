@@ -34,6 +34,7 @@
 #include "timoshenko_beam.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_stability.hpp>
@@ -239,6 +240,15 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   // in the breaking step (LAMMPS behaviour).
   const Columns s{bonds.state.data(), bonds.size()};
   for (std::size_t b = 0; b < bonds.size(); ++b) {
+    // Breaks are rare: skip eight flags at a time where all are zero.
+    if (b % 8 == 0 && b + 8 <= bonds.size()) {
+      std::uint64_t word;
+      std::memcpy(&word, broke_now_.data() + b, sizeof word);
+      if (word == 0) {
+        b += 7;
+        continue;
+      }
+    }
     if (!broke_now_[b]) continue;
     const Vec12 f = loads_of(s, b);
     const BeamStresses st =
