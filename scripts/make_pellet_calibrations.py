@@ -13,6 +13,13 @@ A pellet whose Table 4 strengths allow a diametrical-to-uniaxial ratio of at mos
 with the three factors) gets a fourth factor, the tensile strength alone (0.3–1.5, log, start 1:
 the start point stays the one already run, so its kept runs are reused). It is the one lever
 found that lowers the ratio (docs/calibration.md).
+
+TA250 and RA, whose start points had not been run to an end when the tensile-split probes
+(scenarios/studies/{rs,ta250}_961_tensile_split_*.json) were, start where those probes put the
+lowest ratio: the tensile strength x0.4 and the three strengths x2.26 on the scaled start (so the
+tensile strength itself stays about the same and the compressive and shear ones rise). RS and
+TA265 keep the start already run (RS: four evaluations kept; TA265: its bound, 1.03, is out of
+reach of any factor).
 """
 import json
 import pathlib
@@ -28,6 +35,9 @@ tmw_mass, tmw_density = 0.000737, experiments["TMW"]["density_kg_m3"][0]
 # Pellets whose ±1σ strength bands allow at most this diametrical-to-uniaxial ratio get the
 # tensile factor.
 RATIO_BOUND_FOR_TENSILE_FACTOR = 1.6
+# Pellets started at the tensile-split probe's lowest-ratio point: (strength factor over the
+# scaled start, tensile factor). The TA250 probe gave 1.56 there against 1.68 at tensile x1.
+TENSILE_SPLIT_START = {"TA250": (2.6 / 1.1499, 0.4), "RA": (2.6 / 1.1499, 0.4)}
 
 
 def ratio_bound(e):
@@ -47,6 +57,7 @@ for code, e in experiments.items():
     name = f"{code.lower()}_961"
     e_factor = mean_of_tests(e, "E_MPa") / mean_of_tests(experiments["TMW"], "E_MPa")
     s_factor = mean_of_tests(e, "stress_MPa") / mean_of_tests(experiments["TMW"], "stress_MPa")
+    split_strength, split_tensile = TENSILE_SPLIT_START.get(code, (1.0, 1.0))
     doc = {
         "name": name,
         "description": (
@@ -57,7 +68,10 @@ for code, e in experiments.items():
             f"sigma_f over TMW's), its density {e['density_kg_m3'][0]} kg/m3 through the pellet mass. "
             + ("Its Table 4 strengths allow a diametrical-to-uniaxial ratio of at most "
                f"{ratio_bound(e):.2f}, below the packing's 1.56-1.97, so the tensile strength alone "
-               "is a fourth factor (start 1). "
+               "is a fourth factor ("
+               + (f"started at x{split_tensile:g} with the three strengths x{split_strength:.3f} "
+                  "higher, the tensile-split probe's lowest-ratio point"
+                  if code in TENSILE_SPLIT_START else "start 1") + "). "
                if ratio_bound(e) <= RATIO_BOUND_FOR_TENSILE_FACTOR else "")
             + "Written by scripts/make_pellet_calibrations.py."),
         "tests": {"uniaxial": "../paper/tmw_961_uniaxial_crm1.2.json",
@@ -76,14 +90,14 @@ for code, e in experiments.items():
              "multiply": ["/bond/params/tensile_strength", "/bond/params/compressive_strength",
                           "/bond/params/shear_strength"],
              "min": round(s_factor / 3, 4), "max": round(s_factor * 3, 4),
-             "start": round(s_factor, 4), "scale": "log"},
+             "start": round(s_factor * split_strength, 4), "scale": "log"},
             {"name": "cov_factor",
              "multiply": ["/bond/params/tensile_cov", "/bond/params/compressive_cov",
                           "/bond/params/shear_cov"],
              "min": 0.5, "max": 1.0 / max(tmw["parameters"].get("/bond/params/tensile_cov", 0.8),
                                           1e-9), "start": 1.0},
         ] + ([{"name": "tensile_factor", "multiply": ["/bond/params/tensile_strength"],
-                "min": 0.3, "max": 1.5, "start": 1.0, "scale": "log"}]
+                "min": 0.3, "max": 1.5, "start": split_tensile, "scale": "log"}]
              if ratio_bound(e) <= RATIO_BOUND_FOR_TENSILE_FACTOR else []),
         "realisations": {"seeds": [1, 2, 3]},
         "screening": {"points": 0},
