@@ -90,3 +90,21 @@ TEST_CASE("Neighbour list skips excluded pairs and keeps history across rebuilds
   }
   CHECK(carried + 3 >= before.size());
 }
+
+TEST_CASE("Neighbour list asks for a rebuild when any one particle moves half the skin",
+          "[neighbor]") {
+  // 3000 particles: the check runs over the threads (more than 2048), and the mover is the last.
+  auto p = random_cloud(3000, 4);
+  NeighborList list;
+  list.set_skin(0.1e-3);
+  list.rebuild(p, {});
+  CHECK_FALSE(list.needs_rebuild(p));
+  for (const std::size_t who : {std::size_t{0}, std::size_t{1500}, std::size_t{2999}}) {
+    const Vec3 kept = p.position[who];
+    p.position[who].x() += 0.49 * 0.1e-3;  // under half the skin: no rebuild yet
+    CHECK_FALSE(list.needs_rebuild(p));
+    p.position[who].x() = kept.x() + 0.51 * 0.1e-3;
+    CHECK(list.needs_rebuild(p));
+    p.position[who] = kept;
+  }
+}

@@ -39,11 +39,14 @@ void ParticleStore::reserve(std::size_t n) {
 }
 
 void ParticleStore::zero_loads() {
-  const auto n = static_cast<std::ptrdiff_t>(force.size());
-#pragma omp parallel for schedule(static) if (n > 2048)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    force[i].setZero();
-    torque[i].setZero();
+  const auto n_force = static_cast<std::ptrdiff_t>(force.size());
+  const auto n_torque = static_cast<std::ptrdiff_t>(torque.size());
+#pragma omp parallel if (n_force > 2048)
+  {
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t i = 0; i < n_force; ++i) force[i].setZero();
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n_torque; ++i) torque[i].setZero();
   }
 }
 

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <pelletdem/bond_strength.hpp>
+#include <set>
 
 #include "test_support.hpp"
 
@@ -67,6 +68,39 @@ TEST_CASE("T7 tensile break at the analytic elongation, tension flag only", "[bo
   const auto& e = sim->breaks.front().event;
   CHECK(e.modes == kTension);
   CHECK(e.measure[0] * Chain::area() == Approx(4.398).epsilon(2e-3));
+}
+
+TEST_CASE("T7 with many bonds: each breaking bond is reported, wherever it falls in the scan",
+          "[bond][T7]") {
+  // 21 separate pairs, bonds 0–20: the break scan reads eight flags a word, so these are two
+  // full words and a tail of five. Pairs 0, 7, 8, 15 and 20 (each word's edges and the tail's
+  // last) are pulled apart at the T7 speed, the others held: exactly those five break, at the
+  // analytic step, in tension.
+  const double v = 1e-3;
+  const std::set<std::size_t> pulled{0, 7, 8, 15, 20};
+  nlohmann::json spheres = nlohmann::json::array();
+  for (std::size_t k = 0; k < 21; ++k) {
+    const Vec3 at(0.0, 10.0 * Chain::r * static_cast<double>(k), 0.0);
+    const Vec3 speed = pulled.count(k) ? Vec3(v, 0, 0) : Vec3::Zero();
+    spheres.push_back(sphere(at, Chain::r, Vec3::Zero(), Vec3::Zero(), true));
+    spheres.push_back(sphere(at + Vec3(Chain::length, 0, 0), Chain::r, speed, Vec3::Zero(), true));
+  }
+  auto sim = test::build(test::bonded_scenario(spheres, 1.0001, kExactStrengths));
+  const auto expected = analytic_step(35e6 * Chain::length / Chain::youngs, v * sim->dt);
+  run_to_break(*sim, expected + 100);
+  REQUIRE(sim->bonds.size() == 21);
+  REQUIRE(sim->breaks.size() == pulled.size());
+  std::set<std::size_t> broken;
+  for (const auto& record : sim->breaks) {
+    // The pair, from its first particle's height (the kernel may reorder the particles).
+    const double y = sim->particles.position[sim->bonds.first[record.event.bond]].y();
+    broken.insert(static_cast<std::size_t>(std::lround(y / (10.0 * Chain::r))));
+    CHECK(record.step == sim->breaks.front().step);
+    CHECK(record.event.modes == kTension);
+  }
+  CHECK(broken == pulled);
+  CHECK(std::llabs(static_cast<long long>(sim->breaks.front().step) -
+                   static_cast<long long>(expected)) <= 1);
 }
 
 TEST_CASE("T7b compressive break, compression flag only", "[bond][T7b]") {

@@ -4,7 +4,6 @@
 /// value type: the kernel owns the plates a protocol adds (Simulation::add_plate) and the
 /// `plane` plugin wraps the same type for scenario-declared walls. `Geometry` is the plugin
 /// interface for any other shape.
-#include <algorithm>
 #include <nlohmann/json_fwd.hpp>
 
 #include "pelletdem/contact_batch.hpp"
@@ -22,19 +21,11 @@ struct Plane {
   Vec3 velocity = Vec3::Zero();
 
   /// Appends every particle that overlaps the plane, in particle order.
-  /// Per block of particles the overlaps are computed first (a loop without a branch, which
-  /// vectorises) and then scanned for the few that touch.
   void detect(const ParticleStore& p, Index wall_index, WallContactBatch& out) const {
     const Vec3 n = -normal;
-    constexpr std::size_t kBlock = 256;
-    double delta[kBlock];
-    for (std::size_t b0 = 0; b0 < p.size(); b0 += kBlock) {
-      const std::size_t m = std::min(kBlock, p.size() - b0);
-      for (std::size_t k = 0; k < m; ++k)
-        delta[k] = p.radius[b0 + k] - (p.position[b0 + k] - point).dot(normal);
-      for (std::size_t k = 0; k < m; ++k) {
-        if (delta[k] > 0.0) out.push(static_cast<Index>(b0 + k), wall_index, n, delta[k], velocity);
-      }
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double delta = p.radius[i] - (p.position[i] - point).dot(normal);
+      if (delta > 0.0) out.push(static_cast<Index>(i), wall_index, n, delta, velocity);
     }
   }
   void advance(double dt) { point += dt * velocity; }
