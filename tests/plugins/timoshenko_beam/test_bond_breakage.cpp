@@ -72,14 +72,15 @@ TEST_CASE("T7 tensile break at the analytic elongation, tension flag only", "[bo
 
 TEST_CASE("T7 with many bonds: each breaking bond is reported, wherever it falls in the scan",
           "[bond][T7]") {
-  // 21 separate pairs, bonds 0–20: the break scan reads eight flags a word, so these are two
-  // full words and a tail of five. Pairs 0, 7, 8, 15 and 20 (each word's edges and the tail's
-  // last) are pulled apart at the T7 speed, the others held: exactly those five break, at the
-  // analytic step, in tension.
+  // 29 separate pairs, bonds 0–28: the break scan reads eight flags a word and skips a clear
+  // word, so these are three full words and a tail of five. Pairs 8 and 15 (the edges of the
+  // second word, after a clear first one), 24 (the tail's first, after a clear third word) and
+  // 28 (the last) are pulled apart at the T7 speed, the others held: exactly those four break,
+  // at the analytic step, in tension. (A scan that skipped one flag too many misses 8 and 24.)
   const double v = 1e-3;
-  const std::set<std::size_t> pulled{0, 7, 8, 15, 20};
+  const std::set<std::size_t> pulled{8, 15, 24, 28};
   nlohmann::json spheres = nlohmann::json::array();
-  for (std::size_t k = 0; k < 21; ++k) {
+  for (std::size_t k = 0; k < 29; ++k) {
     const Vec3 at(0.0, 10.0 * Chain::r * static_cast<double>(k), 0.0);
     const Vec3 speed = pulled.count(k) ? Vec3(v, 0, 0) : Vec3::Zero();
     spheres.push_back(sphere(at, Chain::r, Vec3::Zero(), Vec3::Zero(), true));
@@ -88,7 +89,7 @@ TEST_CASE("T7 with many bonds: each breaking bond is reported, wherever it falls
   auto sim = test::build(test::bonded_scenario(spheres, 1.0001, kExactStrengths));
   const auto expected = analytic_step(35e6 * Chain::length / Chain::youngs, v * sim->dt);
   run_to_break(*sim, expected + 100);
-  REQUIRE(sim->bonds.size() == 21);
+  REQUIRE(sim->bonds.size() == 29);
   REQUIRE(sim->breaks.size() == pulled.size());
   std::set<std::size_t> broken;
   for (const auto& record : sim->breaks) {
