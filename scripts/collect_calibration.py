@@ -29,6 +29,49 @@ def pm(mean, sd, scale, digits):
     return f"{mean * scale:.{digits}f} ± {sd * scale:.{digits}f}"
 
 
+TABLE4_KEYS = {"peak_stress": ("stress_MPa", 1e6), "strain_at_peak": ("strain", 1.0),
+               "youngs_modulus": ("E_MPa", 1e6)}
+
+
+def unfinished_history(name):
+    """The history of a calibration not finished yet: this machine's, else the one kept."""
+    for h in (out_root / name / "history.csv", docs / "progress" / name / "history.csv"):
+        if h.exists() and list(csv.DictReader(open(h))):
+            return h
+    return None
+
+
+def in_progress_rows(name, spec, history_file):
+    """Rows for the best evaluation so far (lowest objective) of an unfinished calibration."""
+    history = [r for r in csv.DictReader(open(history_file)) if r["objective"] not in ("", "nan")]
+    if not history:
+        return [f"| {name} | not run yet | | | | | | |"]
+    best = min(history, key=lambda r: float(r["objective"]))
+    targets_file = (root / "scenarios" / "calibration" / spec["targets"]["file"]).resolve()
+    table4 = {e["code"]: e for e in json.loads(targets_file.read_text())["table4_experiments"]}
+    experiment = table4[spec["targets"]["pellet"]]
+    params = ", ".join(f"{p['name']} {float(best[p['name']]):.3g}" for p in spec["parameters"])
+    runs = sum(int(r["runs"]) for r in history)
+    out = []
+    for test in sorted(t for t in ("diametrical", "uniaxial") if t in spec["tests"]):
+        cells = []
+        for key, _, scale, digits in KPIS:
+            column = f"{test}_{key}_mean" + ("_Pa" if key != "strain_at_peak" else "")
+            sd_column = column.replace("_mean", "_sd")
+            if column not in best or best[column] == "":
+                cells.append("–")
+                continue
+            t_key, t_scale = TABLE4_KEYS[key]
+            t_mean, t_sd = (v * t_scale for v in experiment[test][t_key])
+            z = float(best[f"{test}_{key}_z"])
+            cells.append(f"{pm(float(best[column]), float(best[sd_column]), scale, digits)} vs "
+                         f"{pm(t_mean, t_sd, scale, digits)} (z {z:+.2f})")
+        out.append(f"| {name} | {test} | {params} | " + " | ".join(cells) +
+                   f" | in progress: best of {len(history)} evaluations so far (max abs z "
+                   f"{float(best['max_abs_z']):.2f}) | {len(history)} / {runs} / – |")
+    return out
+
+
 rows = []
 for spec_file in sorted((root / "scenarios" / "calibration").glob("*.json")):
     name = spec_file.stem
@@ -45,7 +88,11 @@ for spec_file in sorted((root / "scenarios" / "calibration").glob("*.json")):
     elif (docs / f"{name}.json").exists():
         cal_file = docs / f"{name}.json"  # collected earlier (its outputs are on another machine)
     else:
-        rows.append(f"| {name} | not run yet | | | | | | |")
+        history = unfinished_history(name)
+        if history is None:
+            rows.append(f"| {name} | not run yet | | | | | | |")
+        else:
+            rows += in_progress_rows(name, json.loads(spec_file.read_text()), history)
         continue
     cal = json.loads(cal_file.read_text())
     params = ", ".join(f"{k} {v:.3g}" for k, v in cal["parameter_values"].items())
@@ -98,6 +145,8 @@ for spec_file in sorted((root / "scenarios" / "calibration").glob("*.json")):
     h = out_root / spec_file.stem / "history.csv"
     if not h.exists():
         h = docs / f"{spec_file.stem}_history.csv"
+    if not h.exists():
+        h = docs / "progress" / spec_file.stem / "history.csv"
     if h.exists():
         trade_offs += trade_off(spec_file.stem, h)
 

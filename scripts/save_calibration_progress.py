@@ -55,6 +55,9 @@ def main() -> int:
             # The marker that makes it a calibration directory for --reuse.
             shutil.copy2(cal / "pelletdem_calibration.manifest",
                          to / cal.name / "pelletdem_calibration.manifest")
+            # The evaluations so far, for docs/calibration_results.md (collect_calibration.py).
+            if (cal / "history.csv").is_file():
+                shutil.copy2(cal / "history.csv", to / cal.name / "history.csv")
             print(f"{cal.name}: {kept} finished runs kept in {to / cal.name}")
     return 0
 
