@@ -50,7 +50,9 @@ def in_progress_rows(name, spec, history_file):
     targets_file = (root / "scenarios" / "calibration" / spec["targets"]["file"]).resolve()
     table4 = {e["code"]: e for e in json.loads(targets_file.read_text())["table4_experiments"]}
     experiment = table4[spec["targets"]["pellet"]]
-    params = ", ".join(f"{p['name']} {float(best[p['name']]):.3g}" for p in spec["parameters"])
+    # A factor added to the file after an evaluation was run is missing from its history.
+    params = ", ".join(f"{p['name']} {float(best[p['name']]):.3g}" for p in spec["parameters"]
+                       if best.get(p["name"]) not in (None, ""))
     runs = sum(int(r["runs"]) for r in history)
     out = []
     for test in sorted(t for t in ("diametrical", "uniaxial") if t in spec["tests"]):
