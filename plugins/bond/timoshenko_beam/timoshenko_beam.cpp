@@ -34,10 +34,10 @@
 #include "timoshenko_beam.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_stability.hpp>
+#include <pelletdem/set_flags.hpp>
 #include <stdexcept>
 
 #include "beam_kernel.hpp"
@@ -239,17 +239,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   // Break records in bond order, from the loads of the breaking step; no load is applied
   // in the breaking step (LAMMPS behaviour).
   const Columns s{bonds.state.data(), bonds.size()};
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
-    // Breaks are rare: skip eight flags at a time where all are zero.
-    if (b % 8 == 0 && b + 8 <= bonds.size()) {
-      std::uint64_t word;
-      std::memcpy(&word, broke_now_.data() + b, sizeof word);
-      if (word == 0) {
-        b += 7;
-        continue;
-      }
-    }
-    if (!broke_now_[b]) continue;
+  for_each_set_flag(broke_now_.data(), bonds.size(), [&](std::size_t b) {
     const Vec12 f = loads_of(s, b);
     const BeamStresses st =
         beam_stresses(f.data(), s(kRb, b), params_.moment, params_.shear_stress_factor);
@@ -260,7 +250,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
     e.limit = {s(kLimitT, b), s(kLimitC, b), s(kLimitS, b)};
     e.released_energy = strain_energy_of_loads(stiffness_of(params_, s, b), f.data());
     breaks.push_back(e);
-  }
+  });
 }
 
 double TimoshenkoBeam::strain_energy(const BondStore& bonds) const {

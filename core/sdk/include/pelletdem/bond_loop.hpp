@@ -36,6 +36,7 @@
 #include "pelletdem/bond_stability.hpp"
 #include "pelletdem/bond_strength.hpp"
 #include "pelletdem/error.hpp"
+#include "pelletdem/set_flags.hpp"
 
 namespace pelletdem {
 
@@ -131,11 +132,10 @@ class BondLoop : public BondModel {
       bonds.torque_on_first[b] = l.ma;
       bonds.torque_on_second[b] = l.mb;
     }
-    for (std::size_t b = 0; b < bonds.size(); ++b) {
-      if (!broke_[b]) continue;
+    for_each_set_flag(broke_.data(), bonds.size(), [&](std::size_t b) {
       breaks.push_back(BreakEvent{b, broke_[b], measured_[b].value, measured_[b].limit,
                                   law_.energy(&bonds.state[b * kStride])});
-    }
+    });
   }
 
   double critical_timestep(const ParticleStore&, const BondStore&) const override {

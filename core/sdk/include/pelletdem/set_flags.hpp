@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Visiting the few set entries of a long byte column (the bonds that break in a step): the
+/// break-record scans of the bond plugins run over every bond each step, and almost every flag
+/// is clear, so eight are tested at a time.
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+namespace pelletdem {
+
+/// Calls visit(i) for every i < n with flags[i] != 0, in ascending order.
+template <class Visit>
+void for_each_set_flag(const std::uint8_t* flags, std::size_t n, Visit&& visit) {
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, flags + i, sizeof word);
+    if (word == 0) continue;
+    for (std::size_t k = i; k < i + 8; ++k)
+      if (flags[k] != 0) visit(k);
+  }
+  for (; i < n; ++i)
+    if (flags[i] != 0) visit(i);
+}
+
+}  // namespace pelletdem
