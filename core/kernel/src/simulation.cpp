@@ -121,11 +121,16 @@ void Simulation::step() {
 
 void Simulation::compute_loads(double history_dt) {
   auto t0 = Clock::now();
-  particles.zero_loads();
   if (gravity.squaredNorm() > 0.0) {
+    // The loads start from gravity (one pass: no zeroing first).
     const auto n = static_cast<std::ptrdiff_t>(particles.size());
 #pragma omp parallel for schedule(static) if (n > 2048)
-    for (std::ptrdiff_t i = 0; i < n; ++i) particles.force[i] = particles.mass[i] * gravity;
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      particles.force[i] = particles.mass[i] * gravity;
+      particles.torque[i].setZero();
+    }
+  } else {
+    particles.zero_loads();
   }
   for (std::size_t i = 0; i < applied_force.size(); ++i) particles.force[i] += applied_force[i];
   for (std::size_t i = 0; i < applied_torque.size(); ++i) particles.torque[i] += applied_torque[i];
