@@ -13,6 +13,7 @@
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
 #include "pelletdem/integrator.hpp"
+#include "pelletdem/parallel_chunks.hpp"
 
 namespace pelletdem {
 namespace {
@@ -185,6 +186,9 @@ void Simulation::create_bonds() {
                                                 std::max(bonds.first[b], bonds.second[b])));
   }
   std::sort(excluded_pairs_.begin(), excluded_pairs_.end());
+  if (bonds.size() > kMaxBonds)
+    throw RunError(steps_, std::to_string(bonds.size()) + " bonds formed; at most " +
+                               std::to_string(kMaxBonds) + " fit the per-particle bond lists");
   bond_offsets_.assign(particles.size() + 1, 0);
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     ++bond_offsets_[bonds.first[b] + 1];
@@ -192,10 +196,11 @@ void Simulation::create_bonds() {
   }
   for (std::size_t i = 0; i < particles.size(); ++i) bond_offsets_[i + 1] += bond_offsets_[i];
   bond_entries_.assign(bond_offsets_.back(), 0);
-  std::vector<std::size_t> fill(bond_offsets_.begin(), bond_offsets_.end() - 1);
+  std::vector<std::uint32_t> fill(bond_offsets_.begin(), bond_offsets_.end() - 1);
   for (std::size_t b = 0; b < bonds.size(); ++b) {
-    bond_entries_[fill[bonds.first[b]]++] = 2 * b;
-    bond_entries_[fill[bonds.second[b]]++] = 2 * b + 1;
+    const auto entry = static_cast<std::uint32_t>(2 * b);
+    bond_entries_[fill[bonds.first[b]]++] = entry;
+    bond_entries_[fill[bonds.second[b]]++] = entry + 1;
   }
   bonds_initial_ = bonds.size();
   bonds_created_ = true;
@@ -226,25 +231,24 @@ void Simulation::compute_bonds(double history_dt) {
   }
   auto& f = particles.force;
   auto& t = particles.torque;
-  const auto n = static_cast<std::ptrdiff_t>(particles.size());
   const Vec3* const force_first = bonds.force_on_first.data();
   const Vec3* const torque_of[2] = {bonds.torque_on_first.data(), bonds.torque_on_second.data()};
   // The second end's force is −F (an exact negation, so the same bits as a stored −F).
   constexpr double kForceSign[2] = {1.0, -1.0};
   // Each particle sums its own bonds in bond order: no shared writes, thread-count independent.
-#pragma omp parallel for schedule(static) if (n > 512)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    Vec3 fi = f[i], ti = t[i];  // in registers: the sums do not round-trip through memory
-    for (std::size_t k = bond_offsets_[i]; k < bond_offsets_[i + 1]; ++k) {
-      const std::size_t b = bond_entries_[k] >> 1, end = bond_entries_[k] & 1;
-      if (!bonds.intact()[b]) continue;
-      fi += kForceSign[end] * force_first[b];  // indexed by the end, not branched on it
-      ti += torque_of[end][b];
+  for_each_chunk(particles.size(), 128, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      Vec3 fi = f[i], ti = t[i];  // in registers: the sums do not round-trip through memory
+      for (std::size_t k = bond_offsets_[i]; k < bond_offsets_[i + 1]; ++k) {
+        const std::size_t b = bond_entries_[k] >> 1, bond_end = bond_entries_[k] & 1;
+        if (!bonds.intact()[b]) continue;
+        fi += kForceSign[bond_end] * force_first[b];  // indexed by the end, not branched on it
+        ti += torque_of[bond_end][b];
+      }
+      f[i] = fi;
+      t[i] = ti;
     }
-    f[i] = fi;
-    t[i] = ti;
-  }
+  });
   for (const BreakEvent& e : new_breaks_) {
     const Index i = bonds.first[e.bond], j = bonds.second[e.bond];
     breaks.push_back(BreakRecord{e, time_ + history_dt, steps_ + (history_dt > 0.0 ? 1 : 0),
@@ -338,11 +342,8 @@ void Simulation::gather_pairs() {
     return !((x[j] - x[i]).squaredNorm() >= reach * reach ||
              (removed_ > 0 && (is_removed(i) || is_removed(j))));
   };
-  const auto n_chunks = static_cast<std::ptrdiff_t>(chunks);
-#pragma omp parallel for schedule(static) if (n_chunks > 1)
-  for (std::ptrdiff_t c = 0; c < n_chunks; ++c) {
-    const std::size_t k0 = static_cast<std::size_t>(c) * kGatherChunk;
-    const std::size_t k1 = std::min(k0 + kGatherChunk, slots);
+  for_each_chunk(slots, kGatherChunk, [&](std::size_t k0, std::size_t k1) {
+    const std::size_t c = k0 / kGatherChunk;
     std::size_t count = 0;
     for (std::size_t k = k0; k < k1; ++k) {
       if (touching(k)) {
@@ -355,16 +356,13 @@ void Simulation::gather_pairs() {
         neighbors.rolling_spring[k].setZero();
       }
     }
-    chunk_contacts_[static_cast<std::size_t>(c) + 1] = count;
-  }
+    chunk_contacts_[c + 1] = count;
+  });
   for (std::size_t c = 0; c < chunks; ++c) chunk_contacts_[c + 1] += chunk_contacts_[c];
   pairs_.resize(chunk_contacts_[chunks]);
   pair_source_.resize(chunk_contacts_[chunks]);
-#pragma omp parallel for schedule(static) if (n_chunks > 1)
-  for (std::ptrdiff_t c = 0; c < n_chunks; ++c) {
-    const std::size_t k0 = static_cast<std::size_t>(c) * kGatherChunk;
-    const std::size_t k1 = std::min(k0 + kGatherChunk, slots);
-    std::size_t at = chunk_contacts_[static_cast<std::size_t>(c)];
+  for_each_chunk(slots, kGatherChunk, [&](std::size_t k0, std::size_t k1) {
+    std::size_t at = chunk_contacts_[k0 / kGatherChunk];
     for (std::size_t k = k0; k < k1; ++k) {
       if (contact_of_slot_[k] == kNoContact) continue;
       const Index i = neighbors.first[k], j = neighbors.second[k];
@@ -376,7 +374,7 @@ void Simulation::gather_pairs() {
       contact_of_slot_[k] = static_cast<std::uint32_t>(at);
       ++at;
     }
-  }
+  });
 }
 
 void Simulation::gather_walls() {
@@ -416,29 +414,29 @@ void Simulation::scatter() {
   const auto& fo = neighbors.first_offset;
   const auto& so = neighbors.second_offset;
   const auto& as_second = neighbors.as_second;
-#pragma omp parallel for schedule(static) if (indexed > 2048)
-  for (std::ptrdiff_t pi = 0; pi < indexed; ++pi) {
-    const auto p = static_cast<std::size_t>(pi);
-    std::size_t a = fo[p], b = so[p];
-    const std::size_t a_end = fo[p + 1], b_end = so[p + 1];
-    if (a == a_end && b == b_end) continue;
-    Vec3 fp = f[p], tp = t[p];
-    while (a < a_end || b < b_end) {
-      const bool take_first = b == b_end || (a < a_end && a < as_second[b]);
-      const std::size_t slot = take_first ? a++ : as_second[b++];
-      const std::uint32_t c = contact_of_slot_[slot];
-      if (c == kNoContact) continue;
-      if (take_first) {
-        fp += pairs_.force_on_first[c];
-        tp += pairs_.torque_on_first[c];
-      } else {
-        fp -= pairs_.force_on_first[c];
-        tp += pairs_.torque_on_second[c];
+  for_each_chunk(static_cast<std::size_t>(indexed), 1024, [&](std::size_t p0, std::size_t p1) {
+    for (std::size_t p = p0; p < p1; ++p) {
+      std::size_t a = fo[p], b = so[p];
+      const std::size_t a_end = fo[p + 1], b_end = so[p + 1];
+      if (a == a_end && b == b_end) continue;
+      Vec3 fp = f[p], tp = t[p];
+      while (a < a_end || b < b_end) {
+        const bool take_first = b == b_end || (a < a_end && a < as_second[b]);
+        const std::size_t slot = take_first ? a++ : as_second[b++];
+        const std::uint32_t c = contact_of_slot_[slot];
+        if (c == kNoContact) continue;
+        if (take_first) {
+          fp += pairs_.force_on_first[c];
+          tp += pairs_.torque_on_first[c];
+        } else {
+          fp -= pairs_.force_on_first[c];
+          tp += pairs_.torque_on_second[c];
+        }
       }
+      f[p] = fp;
+      t[p] = tp;
     }
-    f[p] = fp;
-    t[p] = tp;
-  }
+  });
   const auto contacts = static_cast<std::ptrdiff_t>(pairs_.size());
 #pragma omp parallel for schedule(static) if (contacts > 4096)
   for (std::ptrdiff_t ci = 0; ci < contacts; ++ci) {

@@ -127,8 +127,8 @@ void Simulation::save_state(StateWriter& out) const {
     out.put<std::uint64_t>(bonds.modes_);
     out.put(bond_model->save_state());
     out.put(excluded_pairs_);
-    out.put(bond_offsets_);
-    out.put(bond_entries_);
+    out.put(std::vector<std::uint64_t>(bond_offsets_.begin(), bond_offsets_.end()));
+    out.put(std::vector<std::uint64_t>(bond_entries_.begin(), bond_entries_.end()));
     out.put<std::uint64_t>(bonds_initial_);
     out.put<std::uint64_t>(bonds_removed_);
     out.put(bond_debris_);
@@ -232,15 +232,16 @@ void Simulation::restore_state(StateReader& in) {
     throw StateFormatError(std::string("the bond model refused its state: ") + e.what());
   }
   in.get(excluded_pairs_);
-  in.get(bond_offsets_);
-  in.get(bond_entries_);
-  const bool lists_valid = bond_offsets_.size() == particles.size() + 1 &&
-                           bond_offsets_.front() == 0 &&
-                           std::is_sorted(bond_offsets_.begin(), bond_offsets_.end()) &&
-                           bond_offsets_.back() == bond_entries_.size() &&
-                           std::all_of(bond_entries_.begin(), bond_entries_.end(),
-                                       [&](std::size_t e) { return (e >> 1) < n; });
+  std::vector<std::uint64_t> offsets, entries;  // 64-bit words on disk, 32 bits in memory
+  in.get(offsets);
+  in.get(entries);
+  const bool lists_valid =
+      n <= kMaxBonds && offsets.size() == particles.size() + 1 && offsets.front() == 0 &&
+      std::is_sorted(offsets.begin(), offsets.end()) && offsets.back() == entries.size() &&
+      std::all_of(entries.begin(), entries.end(), [&](std::uint64_t e) { return (e >> 1) < n; });
   if (!lists_valid) throw StateFormatError("the per-particle bond lists are inconsistent");
+  bond_offsets_.assign(offsets.begin(), offsets.end());  // every value < 2^32, checked above
+  bond_entries_.assign(entries.begin(), entries.end());
   bonds_initial_ = in.get<std::uint64_t>();
   bonds_removed_ = in.get<std::uint64_t>();
   in.get(bond_debris_);

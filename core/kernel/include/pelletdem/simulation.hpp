@@ -88,6 +88,9 @@ struct BondCreation {
 
 class Simulation {
  public:
+  /// The most bonds one simulation holds: its per-particle bond lists store 2·bond + 1 in 32 bits.
+  static constexpr std::size_t kMaxBonds = (std::size_t{1} << 31) - 1;
+
   ParticleStore particles;
   MaterialTable materials;
   PluginHandle<ContactModel> contact_model;
@@ -200,9 +203,10 @@ class Simulation {
   std::vector<Index> wall_material_;
   std::vector<std::uint64_t> excluded_pairs_;
   // Bonds of each particle in bond order (CSR; entry = 2·bond + 1 if it is the β end), so the
-  // bond loads are summed per particle in parallel in the order of the serial loop.
-  std::vector<std::size_t> bond_offsets_;
-  std::vector<std::size_t> bond_entries_;
+  // bond loads are summed per particle in parallel in the order of the serial loop. 32 bits an
+  // entry (at most kMaxBonds bonds); checkpoints store them as 64-bit words (format unchanged).
+  std::vector<std::uint32_t> bond_offsets_;
+  std::vector<std::uint32_t> bond_entries_;
   std::uint64_t evaluation_ = 0;
   bool bonds_created_ = false;
   std::size_t removed_ = 0;
