@@ -39,6 +39,7 @@ TEST_CASE("The parallel contact scatter adds each particle's loads in batch orde
   omp_set_num_threads(threads);
   const PairContactBatch& c = sim->pair_contacts();
   REQUIRE(c.size() > 2 * sim->particles.size());  // a cubic lattice: three per sphere inside
+  REQUIRE(sim->neighbors.size() > 4096);          // the contact gather ran in several chunks
   std::vector<Vec3> force(sim->particles.size(), Vec3::Zero());
   std::vector<Vec3> torque(sim->particles.size(), Vec3::Zero());
   for (std::size_t k = 0; k < c.size(); ++k) {
@@ -61,8 +62,8 @@ TEST_CASE("The neighbour list's per-particle index, and a restored list it refus
   list.first = {0, 0, 1, 2};
   list.second = {1, 3, 3, 3};
   list.index_particles(4);
-  CHECK(list.first_offset == std::vector<std::size_t>{0, 2, 3, 4, 4});
-  CHECK(list.second_offset == std::vector<std::size_t>{0, 0, 1, 1, 4});
+  CHECK(list.first_offset == std::vector<std::uint32_t>{0, 2, 3, 4, 4});
+  CHECK(list.second_offset == std::vector<std::uint32_t>{0, 0, 1, 1, 4});
   CHECK(list.as_second == std::vector<std::uint32_t>{0, 1, 2, 3});
   const auto refused = [](std::vector<Index> first, std::vector<Index> second, std::size_t n) {
     NeighborList bad;

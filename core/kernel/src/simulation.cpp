@@ -168,6 +168,9 @@ void Simulation::create_bonds() {
   } catch (const std::invalid_argument& e) {
     throw RunError(steps_, e.what());
   }
+  if (bonds.size() + pairs.size() > kMaxBonds)
+    throw RunError(steps_, std::to_string(pairs.size()) + " bonds would form; at most " +
+                               std::to_string(kMaxBonds) + " fit the per-particle bond lists");
   bonds.reserve(bonds.size() + pairs.size());
   for (const auto& [i, j] : pairs) {
     // α is the particle with the lower stable id.
@@ -186,9 +189,6 @@ void Simulation::create_bonds() {
                                                 std::max(bonds.first[b], bonds.second[b])));
   }
   std::sort(excluded_pairs_.begin(), excluded_pairs_.end());
-  if (bonds.size() > kMaxBonds)
-    throw RunError(steps_, std::to_string(bonds.size()) + " bonds formed; at most " +
-                               std::to_string(kMaxBonds) + " fit the per-particle bond lists");
   bond_offsets_.assign(particles.size() + 1, 0);
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     ++bond_offsets_[bonds.first[b] + 1];
@@ -407,14 +407,13 @@ void Simulation::scatter() {
   // Each particle adds its contacts' loads in neighbour-slot order, merging the slots where it
   // is first with those where it is second: the order a serial loop over the batch would add
   // them in, so the sums are the same bit for bit, in parallel over particles, with no atomics.
-  const auto indexed = static_cast<std::ptrdiff_t>(
-      neighbors.first_offset.empty()
-          ? 0
-          : std::min(particles.size(), neighbors.first_offset.size() - 1));
+  const std::size_t indexed = neighbors.first_offset.empty()
+                                  ? 0
+                                  : std::min(particles.size(), neighbors.first_offset.size() - 1);
   const auto& fo = neighbors.first_offset;
   const auto& so = neighbors.second_offset;
   const auto& as_second = neighbors.as_second;
-  for_each_chunk(static_cast<std::size_t>(indexed), 1024, [&](std::size_t p0, std::size_t p1) {
+  for_each_chunk(indexed, 1024, [&](std::size_t p0, std::size_t p1) {
     for (std::size_t p = p0; p < p1; ++p) {
       std::size_t a = fo[p], b = so[p];
       const std::size_t a_end = fo[p + 1], b_end = so[p + 1];
