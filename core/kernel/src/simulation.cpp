@@ -342,8 +342,11 @@ void Simulation::gather_pairs() {
     return !((x[j] - x[i]).squaredNorm() >= reach * reach ||
              (removed_ > 0 && (is_removed(i) || is_removed(j))));
   };
-  for_each_chunk(slots, kGatherChunk, [&](std::size_t k0, std::size_t k1) {
-    const std::size_t c = k0 / kGatherChunk;
+  const auto n_chunks = static_cast<std::ptrdiff_t>(chunks);
+#pragma omp parallel for schedule(static) if (n_chunks > 1)
+  for (std::ptrdiff_t c = 0; c < n_chunks; ++c) {
+    const std::size_t k0 = static_cast<std::size_t>(c) * kGatherChunk;
+    const std::size_t k1 = std::min(k0 + kGatherChunk, slots);
     std::size_t count = 0;
     for (std::size_t k = k0; k < k1; ++k) {
       if (touching(k)) {
@@ -356,13 +359,16 @@ void Simulation::gather_pairs() {
         neighbors.rolling_spring[k].setZero();
       }
     }
-    chunk_contacts_[c + 1] = count;
-  });
+    chunk_contacts_[static_cast<std::size_t>(c) + 1] = count;
+  }
   for (std::size_t c = 0; c < chunks; ++c) chunk_contacts_[c + 1] += chunk_contacts_[c];
   pairs_.resize(chunk_contacts_[chunks]);
   pair_source_.resize(chunk_contacts_[chunks]);
-  for_each_chunk(slots, kGatherChunk, [&](std::size_t k0, std::size_t k1) {
-    std::size_t at = chunk_contacts_[k0 / kGatherChunk];
+#pragma omp parallel for schedule(static) if (n_chunks > 1)
+  for (std::ptrdiff_t c = 0; c < n_chunks; ++c) {
+    const std::size_t k0 = static_cast<std::size_t>(c) * kGatherChunk;
+    const std::size_t k1 = std::min(k0 + kGatherChunk, slots);
+    std::size_t at = chunk_contacts_[static_cast<std::size_t>(c)];
     for (std::size_t k = k0; k < k1; ++k) {
       if (contact_of_slot_[k] == kNoContact) continue;
       const Index i = neighbors.first[k], j = neighbors.second[k];
@@ -374,7 +380,7 @@ void Simulation::gather_pairs() {
       contact_of_slot_[k] = static_cast<std::uint32_t>(at);
       ++at;
     }
-  });
+  }
 }
 
 void Simulation::gather_walls() {
@@ -407,35 +413,36 @@ void Simulation::scatter() {
   // Each particle adds its contacts' loads in neighbour-slot order, merging the slots where it
   // is first with those where it is second: the order a serial loop over the batch would add
   // them in, so the sums are the same bit for bit, in parallel over particles, with no atomics.
-  const std::size_t indexed = neighbors.first_offset.empty()
-                                  ? 0
-                                  : std::min(particles.size(), neighbors.first_offset.size() - 1);
+  const auto indexed = static_cast<std::ptrdiff_t>(
+      neighbors.first_offset.empty()
+          ? 0
+          : std::min(particles.size(), neighbors.first_offset.size() - 1));
   const auto& fo = neighbors.first_offset;
   const auto& so = neighbors.second_offset;
   const auto& as_second = neighbors.as_second;
-  for_each_chunk(indexed, 1024, [&](std::size_t p0, std::size_t p1) {
-    for (std::size_t p = p0; p < p1; ++p) {
-      std::size_t a = fo[p], b = so[p];
-      const std::size_t a_end = fo[p + 1], b_end = so[p + 1];
-      if (a == a_end && b == b_end) continue;
-      Vec3 fp = f[p], tp = t[p];
-      while (a < a_end || b < b_end) {
-        const bool take_first = b == b_end || (a < a_end && a < as_second[b]);
-        const std::size_t slot = take_first ? a++ : as_second[b++];
-        const std::uint32_t c = contact_of_slot_[slot];
-        if (c == kNoContact) continue;
-        if (take_first) {
-          fp += pairs_.force_on_first[c];
-          tp += pairs_.torque_on_first[c];
-        } else {
-          fp -= pairs_.force_on_first[c];
-          tp += pairs_.torque_on_second[c];
-        }
+#pragma omp parallel for schedule(static) if (indexed > 2048)
+  for (std::ptrdiff_t pi = 0; pi < indexed; ++pi) {
+    const auto p = static_cast<std::size_t>(pi);
+    std::size_t a = fo[p], b = so[p];
+    const std::size_t a_end = fo[p + 1], b_end = so[p + 1];
+    if (a == a_end && b == b_end) continue;
+    Vec3 fp = f[p], tp = t[p];
+    while (a < a_end || b < b_end) {
+      const bool take_first = b == b_end || (a < a_end && a < as_second[b]);
+      const std::size_t slot = take_first ? a++ : as_second[b++];
+      const std::uint32_t c = contact_of_slot_[slot];
+      if (c == kNoContact) continue;
+      if (take_first) {
+        fp += pairs_.force_on_first[c];
+        tp += pairs_.torque_on_first[c];
+      } else {
+        fp -= pairs_.force_on_first[c];
+        tp += pairs_.torque_on_second[c];
       }
-      f[p] = fp;
-      t[p] = tp;
     }
-  });
+    f[p] = fp;
+    t[p] = tp;
+  }
   const auto contacts = static_cast<std::ptrdiff_t>(pairs_.size());
 #pragma omp parallel for schedule(static) if (contacts > 4096)
   for (std::ptrdiff_t ci = 0; ci < contacts; ++ci) {

@@ -230,7 +230,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   // Fixed-size chunks: each bond reads the particles and writes only its own slots, and
   // every kernel clone computes the same IEEE operations, so the split and the thread
   // count do not change the results.
-  for_each_chunk(bonds.size(), 256,
+  for_each_chunk(bonds.size(), 512,
                  [&](std::size_t begin, std::size_t end) { update_bonds(isa_, args, begin, end); });
   // Break records in bond order, from the loads of the breaking step; no load is applied
   // in the breaking step (LAMMPS behaviour).

@@ -36,7 +36,6 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_stability.hpp>
-#include <pelletdem/parallel_chunks.hpp>
 
 #include "contact_law.hpp"
 #include "pair_kernel.hpp"
@@ -52,7 +51,12 @@ constexpr std::size_t kPairChunk = 1024;
 /// Calls range(begin, end) for the fixed chunks of [0, n), spread over the OpenMP threads.
 template <class Range>
 void for_each_pair_chunk(std::size_t n, const Range& range) {
-  for_each_chunk(n, kPairChunk, range);
+  const auto chunks = static_cast<std::ptrdiff_t>((n + kPairChunk - 1) / kPairChunk);
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const auto begin = static_cast<std::size_t>(c) * kPairChunk;
+    range(begin, std::min(begin + kPairChunk, n));
+  }
 }
 
 double beta_from_restitution(double e) {

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// The heaviest per-step loops (the bond kernel, the bond-load sums, the contact gather, kernel
-/// and scatter) run as fixed chunks. Every chunk writes only its own entries, so which thread
-/// runs which chunk changes no result.
+/// The bond loops of a step (the Timoshenko kernel, the per-particle bond-load sums) run as fixed
+/// chunks. Every chunk writes only its own entries, so which thread runs which chunk changes no
+/// result. (The contact loops keep `schedule(static)`: through this hand-out the contact-only
+/// benchmark ran 7 % slower on 2 threads.)
 ///
 /// Which thread runs which chunk: each thread owns the contiguous share of chunks a static split
 /// gives it and runs them from the front, so on a quiet machine every thread touches the same
