@@ -62,8 +62,8 @@ TEST_CASE("The neighbour list's per-particle index, and a restored list it refus
   list.first = {0, 0, 1, 2};
   list.second = {1, 3, 3, 3};
   list.index_particles(4);
-  CHECK(list.first_offset == std::vector<std::uint32_t>{0, 2, 3, 4, 4});
-  CHECK(list.second_offset == std::vector<std::uint32_t>{0, 0, 1, 1, 4});
+  CHECK(list.first_offset == std::vector<std::size_t>{0, 2, 3, 4, 4});
+  CHECK(list.second_offset == std::vector<std::size_t>{0, 0, 1, 1, 4});
   CHECK(list.as_second == std::vector<std::uint32_t>{0, 1, 2, 3});
   const auto refused = [](std::vector<Index> first, std::vector<Index> second, std::size_t n) {
     NeighborList bad;

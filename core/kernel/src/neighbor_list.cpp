@@ -4,9 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
-#include <stdexcept>
-#include <string>
 
 namespace pelletdem {
 
@@ -129,9 +126,6 @@ void NeighborList::index_particles(std::size_t particles) {
         (k > 0 && key(first[k - 1], second[k - 1]) >= key(first[k], second[k])))
       throw StateFormatError("the neighbour list is not sorted pairs i < j of known particles");
   }
-  if (pairs > std::numeric_limits<std::uint32_t>::max())
-    throw std::length_error("the neighbour list holds " + std::to_string(pairs) +
-                            " pairs; its slots are 32-bit (at most 4294967295)");
   first_offset.assign(particles + 1, 0);
   second_offset.assign(particles + 1, 0);
   for (std::size_t k = 0; k < pairs; ++k) {
@@ -143,7 +137,7 @@ void NeighborList::index_particles(std::size_t particles) {
     second_offset[i + 1] += second_offset[i];
   }
   as_second.resize(pairs);
-  std::vector<std::uint32_t> fill(second_offset.begin(), second_offset.end() - 1);
+  std::vector<std::size_t> fill(second_offset.begin(), second_offset.end() - 1);
   for (std::size_t k = 0; k < pairs; ++k)
     as_second[fill[second[k]]++] = static_cast<std::uint32_t>(k);
 }

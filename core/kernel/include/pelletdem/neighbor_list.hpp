@@ -42,9 +42,8 @@ class NeighborList {
   /// adds every particle's loads in pair order: the pairs with particle i first are the slots
   /// [first_offset[i], first_offset[i+1]) (the list is sorted by key), those with i second are
   /// as_second[second_offset[i] .. second_offset[i+1]), in ascending slot order. Built by
-  /// rebuild(), and by index_particles() after a restore. Slots are 32-bit (at most 2^32 − 1
-  /// pairs).
-  std::vector<std::uint32_t> first_offset, second_offset;
+  /// rebuild(), and by index_particles() after a restore.
+  std::vector<std::size_t> first_offset, second_offset;
   std::vector<std::uint32_t> as_second;
   /// Builds the per-particle index for `particles` particles; throws StateFormatError if the
   /// pairs are not sorted by key with i < j < particles (a restored list).
