@@ -3,6 +3,7 @@
 // run: here a state that claims created bonds for a scenario without a bond model, which would
 // otherwise reach the (absent) bond model on the next step.
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <pelletdem/error.hpp>
 #include <pelletdem/simulation.hpp>
 #include <pelletdem/state_archive.hpp>
@@ -38,5 +39,52 @@ TEST_CASE("A restored state with bonds is refused by a scenario without a bond m
     FAIL("a state with bonds was accepted without a bond model");
   } catch (const StateFormatError& e) {
     CHECK(std::string(e.what()).find("no bond model") != std::string::npos);
+  }
+}
+
+TEST_CASE("A restored state whose per-particle bond lists lost an entry is refused",
+          "[checkpoint][kernel]") {
+  // A chain of four touching spheres: three bonds, so the bond lists hold 2 · 3 = 6 entries and
+  // the last offset is 6. Dropping the last entry (and making the last offset 5) leaves lists
+  // that are sorted and in range, so only "two entries a bond" tells that one bond end would no
+  // longer get its load.
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int k = 0; k < 4; ++k) spheres.push_back(test::sphere(Vec3(0.4e-3 * k, 0.0, 0.0), 0.2e-3));
+  const nlohmann::json doc = test::bonded_scenario(spheres);
+  auto sim = test::build(doc);
+  sim->step();
+  REQUIRE(sim->bonds.size() == 3);
+  StateWriter out;
+  sim->save_state(out);
+  std::vector<char> bytes = out.bytes();
+  // The offsets end with 6 and the entries vector follows with its length, 6.
+  const auto word = [&](std::size_t at) {
+    std::uint64_t w;
+    std::memcpy(&w, bytes.data() + at, sizeof w);
+    return w;
+  };
+  std::vector<std::size_t> found;
+  for (std::size_t at = 0; at + 16 <= bytes.size(); ++at)
+    if (word(at) == 6 && word(at + 8) == 6) found.push_back(at);
+  REQUIRE(found.size() == 1);
+  {  // unchanged, it restores and steps
+    auto same = test::build(doc);
+    StateReader in(bytes.data(), bytes.size());
+    same->restore_state(in);
+    same->step();
+  }
+  const std::uint64_t five = 5;
+  std::memcpy(bytes.data() + found[0], &five, sizeof five);
+  std::memcpy(bytes.data() + found[0] + 8, &five, sizeof five);
+  const std::size_t last_entry = found[0] + 16 + 5 * 8;
+  bytes.erase(bytes.begin() + static_cast<std::ptrdiff_t>(last_entry),
+              bytes.begin() + static_cast<std::ptrdiff_t>(last_entry + 8));
+  auto other = test::build(doc);
+  StateReader in(bytes.data(), bytes.size());
+  try {
+    other->restore_state(in);
+    FAIL("bond lists with a bond end missing were accepted");
+  } catch (const StateFormatError& e) {
+    CHECK(std::string(e.what()).find("bond lists are inconsistent") != std::string::npos);
   }
 }

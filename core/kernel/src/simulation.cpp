@@ -168,7 +168,7 @@ void Simulation::create_bonds() {
   } catch (const std::invalid_argument& e) {
     throw RunError(steps_, e.what());
   }
-  if (bonds.size() + pairs.size() > kMaxBonds)
+  if (pairs.size() > kMaxBonds)  // the store is empty here
     throw RunError(steps_, std::to_string(pairs.size()) + " bonds would form; at most " +
                                std::to_string(kMaxBonds) + " fit the per-particle bond lists");
   bonds.reserve(bonds.size() + pairs.size());

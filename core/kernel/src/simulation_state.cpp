@@ -235,12 +235,15 @@ void Simulation::restore_state(StateReader& in) {
   std::vector<std::uint64_t> offsets, entries;  // 64-bit words on disk, 32 bits in memory
   in.get(offsets);
   in.get(entries);
+  // Two entries a bond (create_bonds writes both ends; nothing removes one), so with n at most
+  // kMaxBonds every offset and entry is below 2^32.
   const bool lists_valid =
-      n <= kMaxBonds && offsets.size() == particles.size() + 1 && offsets.front() == 0 &&
-      std::is_sorted(offsets.begin(), offsets.end()) && offsets.back() == entries.size() &&
+      n <= kMaxBonds && entries.size() == 2 * n && offsets.size() == particles.size() + 1 &&
+      offsets.front() == 0 && std::is_sorted(offsets.begin(), offsets.end()) &&
+      offsets.back() == entries.size() &&
       std::all_of(entries.begin(), entries.end(), [&](std::uint64_t e) { return (e >> 1) < n; });
   if (!lists_valid) throw StateFormatError("the per-particle bond lists are inconsistent");
-  bond_offsets_.assign(offsets.begin(), offsets.end());  // every value < 2^32, checked above
+  bond_offsets_.assign(offsets.begin(), offsets.end());
   bond_entries_.assign(entries.begin(), entries.end());
   bonds_initial_ = in.get<std::uint64_t>();
   bonds_removed_ = in.get<std::uint64_t>();
