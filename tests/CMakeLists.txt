@@ -19,7 +19,6 @@ add_executable(pelletdem_tests
   kernel/test_spatial_order.cpp
   kernel/test_bond_loop.cpp
   kernel/test_orientation.cpp
-  kernel/test_parallel_chunks.cpp
   study/test_schema_validation.cpp
   study/test_plugin_loading.cpp
   study/test_packing_csv.cpp

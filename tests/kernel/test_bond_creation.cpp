@@ -200,11 +200,10 @@ std::uint64_t state_hash(const Simulation& sim) {
 
 TEST_CASE("A scene above every OpenMP threshold is bit-identical for 1, 2 and 3 threads",
           "[determinism][threads]") {
-  // 14³ = 2744 bonded spheres (> 2048: the integrator's and the contact sums' parallel loops;
-  // > 128: several chunks of the per-particle bond sums; > 512 bonds: several bond-kernel chunks)
-  // thrown inwards, so bonds break. The parallel contact loops (> 64 contacts) are compared by the
-  // next test's loose lattice, the contact gather's several chunks (> 4096 neighbour slots) by
-  // test_contact_scatter.cpp.
+  // 14³ = 2744 bonded spheres (> 2048: the integrator's parallel loops; > 512: the per-particle
+  // bond sums; > 512 bonds: several bond-kernel chunks) thrown inwards, so bonds break. The
+  // parallel contact loops (> 64 contacts) are compared by the next test's loose lattice, the
+  // contact gather's several chunks (> 4096 neighbour slots) by test_contact_scatter.cpp.
   Rng rng(5);
   nlohmann::json spheres = nlohmann::json::array();
   constexpr int kSide = 14;

@@ -13,7 +13,6 @@
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
 #include "pelletdem/integrator.hpp"
-#include "pelletdem/parallel_chunks.hpp"
 
 namespace pelletdem {
 namespace {
@@ -231,24 +230,25 @@ void Simulation::compute_bonds(double history_dt) {
   }
   auto& f = particles.force;
   auto& t = particles.torque;
+  const auto n = static_cast<std::ptrdiff_t>(particles.size());
   const Vec3* const force_first = bonds.force_on_first.data();
   const Vec3* const torque_of[2] = {bonds.torque_on_first.data(), bonds.torque_on_second.data()};
   // The second end's force is −F (an exact negation, so the same bits as a stored −F).
   constexpr double kForceSign[2] = {1.0, -1.0};
   // Each particle sums its own bonds in bond order: no shared writes, thread-count independent.
-  for_each_chunk(particles.size(), 128, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      Vec3 fi = f[i], ti = t[i];  // in registers: the sums do not round-trip through memory
-      for (std::size_t k = bond_offsets_[i]; k < bond_offsets_[i + 1]; ++k) {
-        const std::size_t b = bond_entries_[k] >> 1, bond_end = bond_entries_[k] & 1;
-        if (!bonds.intact()[b]) continue;
-        fi += kForceSign[bond_end] * force_first[b];  // indexed by the end, not branched on it
-        ti += torque_of[bond_end][b];
-      }
-      f[i] = fi;
-      t[i] = ti;
+#pragma omp parallel for schedule(static) if (n > 512)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    Vec3 fi = f[i], ti = t[i];  // in registers: the sums do not round-trip through memory
+    for (std::size_t k = bond_offsets_[i]; k < bond_offsets_[i + 1]; ++k) {
+      const std::size_t b = bond_entries_[k] >> 1, end = bond_entries_[k] & 1;
+      if (!bonds.intact()[b]) continue;
+      fi += kForceSign[end] * force_first[b];  // indexed by the end, not branched on it
+      ti += torque_of[end][b];
     }
-  });
+    f[i] = fi;
+    t[i] = ti;
+  }
   for (const BreakEvent& e : new_breaks_) {
     const Index i = bonds.first[e.bond], j = bonds.second[e.bond];
     breaks.push_back(BreakRecord{e, time_ + history_dt, steps_ + (history_dt > 0.0 ? 1 : 0),

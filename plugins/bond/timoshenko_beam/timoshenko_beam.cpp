@@ -37,7 +37,6 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_stability.hpp>
-#include <pelletdem/parallel_chunks.hpp>
 #include <pelletdem/set_flags.hpp>
 #include <stdexcept>
 
@@ -230,8 +229,13 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   // Fixed-size chunks: each bond reads the particles and writes only its own slots, and
   // every kernel clone computes the same IEEE operations, so the split and the thread
   // count do not change the results.
-  for_each_chunk(bonds.size(), 512,
-                 [&](std::size_t begin, std::size_t end) { update_bonds(isa_, args, begin, end); });
+  constexpr std::size_t kChunk = 512;
+  const auto chunks = static_cast<std::ptrdiff_t>((bonds.size() + kChunk - 1) / kChunk);
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const auto begin = static_cast<std::size_t>(c) * kChunk;
+    update_bonds(isa_, args, begin, std::min(begin + kChunk, bonds.size()));
+  }
   // Break records in bond order, from the loads of the breaking step; no load is applied
   // in the breaking step (LAMMPS behaviour).
   const Columns s{bonds.state.data(), bonds.size()};
