@@ -29,21 +29,30 @@ def pm(mean, sd, scale, digits):
     return f"{mean * scale:.{digits}f} ± {sd * scale:.{digits}f}"
 
 
-TABLE4_KEYS = {"peak_stress": ("stress_MPa", 1e6), "strain_at_peak": ("strain", 1.0),
-               "youngs_modulus": ("E_MPa", 1e6)}
+def kpi_cell(mean, sd, target_mean, target_sd, z, scale, digits):
+    """A KPI against its experiment: "mean ± sd vs mean ± sd (z ...)"."""
+    return (f"{pm(mean, sd, scale, digits)} vs {pm(target_mean, target_sd, scale, digits)}"
+            f" (z {z:+.2f})")
 
 
-def unfinished_history(name):
-    """The history of a calibration not finished yet: this machine's, else the one kept."""
-    for h in (out_root / name / "history.csv", docs / "progress" / name / "history.csv"):
+def history_file(name):
+    """A calibration's evaluations: this machine's run, else the copy collected with a finished
+    calibration, else the one kept with the runs of an unfinished one; the first that holds an
+    evaluation (None: none does)."""
+    for h in (out_root / name / "history.csv", docs / f"{name}_history.csv",
+              docs / "progress" / name / "history.csv"):
         if h.exists() and list(csv.DictReader(open(h))):
             return h
     return None
 
 
-def in_progress_rows(name, spec, history_file):
+TABLE4_KEYS = {"peak_stress": ("stress_MPa", 1e6), "strain_at_peak": ("strain", 1.0),
+               "youngs_modulus": ("E_MPa", 1e6)}
+
+
+def in_progress_rows(name, spec, path):
     """Rows for the best evaluation so far (lowest objective) of an unfinished calibration."""
-    history = [r for r in csv.DictReader(open(history_file)) if r["objective"] not in ("", "nan")]
+    history = [r for r in csv.DictReader(open(path)) if r["objective"] not in ("", "nan")]
     if not history:
         return [f"| {name} | not run yet | | | | | | |"]
     best = min(history, key=lambda r: float(r["objective"]))
@@ -66,8 +75,8 @@ def in_progress_rows(name, spec, history_file):
             t_key, t_scale = TABLE4_KEYS[key]
             t_mean, t_sd = (v * t_scale for v in experiment[test][t_key])
             z = float(best[f"{test}_{key}_z"])
-            cells.append(f"{pm(float(best[column]), float(best[sd_column]), scale, digits)} vs "
-                         f"{pm(t_mean, t_sd, scale, digits)} (z {z:+.2f})")
+            cells.append(kpi_cell(float(best[column]), float(best[sd_column]), t_mean, t_sd, z,
+                                  scale, digits))
         out.append(f"| {name} | {test} | {params} | " + " | ".join(cells) +
                    f" | in progress: best of {len(history)} evaluations so far (max abs z "
                    f"{float(best['max_abs_z']):.2f}) | {len(history)} / {runs} / – |")
@@ -90,7 +99,7 @@ for spec_file in sorted((root / "scenarios" / "calibration").glob("*.json")):
     elif (docs / f"{name}.json").exists():
         cal_file = docs / f"{name}.json"  # collected earlier (its outputs are on another machine)
     else:
-        history = unfinished_history(name)
+        history = history_file(name)
         if history is None:
             rows.append(f"| {name} | not run yet | | | | | | |")
         else:
@@ -106,16 +115,15 @@ for spec_file in sorted((root / "scenarios" / "calibration").glob("*.json")):
             if k is None or t is None:
                 cells.append("–")
                 continue
-            z = cal["z_scores"][test][key]
-            cells.append(f"{pm(k['mean'], k['sd'], scale, digits)} vs {pm(t['mean'], t['sd'], scale, digits)}"
-                         f" (z {z:+.2f})")
+            cells.append(kpi_cell(k["mean"], k["sd"], t["mean"], t["sd"], cal["z_scores"][test][key],
+                                  scale, digits))
         rows.append(f"| {name} | {test} | {params} | " + " | ".join(cells) +
                     f" | {'yes' if cal['every_kpi_within_1_sigma'] else 'no'} (max abs z {cal['max_abs_z']:.2f})"
                     f" | {cal['evaluations']} / {cal['runs']} / {cal.get('runs_wall_time_s', cal['wall_time_s']) / 60:.0f} min |")
 
-def trade_off(name, history_file):
+def trade_off(name, path):
     """Per evaluation the misfit of each test (mean z^2 over its KPIs), Pareto front marked."""
-    rows = list(csv.DictReader(open(history_file)))
+    rows = list(csv.DictReader(open(path)))
     tests = sorted({k.split("_")[0] for k in rows[0] if k.endswith("_z") and k != "max_abs_z"})
     if len(tests) < 2:
         return ""
@@ -144,12 +152,8 @@ def trade_off(name, history_file):
 
 trade_offs = ""
 for spec_file in sorted((root / "scenarios" / "calibration").glob("*.json")):
-    h = out_root / spec_file.stem / "history.csv"
-    if not h.exists():
-        h = docs / f"{spec_file.stem}_history.csv"
-    if not h.exists():
-        h = docs / "progress" / spec_file.stem / "history.csv"
-    if h.exists():
+    h = history_file(spec_file.stem)
+    if h is not None:
         trade_offs += trade_off(spec_file.stem, h)
 
 header = ("| calibration | test | parameters (factors on the calibration file's base values: its overrides, else the base scenario) | "
