@@ -12,34 +12,52 @@
 
 using namespace pelletdem;
 
-TEST_CASE("A restored state with bonds is refused by a scenario without a bond model",
-          "[checkpoint][kernel]") {
-  const nlohmann::json doc = test::minimal_scenario();
-  REQUIRE(!doc.contains("bond"));
+namespace {
+
+/// The state of `doc` after one step.
+std::vector<char> state_after_one_step(const nlohmann::json& doc) {
   auto sim = test::build(doc);
   sim->step();
   StateWriter out;
   sim->save_state(out);
-  std::vector<char> bytes = out.bytes();
+  return out.bytes();
+}
+
+/// Restores `bytes` into a fresh simulation of `doc` and steps once.
+void restore_and_step(const nlohmann::json& doc, const std::vector<char>& bytes) {
+  auto sim = test::build(doc);
+  StateReader in(bytes.data(), bytes.size());
+  sim->restore_state(in);
+  sim->step();
+}
+
+/// A fresh simulation of `doc` refuses `bytes` with a message containing `why`.
+void check_refused(const nlohmann::json& doc, const std::vector<char>& bytes,
+                   const std::string& why) {
+  auto sim = test::build(doc);
+  StateReader in(bytes.data(), bytes.size());
+  try {
+    sim->restore_state(in);
+    FAIL("the state was accepted; expected a refusal naming: " << why);
+  } catch (const StateFormatError& e) {
+    CHECK(std::string(e.what()).find(why) != std::string::npos);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("A restored state with bonds is refused by a scenario without a bond model",
+          "[checkpoint][kernel]") {
+  const nlohmann::json doc = test::minimal_scenario();
+  REQUIRE(!doc.contains("bond"));
+  std::vector<char> bytes = state_after_one_step(doc);
   // An unbonded state ends with its two bond flags: a bond model (0), bonds created (0).
   REQUIRE(bytes.size() >= 2);
   REQUIRE(bytes[bytes.size() - 2] == 0);
   REQUIRE(bytes.back() == 0);
-  {  // unchanged, it restores and steps
-    auto same = test::build(doc);
-    StateReader in(bytes.data(), bytes.size());
-    same->restore_state(in);
-    same->step();
-  }
+  restore_and_step(doc, bytes);  // unchanged, it restores and steps
   bytes.back() = 1;
-  auto other = test::build(doc);
-  StateReader in(bytes.data(), bytes.size());
-  try {
-    other->restore_state(in);
-    FAIL("a state with bonds was accepted without a bond model");
-  } catch (const StateFormatError& e) {
-    CHECK(std::string(e.what()).find("no bond model") != std::string::npos);
-  }
+  check_refused(doc, bytes, "no bond model");
 }
 
 TEST_CASE("A restored state whose per-particle bond lists lost an entry is refused",
@@ -67,24 +85,12 @@ TEST_CASE("A restored state whose per-particle bond lists lost an entry is refus
   for (std::size_t at = 0; at + 16 <= bytes.size(); ++at)
     if (word(at) == 6 && word(at + 8) == 6) found.push_back(at);
   REQUIRE(found.size() == 1);
-  {  // unchanged, it restores and steps
-    auto same = test::build(doc);
-    StateReader in(bytes.data(), bytes.size());
-    same->restore_state(in);
-    same->step();
-  }
+  restore_and_step(doc, bytes);  // unchanged, it restores and steps
   const std::uint64_t five = 5;
   std::memcpy(bytes.data() + found[0], &five, sizeof five);
   std::memcpy(bytes.data() + found[0] + 8, &five, sizeof five);
   const std::size_t last_entry = found[0] + 16 + 5 * 8;
   bytes.erase(bytes.begin() + static_cast<std::ptrdiff_t>(last_entry),
               bytes.begin() + static_cast<std::ptrdiff_t>(last_entry + 8));
-  auto other = test::build(doc);
-  StateReader in(bytes.data(), bytes.size());
-  try {
-    other->restore_state(in);
-    FAIL("bond lists with a bond end missing were accepted");
-  } catch (const StateFormatError& e) {
-    CHECK(std::string(e.what()).find("bond lists are inconsistent") != std::string::npos);
-  }
+  check_refused(doc, bytes, "bond lists are inconsistent");
 }
