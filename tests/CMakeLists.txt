@@ -18,6 +18,7 @@ add_executable(pelletdem_tests
   kernel/test_domain.cpp
   kernel/test_spatial_order.cpp
   kernel/test_bond_loop.cpp
+  kernel/test_bond_load_sums.cpp
   kernel/test_orientation.cpp
   study/test_schema_validation.cpp
   study/test_plugin_loading.cpp

@@ -189,6 +189,7 @@ void objectivity(const Model& m, const PluginRegistry& reg, std::vector<Comparis
                             m),
                    reg);
   auto& sim = run.simulation;
+  sim->keep_bond_loads(true);
   const Vec3 axis = Vec3(1, 2, 3).normalized(), centre = (x[0] + x[1] + x[2]) / 3.0;
   const double step_angle = 2.0 * kPi / 1000.0;
   double worst = 0.0;

@@ -47,6 +47,7 @@ TEST_CASE("Every bond plugin: zero load at rest, Newton's third law, no load und
     {  // at rest
       auto sim =
           test::build(test::bonded_scenario(cluster(1, 0.0, 0.0), 1.1, elastic(false), model));
+      sim->keep_bond_loads(true);
       REQUIRE(sim->bonds.size() > 10);
       for (int n = 0; n < 200; ++n) sim->step();
       double worst = 0.0;
@@ -59,6 +60,7 @@ TEST_CASE("Every bond plugin: zero load at rest, Newton's third law, no load und
     {  // moving: equal and opposite forces, and total momentum conserved
       auto sim =
           test::build(test::bonded_scenario(cluster(2, 0.05, 50.0), 1.1, elastic(false), model));
+      sim->keep_bond_loads(true);
       const Vec3 p0 = sim->linear_momentum();
       double worst = 0.0, scale = 0.0;
       for (int n = 0; n < 2000; ++n) {
@@ -78,6 +80,7 @@ TEST_CASE("Every bond plugin: zero load at rest, Newton's third law, no load und
     {  // rigid rotation about an oblique axis
       auto sim =
           test::build(test::bonded_scenario(cluster(3, 0.0, 0.0), 1.1, elastic(false), model));
+      sim->keep_bond_loads(true);
       for (auto& k : sim->particles.kinematic) k = 1;
       std::fill(sim->particles.inv_mass.begin(), sim->particles.inv_mass.end(), 0.0);
       std::fill(sim->particles.inv_inertia.begin(), sim->particles.inv_inertia.end(), 0.0);

@@ -151,6 +151,7 @@ void Simulation::compute_loads(double history_dt) {
 void Simulation::create_bonds() {
   if (bonds_created_) return;
   bonds = BondStore{};
+  bonds.keep_loads(keep_bond_loads_);
   if (bond_creation.target_coordination_number > 0.0) {
     try {
       bond_creation.contact_radius_multiplier =
@@ -201,6 +202,7 @@ void Simulation::create_bonds() {
     bond_entries_[fill[bonds.first[b]]++] = entry;
     bond_entries_[fill[bonds.second[b]]++] = entry + 1;
   }
+  index_lowest_bonds();
   bonds_initial_ = bonds.size();
   bonds_created_ = true;
   neighbors.invalidate();
@@ -216,8 +218,11 @@ void Simulation::create_bonds() {
 
 void Simulation::compute_bonds(double history_dt) {
   new_breaks_.clear();
-  bond_model->evaluate(BondContext{particles, history_dt, time_ + history_dt, &materials}, bonds,
-                       new_breaks_);
+  // The model adds the loads of the bonds that hold straight into the particles' sums, each
+  // particle's in bond order (pelletdem/bond_load_sums.hpp): the bits of the serial loop.
+  const BondLoadTarget loads{particles.force.data(), particles.torque.data(), lowest_bond_.data()};
+  bond_model->evaluate(BondContext{particles, history_dt, time_ + history_dt, &materials, loads},
+                       bonds, new_breaks_);
   // Only the kernel marks breaks: each reported bond must be intact, once, with a declared mode.
   const std::uint8_t declared = static_cast<std::uint8_t>((1u << failure_modes_.size()) - 1u);
   for (const BreakEvent& e : new_breaks_) {
@@ -227,27 +232,6 @@ void Simulation::compute_bonds(double history_dt) {
                      "bond model '" + bond_info.name + "' reported an invalid break (bond " +
                          std::to_string(e.bond) + ", modes " + std::to_string(e.modes) + ")");
     }
-  }
-  auto& f = particles.force;
-  auto& t = particles.torque;
-  const auto n = static_cast<std::ptrdiff_t>(particles.size());
-  const Vec3* const force_first = bonds.force_on_first.data();
-  const Vec3* const torque_of[2] = {bonds.torque_on_first.data(), bonds.torque_on_second.data()};
-  // The second end's force is −F (an exact negation, so the same bits as a stored −F).
-  constexpr double kForceSign[2] = {1.0, -1.0};
-  // Each particle sums its own bonds in bond order: no shared writes, thread-count independent.
-#pragma omp parallel for schedule(static) if (n > 512)
-  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    Vec3 fi = f[i], ti = t[i];  // in registers: the sums do not round-trip through memory
-    for (std::size_t k = bond_offsets_[i]; k < bond_offsets_[i + 1]; ++k) {
-      const std::size_t b = bond_entries_[k] >> 1, end = bond_entries_[k] & 1;
-      if (!bonds.intact()[b]) continue;
-      fi += kForceSign[end] * force_first[b];  // indexed by the end, not branched on it
-      ti += torque_of[end][b];
-    }
-    f[i] = fi;
-    t[i] = ti;
   }
   for (const BreakEvent& e : new_breaks_) {
     const Index i = bonds.first[e.bond], j = bonds.second[e.bond];
@@ -260,6 +244,20 @@ void Simulation::compute_bonds(double history_dt) {
     if (it != excluded_pairs_.end() && *it == key) excluded_pairs_.erase(it);
   }
   if (!new_breaks_.empty()) neighbors.invalidate();
+}
+
+void Simulation::index_lowest_bonds() {
+  constexpr auto kNone = std::numeric_limits<std::uint32_t>::max();
+  lowest_bond_.assign(particles.size(), kNone);
+  for (std::size_t b = bonds.size(); b-- > 0;) {
+    lowest_bond_[bonds.first[b]] = static_cast<std::uint32_t>(b);
+    lowest_bond_[bonds.second[b]] = static_cast<std::uint32_t>(b);
+  }
+}
+
+void Simulation::keep_bond_loads(bool keep) {
+  keep_bond_loads_ = keep;
+  bonds.keep_loads(keep);
 }
 
 void Simulation::apply_local_damping() {

@@ -217,13 +217,18 @@ void Simulation::restore_state(StateReader& in) {
   in.get(bonds.intact_);
   bonds.modes_ = in.get<std::uint64_t>();
   const std::size_t n = bonds.first.size();
-  if (bonds.second.size() != n || bonds.intact_.size() != n || bonds.force_on_first.size() != n ||
+  // The per-bond loads are there (n each) where the saving run kept them, else empty.
+  const std::size_t kept = bonds.force_on_first.size();
+  if (bonds.second.size() != n || bonds.intact_.size() != n || (kept != n && kept != 0) ||
       bonds.modes_ != failure_modes_.size())
     throw StateFormatError("the bond columns differ in length or in failure modes");
   if (!in_range(bonds.first) || !in_range(bonds.second) ||
-      bonds.state.size() % std::max<std::size_t>(n, 1) != 0 || bonds.torque_on_first.size() != n ||
-      bonds.torque_on_second.size() != n)
+      bonds.state.size() % std::max<std::size_t>(n, 1) != 0 ||
+      bonds.torque_on_first.size() != kept || bonds.torque_on_second.size() != kept)
     throw StateFormatError("a bond column is out of range");
+  bonds.keep_loads_ = kept == n && n > 0;
+  bonds.keep_loads(keep_bond_loads_);  // this run's choice; zero loads until the next step
+  index_lowest_bonds();
   std::vector<double> model_state;
   in.get(model_state);
   try {

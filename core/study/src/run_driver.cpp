@@ -455,7 +455,8 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
     spdlog::warn("--threads {}: this process may run on {} cores; using at most {} threads",
                  options.threads, omp_get_num_procs(), governor.max_threads());
   // The VTK frames carry each sphere's orientation (from the start of the run); nothing else
-  // needs it, so it is integrated only then.
+  // needs it, so it is integrated only then. (They also need the bonds' loads, which the build
+  // keeps for them.)
   if (scenario.definition.output.vtk_frames > 0) sim.particles.track_orientation();
 
   if (options.resume) require_resumable(options.out_dir);

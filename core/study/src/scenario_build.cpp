@@ -297,6 +297,9 @@ Run build_run(const Scenario& scenario, const PluginRegistry& registry) {
   auto protocol = make_protocol(def.protocol, def.analysis.fines_sieve, *sim);
   sim->neighbors.set_skin(def.neighbor_skin_fraction * smallest_radius(sim->particles));
   set_time_step(def.time_step, *sim);
+  // The bond VTK frames show each bond's loads, from the initial state's on; nothing else needs
+  // them kept.
+  sim->keep_bond_loads(def.output.vtk_frames > 0);
   create_initial_bonds(*sim);
   set_domain(def.domain, *sim);
   check_particles_in_domain(*sim);

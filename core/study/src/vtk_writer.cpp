@@ -62,6 +62,9 @@ void write_bonds_vtp(const std::filesystem::path& file, const ParticleStore& p,
                      const BondStore& bonds, const BondModel& model,
                      const std::vector<FailureMode>& modes, const std::vector<std::uint8_t>& debris,
                      VtkEncoding encoding) {
+  // The end loads come from the per-bond loads, which the run keeps for its frames.
+  if (!bonds.loads_kept())
+    throw std::logic_error("bond frame requested without the per-bond loads kept");
   // The line set: the bonds not broken (intact, or removed whole with debris).
   std::vector<std::size_t> kept;
   for (std::size_t b = 0; b < bonds.size(); ++b) {

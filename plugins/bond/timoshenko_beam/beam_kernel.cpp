@@ -117,9 +117,10 @@ template <BendingMoment kMoment>
   const double* const __restrict pos = a.position;
   const double* const __restrict vel = a.velocity;
   const double* const __restrict omg = a.angular_velocity;
-  double* const __restrict ffa = a.force_on_first;
-  double* const __restrict tfa = a.torque_on_first;
-  double* const __restrict tfb = a.torque_on_second;
+  double* const __restrict kept_ffa = a.kept_force_on_first;
+  double* const __restrict kept_tfa = a.kept_torque_on_first;
+  double* const __restrict kept_tfb = a.kept_torque_on_second;
+  const bool keep = kept_ffa != nullptr;
   std::uint8_t* const __restrict broke = a.broke_now;
   const double dt = a.dt;
   const double damp = a.damping_per_dt;
@@ -130,7 +131,9 @@ template <BendingMoment kMoment>
 
   // Two passes over blocks that stay in L1: fewer live values per loop, so fewer register spills.
   constexpr std::size_t kBlock = 256;
-  alignas(64) double scratch[13][kBlock];  // Δu (12) and the bond length of each bond in the block
+  // Δu (12) and the bond length of each bond in the block; pass 2 overwrites rows 0–8 of a bond,
+  // once read, with its loads at the centres (fa, ma, mb) for pass 3.
+  alignas(64) double scratch[13][kBlock];
   // The flags in and out as 64-bit lanes: a byte in the main loops would set their vector length
   // by the byte (64 lanes) and stop GCC vectorising them.
   alignas(64) std::uint64_t live_block[kBlock], broke_block[kBlock];
@@ -231,15 +234,37 @@ template <BendingMoment kMoment>
         stored = blend(live, f[stored_load_index(c)], stored);
       }
 
-      // Loads at the particle centres, in the new frame (read only for intact bonds).
+      // Loads at the particle centres, in the new frame (used only for intact bonds).
       double l[12];
 #pragma GCC unroll 12
       for (int c = 0; c < 12; ++c) l[c] = f[c] - damp * kdu[c];
-      store3(ffa, b, n * l[0] + e2n * l[1] + e3n * l[2]);
-      store3(tfa, b, n * l[3] + e2n * l[4] + e3n * l[5]);
-      store3(tfb, b, n * l[9] + e2n * l[10] + e3n * l[11]);
+      const V3 load[3] = {n * l[0] + e2n * l[1] + e3n * l[2], n * l[3] + e2n * l[4] + e3n * l[5],
+                          n * l[9] + e2n * l[10] + e3n * l[11]};
+#pragma GCC unroll 3
+      for (int v = 0; v < 3; ++v) {
+        scratch[3 * v][k] = load[v].x;
+        scratch[3 * v + 1][k] = load[v].y;
+        scratch[3 * v + 2][k] = load[v].z;
+      }
     }
-    for (std::size_t b = b0; b < b1; ++b) broke[b] = static_cast<std::uint8_t>(broke_block[b - b0]);
+
+    // Pass 3, scalar: the loads into the particles' sums in bond order (two bonds of one vector
+    // may share a particle), and into the kept per-bond loads where the store keeps them.
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::size_t k = b - b0;
+      const Vec3 fa(scratch[0][k], scratch[1][k], scratch[2][k]);
+      const Vec3 ma(scratch[3][k], scratch[4][k], scratch[5][k]);
+      const Vec3 mb(scratch[6][k], scratch[7][k], scratch[8][k]);
+      if (keep) {
+        for (int c = 0; c < 3; ++c) {
+          kept_ffa[3 * b + c] = fa[c];
+          kept_tfa[3 * b + c] = ma[c];
+          kept_tfb[3 * b + c] = mb[c];
+        }
+      }
+      broke[b] = static_cast<std::uint8_t>(broke_block[k]);
+      if (live_block[k] != 0 && broke_block[k] == 0) a.loads->add(first[b], second[b], fa, ma, mb);
+    }
   }
 }
 

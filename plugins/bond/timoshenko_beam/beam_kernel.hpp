@@ -5,6 +5,7 @@
 /// compiler vectorises the bond loop. Equations at the top of timoshenko_beam.cpp.
 #include <cstddef>
 #include <cstdint>
+#include <pelletdem/bond_load_sums.hpp>
 #include <pelletdem/kernel_isa.hpp>
 #include <pelletdem/types.hpp>
 
@@ -38,11 +39,16 @@ struct KernelArgs {
   const double* position;
   const double* velocity;
   const double* angular_velocity;
-  double* state;            ///< kColumns columns of bond_count entries
-  std::size_t bond_count;   ///< column length
-  double* force_on_first;   ///< 3 per bond (the force on the second particle is its negative)
-  double* torque_on_first;  ///< 3 per bond
-  double* torque_on_second;
+  double* state;           ///< kColumns columns of bond_count entries
+  std::size_t bond_count;  ///< column length
+  /// The per-bond loads for output, 3 per bond each, or null where the store keeps none
+  /// (BondStore::loads_kept); the force on the second particle is the negative of the first's.
+  double* kept_force_on_first;
+  double* kept_torque_on_first;
+  double* kept_torque_on_second;
+  /// Where the loads of the intact bonds that do not break go: the particles' sums, in bond
+  /// order (set per range of bonds).
+  BondLoadWriter* loads;
   std::uint8_t* broke_now;  ///< BreakMode flags of the bonds that break in this step
   BeamMaterial material;    ///< E_b, ν_b, f_s of the stiffnesses
   double dt;                ///< s (0: initial evaluation, no increment)
@@ -53,8 +59,9 @@ struct KernelArgs {
   double shear_stress_factor;  ///< c_V in τ = c_V V/A + M_t r_b/J
 };
 
-/// Updates the intact bonds in [begin, end): frame, accumulated loads, break flags and the
-/// loads at the particle centres. Broken bonds are left untouched.
+/// Updates the intact bonds in [begin, end): frame, accumulated loads, break flags, and adds
+/// the loads at the particle centres of the bonds that hold to the particles' sums in bond
+/// order. Broken bonds are left untouched.
 /// Bit-identical on every instruction set (no contraction, no approximate reciprocals,
 /// the same operations in the same order), so results depend neither on the CPU nor on
 /// the split into ranges; tests/plugins/timoshenko_beam/test_beam_kernel.cpp checks this.

@@ -207,35 +207,38 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   if (bonds.size() == 0) return;  // nothing to load (and no arrays to point into)
   const ParticleStore& p = ctx.particles;
   broke_now_.resize(bonds.size());
-  const KernelArgs args{bonds.first.data(),
-                        bonds.second.data(),
-                        bonds.intact().data(),
-                        p.position.data()->data(),
-                        p.velocity.data()->data(),
-                        p.angular_velocity.data()->data(),
-                        bonds.state.data(),
-                        bonds.size(),
-                        bonds.force_on_first.data()->data(),
-                        bonds.torque_on_first.data()->data(),
-                        bonds.torque_on_second.data()->data(),
-                        broke_now_.data(),
-                        material_of(params_),
-                        ctx.dt,
-                        ctx.dt > 0.0 ? stiffness_damping_beta_ / ctx.dt : 0.0,
-                        params_.axial_total_form,
-                        params_.breakage,
-                        params_.moment,
-                        params_.shear_stress_factor};
-  // Fixed-size chunks: each bond reads the particles and writes only its own slots, and
-  // every kernel clone computes the same IEEE operations, so the split and the thread
-  // count do not change the results.
+  const bool keep = bonds.loads_kept();
+  KernelArgs args{bonds.first.data(),
+                  bonds.second.data(),
+                  bonds.intact().data(),
+                  p.position.data()->data(),
+                  p.velocity.data()->data(),
+                  p.angular_velocity.data()->data(),
+                  bonds.state.data(),
+                  bonds.size(),
+                  keep ? bonds.force_on_first.data()->data() : nullptr,
+                  keep ? bonds.torque_on_first.data()->data() : nullptr,
+                  keep ? bonds.torque_on_second.data()->data() : nullptr,
+                  nullptr,
+                  broke_now_.data(),
+                  material_of(params_),
+                  ctx.dt,
+                  ctx.dt > 0.0 ? stiffness_damping_beta_ / ctx.dt : 0.0,
+                  params_.axial_total_form,
+                  params_.breakage,
+                  params_.moment,
+                  params_.shear_stress_factor};
+  // One range of bonds per thread, in multiples of 512: each bond reads the particles and
+  // writes only its own state, every kernel clone computes the same IEEE operations, and the
+  // particles receive the loads in bond order (BondLoadSums), so neither the split nor the
+  // thread count changes the results.
   constexpr std::size_t kChunk = 512;
-  const auto chunks = static_cast<std::ptrdiff_t>((bonds.size() + kChunk - 1) / kChunk);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-    const auto begin = static_cast<std::size_t>(c) * kChunk;
-    update_bonds(isa_, args, begin, std::min(begin + kChunk, bonds.size()));
-  }
+  load_sums_.run(ctx.loads, bonds.size(), kChunk, kChunk + 1,
+                 [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
+                   KernelArgs range_args = args;
+                   range_args.loads = &writer;
+                   update_bonds(isa_, range_args, begin, end);
+                 });
   // Break records in bond order, from the loads of the breaking step; no load is applied
   // in the breaking step (LAMMPS behaviour).
   const Columns s{bonds.state.data(), bonds.size()};

@@ -3,6 +3,7 @@
 /// Timoshenko–Ehrenfest beam bond (Edinburgh Bonded Particle Model). Equations,
 /// algorithm and citations at the top of timoshenko_beam.cpp.
 #include <Eigen/Core>
+#include <pelletdem/bond_load_sums.hpp>
 #include <pelletdem/bond_model.hpp>
 #include <pelletdem/bond_strength.hpp>
 
@@ -53,6 +54,7 @@ class TimoshenkoBeam final : public BondModel {
  private:
   Parameters params_;
   std::vector<std::uint8_t> broke_now_;  ///< modes of bonds breaking in this step
+  BondLoadSums load_sums_;               ///< the split into ranges and the loads kept aside
   KernelIsa isa_ = best_kernel_isa();    ///< instruction set of the bond kernel
   double omega_max_ = 0.0;  ///< highest bond frequency bound, rad/s (set by initialize)
   double stiffness_damping_beta_ = 0.0;  ///< β_R = 2ξ/ω_max

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <pelletdem/random.hpp>
 #include <vector>
 
@@ -26,8 +27,10 @@ struct KernelCase {
   std::vector<Index> first, second;
   std::vector<std::uint8_t> live;
   std::vector<double> position, velocity, angular_velocity, state;
-  std::vector<double> force_a, torque_a, torque_b;
+  std::vector<double> force_a, torque_a, torque_b;  // the kept per-bond loads
   std::vector<std::uint8_t> broke;
+  std::vector<Vec3> particle_force, particle_torque;  // the particles' sums, from a random start
+  std::vector<std::uint32_t> lowest_bond;
 
   KernelCase() {
     Rng rng(2026);
@@ -80,6 +83,35 @@ struct KernelCase {
     }
     for (auto* v : {&force_a, &torque_a, &torque_b}) v->assign(3 * kBonds, 0.0);
     broke.assign(kBonds, 0);
+    for (std::size_t p = 0; p < kParticles; ++p) {
+      particle_force.emplace_back(u(-1.0, 1.0), u(-1.0, 1.0), u(-1.0, 1.0));
+      particle_torque.emplace_back(u(-1e-4, 1e-4), u(-1e-4, 1e-4), u(-1e-4, 1e-4));
+    }
+    lowest_bond.assign(kParticles, std::numeric_limits<std::uint32_t>::max());
+    for (std::size_t b = kBonds; b-- > 0;)
+      lowest_bond[first[b]] = lowest_bond[second[b]] = static_cast<std::uint32_t>(b);
+  }
+
+  /// Runs the kernel on [b0, b1) as one range of BondLoadSums would, keeping aside in
+  /// `deferred` the loads of the particles an earlier range owns.
+  void update(KernelIsa isa, BendingMoment moment, double shear_factor, std::size_t b0,
+              std::size_t b1, std::vector<DeferredBondLoad>& deferred) {
+    const BondLoadTarget target{particle_force.data(), particle_torque.data(), lowest_bond.data()};
+    BondLoadWriter writer(target, b0, deferred);
+    KernelArgs a = args(moment, shear_factor);
+    a.loads = &writer;
+    update_bonds(isa, a, b0, b1);
+  }
+  void update_all(KernelIsa isa, BendingMoment moment, double shear_factor) {
+    std::vector<DeferredBondLoad> deferred;
+    update(isa, moment, shear_factor, 0, kBonds, deferred);
+    REQUIRE(deferred.empty());  // one range owns every particle
+  }
+  void add_deferred(const std::vector<DeferredBondLoad>& deferred) {
+    for (const DeferredBondLoad& d : deferred) {
+      particle_force[d.particle] += d.force;
+      particle_torque[d.particle] += d.torque;
+    }
   }
 
   KernelArgs args(BendingMoment moment = BendingMoment::larger_end, double shear_factor = 1.0) {
@@ -94,6 +126,7 @@ struct KernelCase {
                       force_a.data(),
                       torque_a.data(),
                       torque_b.data(),
+                      nullptr,
                       broke.data(),
                       kMaterial,
                       1e-7,
@@ -116,6 +149,8 @@ void require_identical(const KernelCase& x, const KernelCase& y) {
   CHECK(same_bits(x.torque_a, y.torque_a));
   CHECK(same_bits(x.torque_b, y.torque_b));
   CHECK(same_bits(x.broke, y.broke));
+  CHECK(same_bits(x.particle_force, y.particle_force));
+  CHECK(same_bits(x.particle_torque, y.particle_torque));
 }
 
 }  // namespace
@@ -125,7 +160,29 @@ namespace {
 void check_kernel_identity(BendingMoment moment, double shear_factor) {
   KernelCase reference;
   const KernelCase initial = reference;
-  update_bonds(KernelIsa::baseline, reference.args(moment, shear_factor), 0, KernelCase::kBonds);
+  reference.update_all(KernelIsa::baseline, moment, shear_factor);
+
+  // The particles' sums are the serial loop's: each particle adds the kept loads of its intact,
+  // unbroken bonds in bond order, −F at the β end (the same bits as the kernel's sums).
+  {
+    std::vector<Vec3> force = initial.particle_force, torque = initial.particle_torque;
+    const auto vec = [](const std::vector<double>& v, std::size_t b) {
+      return Vec3(v[3 * b], v[3 * b + 1], v[3 * b + 2]);
+    };
+    std::size_t added = 0;
+    for (std::size_t b = 0; b < KernelCase::kBonds; ++b) {
+      if (reference.live[b] == 0 || reference.broke[b] != 0) continue;
+      ++added;
+      force[reference.first[b]] += vec(reference.force_a, b);
+      torque[reference.first[b]] += vec(reference.torque_a, b);
+      force[reference.second[b]] += -1.0 * vec(reference.force_a, b);
+      torque[reference.second[b]] += vec(reference.torque_b, b);
+    }
+    CHECK(added > 200);  // of 701 bonds: a tenth broken before, many breaking now
+    CHECK(same_bits(force, reference.particle_force));
+    CHECK(same_bits(torque, reference.particle_torque));
+    CHECK(!same_bits(force, initial.particle_force));
+  }
 
   // The case exercises what it should: some bonds break, broken bonds keep their state.
   std::size_t breaking = 0;
@@ -165,19 +222,22 @@ void check_kernel_identity(BendingMoment moment, double shear_factor) {
       continue;
     }
     KernelCase other = initial;
-    update_bonds(isa, other.args(moment, shear_factor), 0, KernelCase::kBonds);
+    other.update_all(isa, moment, shear_factor);
     require_identical(reference, other);
   }
-  // Ranges that cut vectors and blocks anywhere.
+  // Ranges that cut vectors and blocks anywhere, their kept-aside loads added in range order
+  // afterwards (as BondLoadSums does), run here in reverse order: in place, a range touches only
+  // the particles it owns, so the order the ranges run in does not matter.
   KernelCase split = initial;
   const KernelIsa best = best_kernel_isa();
-  for (const auto& [b0, b1] : {std::pair<std::size_t, std::size_t>{0, 3},
-                               {3, 260},
-                               {260, 261},
-                               {261, 640},
-                               {640, KernelCase::kBonds}}) {
-    update_bonds(best, split.args(moment, shear_factor), b0, b1);
-  }
+  const std::vector<std::pair<std::size_t, std::size_t>> ranges = {
+      {0, 3}, {3, 260}, {260, 261}, {261, 640}, {640, KernelCase::kBonds}};
+  std::vector<std::vector<DeferredBondLoad>> deferred(ranges.size());
+  for (std::size_t r = ranges.size(); r-- > 0;)
+    split.update(best, moment, shear_factor, ranges[r].first, ranges[r].second, deferred[r]);
+  CHECK(deferred[0].empty());
+  CHECK(deferred[4].size() > 40);  // the random bonds straddle the ranges
+  for (const auto& d : deferred) split.add_deferred(d);
   require_identical(reference, split);
 }
 

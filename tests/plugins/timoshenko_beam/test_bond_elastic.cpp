@@ -109,6 +109,7 @@ TEST_CASE("T12 objectivity: a rigid rotation about an oblique axis loads nothing
                                     sphere(x2, Chain::r, Vec3::Zero(), Vec3::Zero(), true)},
                                    1.0001, {{"damping", {{"type", damping}, {"ratio", 0.2}}}});
   auto sim = test::build(doc);
+  sim->keep_bond_loads(true);
   REQUIRE(sim->bonds.size() == 2);
   const Vec3 axis = Vec3(1.0, 2.0, 3.0).normalized();
   const Vec3 translation_velocity(0.01, -0.02, 0.005);

@@ -178,6 +178,11 @@ class Simulation {
   /// Creates the bonds now (normally called by step()/initialize() at the creation time).
   void create_bonds();
   double bond_energy() const { return bond_model ? bond_model->strain_energy(bonds) : 0.0; }
+  /// Keep each bond's loads of the last step in `bonds` (force_on_first, torque_on_first,
+  /// torque_on_second) for output: the bond VTK frames and per-bond checks read them. Off by
+  /// default: 72 bytes a bond that the particles' sums do not need.
+  void keep_bond_loads(bool keep);
+  bool bond_loads_kept() const { return keep_bond_loads_; }
 
   double kinetic_energy() const;
   Vec3 linear_momentum() const;
@@ -202,11 +207,16 @@ class Simulation {
   std::vector<std::size_t> chunk_contacts_;     // gather_pairs: contacts before each chunk
   std::vector<Index> wall_material_;
   std::vector<std::uint64_t> excluded_pairs_;
-  // Bonds of each particle in bond order (CSR; entry = 2·bond + 1 if it is the β end), so the
-  // bond loads are summed per particle in parallel in the order of the serial loop. 32 bits an
-  // entry (at most kMaxBonds bonds); checkpoints store them as 64-bit words (format unchanged).
+  // Bonds of each particle in bond order (CSR; entry = 2·bond + 1 if it is the β end), for the
+  // removal of debris with its bonds. 32 bits an entry (at most kMaxBonds bonds); checkpoints
+  // store them as 64-bit words.
   std::vector<std::uint32_t> bond_offsets_;
   std::vector<std::uint32_t> bond_entries_;
+  // Per particle, the lowest index among its bonds: which range of bonds adds its loads in
+  // place (pelletdem/bond_load_sums.hpp). Rebuilt from the bond ends at creation and restore.
+  std::vector<std::uint32_t> lowest_bond_;
+  void index_lowest_bonds();
+  bool keep_bond_loads_ = false;
   std::uint64_t evaluation_ = 0;
   bool bonds_created_ = false;
   std::size_t removed_ = 0;

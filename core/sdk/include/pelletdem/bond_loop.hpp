@@ -19,8 +19,9 @@
 /// A bond breaks in the step where the measure of any declared mode reaches its limit; its
 /// loads of that step are not applied. The stability bound is the element-eigenvalue bound
 /// (pelletdem/bond_stability.hpp) of the law's own stiffness, probed at creation by unit
-/// increments through `advance`. Each bond reads the particles and writes only its own slots,
-/// so results do not depend on the thread count.
+/// increments through `advance`. Each bond reads the particles and writes only its own state,
+/// and the particles receive the loads in bond order (pelletdem/bond_load_sums.hpp), so results
+/// do not depend on the thread count.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -32,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "pelletdem/bond_load_sums.hpp"
 #include "pelletdem/bond_model.hpp"
 #include "pelletdem/bond_stability.hpp"
 #include "pelletdem/bond_strength.hpp"
@@ -105,33 +107,36 @@ class BondLoop : public BondModel {
     const std::vector<std::uint8_t>& intact = bonds.intact();
     broke_.assign(bonds.size(), 0);
     measured_.resize(bonds.size());
-    const auto count = static_cast<std::ptrdiff_t>(bonds.size());
-#if defined(_OPENMP)
-#pragma omp parallel for schedule(static) if (count > 64)
-#endif
-    for (std::ptrdiff_t bb = 0; bb < count; ++bb) {
-      const auto b = static_cast<std::size_t>(bb);
-      if (!intact[b]) continue;
-      double* s = &bonds.state[b * kStride];
-      const Index i = bonds.first[b], j = bonds.second[b];
-      const BondLoads l =
-          law_.advance(BondEnds{{p.position[i], p.velocity[i], p.angular_velocity[i], p.radius[i]},
-                                {p.position[j], p.velocity[j], p.angular_velocity[j], p.radius[j]}},
-                       ctx.dt, s);
-      BondMeasure m;
-      law_.measure(s, m);
-      std::uint8_t flags = 0;
-      for (std::size_t k = 0; k < modes_; ++k)
-        if (m.value[k] >= m.limit[k]) flags |= mode_flag(k);
-      if (flags != 0 && breakage()) {
-        broke_[b] = flags;
-        measured_[b] = m;
-        continue;
-      }
-      bonds.force_on_first[b] = l.fa;
-      bonds.torque_on_first[b] = l.ma;
-      bonds.torque_on_second[b] = l.mb;
-    }
+    const bool keep = bonds.loads_kept();
+    // One range of bonds per thread; each particle receives its loads in bond order.
+    sums_.run(ctx.loads, bonds.size(), 64, 65,
+              [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
+                for (std::size_t b = begin; b < end; ++b) {
+                  if (!intact[b]) continue;
+                  double* s = &bonds.state[b * kStride];
+                  const Index i = bonds.first[b], j = bonds.second[b];
+                  const BondLoads l = law_.advance(
+                      BondEnds{{p.position[i], p.velocity[i], p.angular_velocity[i], p.radius[i]},
+                               {p.position[j], p.velocity[j], p.angular_velocity[j], p.radius[j]}},
+                      ctx.dt, s);
+                  BondMeasure m;
+                  law_.measure(s, m);
+                  std::uint8_t flags = 0;
+                  for (std::size_t k = 0; k < modes_; ++k)
+                    if (m.value[k] >= m.limit[k]) flags |= mode_flag(k);
+                  if (flags != 0 && breakage()) {
+                    broke_[b] = flags;
+                    measured_[b] = m;
+                    continue;
+                  }
+                  writer.add(i, j, l.fa, l.ma, l.mb);
+                  if (keep) {
+                    bonds.force_on_first[b] = l.fa;
+                    bonds.torque_on_first[b] = l.ma;
+                    bonds.torque_on_second[b] = l.mb;
+                  }
+                }
+              });
     for_each_set_flag(broke_.data(), bonds.size(), [&](std::size_t b) {
       breaks.push_back(BreakEvent{b, broke_[b], measured_[b].value, measured_[b].limit,
                                   law_.energy(&bonds.state[b * kStride])});
@@ -144,9 +149,7 @@ class BondLoop : public BondModel {
 
   /// The loop's only state beyond the store is the frequency bound of initialize(); a law keeps
   /// its per-bond state in the store and only its parameters in itself.
-  std::vector<double> save_state() const override {
-    return {omega_max_};
-  }
+  std::vector<double> save_state() const override { return {omega_max_}; }
   void restore_state(const std::vector<double>& state, const BondStore& bonds) override {
     if (state.size() != 1 || bonds.state.size() != bonds.size() * kStride)
       throw std::invalid_argument("the per-bond state does not match the law's layout");
@@ -172,9 +175,7 @@ class BondLoop : public BondModel {
   }
 
  protected:
-  const Law& law() const {
-    return law_;
-  }
+  const Law& law() const { return law_; }
 
  private:
   bool breakage() const {
@@ -210,6 +211,7 @@ class BondLoop : public BondModel {
   double omega_max_ = 0.0;
   std::vector<std::uint8_t> broke_;
   std::vector<BondMeasure> measured_;
+  BondLoadSums sums_;
 };
 
 }  // namespace pelletdem

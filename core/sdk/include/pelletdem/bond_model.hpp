@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Bond-model plugin interface. The kernel owns the bond list (pairs, intact
-/// flags, a per-bond state block laid out by the model, output loads), creates the bonds and
-/// marks the breaks; a bond model owns the law, declares its
-/// failure modes and processes every bond in one call per step. Most laws need not write the
+/// flags, a per-bond state block laid out by the model, per-bond loads for output when asked),
+/// creates the bonds and marks the breaks; a bond model owns the law, declares its
+/// failure modes and processes every bond in one call per step, adding the loads to the
+/// particles' sums through pelletdem/bond_load_sums.hpp. Most laws need not write the
 /// loop: pelletdem/bond_loop.hpp turns a small per-bond law into a BondModel.
 #include <array>
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pelletdem/bond_load_sums.hpp"
 #include "pelletdem/materials.hpp"
 #include "pelletdem/particle_store.hpp"
 #include "pelletdem/plugin_api.hpp"
@@ -53,15 +55,21 @@ class BondStore {
   std::vector<Index> first;   ///< particle α (lower stable id)
   std::vector<Index> second;  ///< particle β
   std::vector<double> state;  ///< the model's per-bond state, in the model's own layout
-  // Loads on the particles, at their centres (written for intact bonds each step). The force on
-  // the second particle is −force_on_first (Newton's third law: a bond is a pair of particles
-  // with no load from outside), so it is not stored; the torques differ.
+  // Each bond's loads on the particles, at their centres, for output (the bond VTK frames,
+  // checks): empty unless loads_kept(), and then written by the model for every intact bond each
+  // step. The particles' sums never read them. The force on the second particle is
+  // −force_on_first (Newton's third law: a bond is a pair of particles with no load from
+  // outside), so it is not stored; the torques differ.
   std::vector<Vec3> force_on_first, torque_on_first, torque_on_second;
 
   std::size_t size() const { return first.size(); }
   void add(Index a, Index b);
   /// Room for `n` bonds in every column, so that adding them reallocates nothing.
   void reserve(std::size_t n);
+  /// Whether the per-bond loads are kept (three vectors a bond, 72 bytes); keeping them sizes
+  /// the columns (zero until the next step), not keeping them frees them.
+  void keep_loads(bool keep);
+  bool loads_kept() const { return keep_loads_; }
   /// 0 once broken; never re-formed. Only the kernel marks breaks.
   const std::vector<std::uint8_t>& intact() const { return intact_; }
   /// Number of declared failure modes.
@@ -75,6 +83,7 @@ class BondStore {
 
   std::vector<std::uint8_t> intact_;
   std::size_t modes_ = 0;
+  bool keep_loads_ = false;
 };
 
 /// A bond that broke in this step, as the model measured it.
@@ -91,6 +100,8 @@ struct BondContext {
   double dt;          ///< s; increments are dt·v½ and dt·w½ (0 for the initial evaluation)
   double time = 0.0;  ///< s, at the end of this step
   const MaterialTable* materials = nullptr;  ///< the scenario's materials (particles' `material`)
+  /// The particles' force and torque sums the bond loads are added to (BondLoadSums::run).
+  BondLoadTarget loads;
 };
 
 class BondModel : public PluginObject {
@@ -104,8 +115,10 @@ class BondModel : public PluginObject {
   /// Strengths must depend on `seed` and the bond's own geometry only, so they do not
   /// change when particles are renumbered.
   virtual void initialize(const ParticleStore& particles, BondStore& bonds, std::uint64_t seed) = 0;
-  /// Loads of every intact bond; a bond that fails is reported in `breaks`
-  /// (in bond order, each once) and the kernel marks it broken and applies no load of it.
+  /// Advances every intact bond and adds its loads to the particles' sums (ctx.loads, through
+  /// BondLoadSums, so that each particle receives them in bond order), and to the per-bond
+  /// loads where the store keeps them. A bond that fails is reported in `breaks` (in bond
+  /// order, each once) and its loads of that step are not added; the kernel marks it broken.
   virtual void evaluate(const BondContext& ctx, BondStore& bonds,
                         std::vector<BreakEvent>& breaks) = 0;
   /// Stable time-step bound of the bond network (s).

@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Bond loads added straight into the particles' force and torque sums, from several threads,
+/// with the bits of one thread adding every bond in bond order (docs/theory.md §1.5).
+///
+/// The bonds are split into contiguous ranges, one per thread, in order. A particle belongs to
+/// the range that holds its lowest-numbered bond: that range adds its loads in place; a later
+/// range that meets the particle keeps the load aside, and after the ranges the kept loads are
+/// added in range order. Each particle therefore receives its bonds' loads in bond order,
+/// whatever the number of ranges, with no shared writes and no atomics, and no bond needs a
+/// load slot of its own. With the particles in spatial order, few loads are kept aside (those
+/// of the particles whose bonds straddle a range boundary).
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+#include "pelletdem/types.hpp"
+
+namespace pelletdem {
+
+/// The particles' sums the bond loads go into, as the kernel hands them to a bond model.
+struct BondLoadTarget {
+  Vec3* force = nullptr;   ///< N, per particle (added to)
+  Vec3* torque = nullptr;  ///< N·m, per particle (added to)
+  /// Per particle: the lowest index among its bonds (never read for a particle without bonds).
+  const std::uint32_t* lowest_bond = nullptr;
+};
+
+/// A load kept aside for a particle that an earlier range owns.
+struct DeferredBondLoad {
+  Index particle;
+  Vec3 force, torque;
+};
+
+/// Adds the loads of the bonds of one range, which must come in ascending bond order.
+class BondLoadWriter {
+ public:
+  BondLoadWriter(const BondLoadTarget& target, std::size_t range_begin,
+                 std::vector<DeferredBondLoad>& deferred)
+      : target_(target), begin_(range_begin), deferred_(deferred) {}
+
+  /// The loads of one intact bond between α = i and β = j: force fa and torque ma on α,
+  /// −fa and mb on β (an exact negation).
+  void add(Index i, Index j, const Vec3& fa, const Vec3& ma, const Vec3& mb) {
+    add_to(i, fa, ma);
+    add_to(j, -fa, mb);
+  }
+
+ private:
+  void add_to(Index p, const Vec3& f, const Vec3& t) {
+    if (target_.lowest_bond[p] >= begin_) {
+      target_.force[p] += f;
+      target_.torque[p] += t;
+    } else {
+      deferred_.push_back(DeferredBondLoad{p, f, t});
+    }
+  }
+
+  const BondLoadTarget& target_;
+  std::size_t begin_;
+  std::vector<DeferredBondLoad>& deferred_;
+};
+
+/// The split of [0, n) into ranges and the loads kept aside; a bond model keeps one, so the
+/// kept-aside lists keep their memory from step to step.
+class BondLoadSums {
+ public:
+  /// Calls body(writer, begin, end) for one contiguous range per thread (a single range when
+  /// n < min_parallel), each range a multiple of `granule` bonds but the last; body adds the
+  /// loads of its range's bonds through `writer`, in bond order. Then adds the kept-aside loads.
+  template <class Body>
+  void run(const BondLoadTarget& target, std::size_t n, std::size_t granule,
+           std::size_t min_parallel, Body&& body) {
+    const std::size_t g = std::max<std::size_t>(granule, 1), granules = (n + g - 1) / g;
+    const auto range = [&](std::size_t r, std::size_t ranges) {
+      return std::min(n, g * (granules * r / ranges));
+    };
+    const auto run_range = [&](std::size_t r, std::size_t ranges) {
+      const std::size_t begin = range(r, ranges), end = range(r + 1, ranges);
+      deferred_[r].clear();
+      BondLoadWriter writer(target, begin, deferred_[r]);
+      if (begin < end) body(writer, begin, end);
+    };
+    std::size_t ranges = 1;
+#if defined(_OPENMP)
+    if (n >= min_parallel && granules > 1) {
+      ranges = static_cast<std::size_t>(omp_get_max_threads());
+      ranges = std::min(ranges, granules);
+    }
+    if (deferred_.size() < ranges) deferred_.resize(ranges);
+#pragma omp parallel num_threads(static_cast <int>(ranges)) if (ranges > 1)
+    {
+      // A team smaller than asked for runs the missing ranges on its threads, in turn.
+      const auto team = static_cast<std::size_t>(omp_get_num_threads());
+      for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r < ranges; r += team)
+        run_range(r, ranges);
+    }
+#else
+    if (deferred_.empty()) deferred_.resize(1);
+    run_range(0, 1);
+#endif
+    for (std::size_t r = 1; r < ranges; ++r) {
+      for (const DeferredBondLoad& d : deferred_[r]) {
+        target.force[d.particle] += d.force;
+        target.torque[d.particle] += d.torque;
+      }
+    }
+  }
+
+ private:
+  std::vector<std::vector<DeferredBondLoad>> deferred_;
+};
+
+}  // namespace pelletdem

@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: MIT
+// Bond loads added straight into the particles' sums (pelletdem/bond_load_sums.hpp) give the
+// bits of the serial loop, which adds every bond in bond order, for any number of ranges and
+// threads; and keeping the per-bond loads for output changes no particle's bits.
+#include <omp.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <limits>
+#include <pelletdem/bond_load_sums.hpp>
+#include <pelletdem/random.hpp>
+#include <vector>
+
+#include "test_support.hpp"
+
+using namespace pelletdem;
+
+namespace {
+
+struct RandomBonds {
+  std::vector<Index> first, second;
+  std::vector<Vec3> fa, ma, mb;
+  std::vector<Vec3> force0, torque0;  // the particles' sums before the bonds (contacts, gravity)
+  std::vector<std::uint32_t> lowest_bond;
+
+  /// `local`: bonds between nearby indices in ascending order of the lower end, as bonds of a
+  /// spatially ordered packing are; otherwise any two particles, in any order.
+  RandomBonds(std::size_t particles, std::size_t bonds, bool local, std::uint64_t seed) {
+    Rng rng(seed);
+    const auto vec = [&](double scale) {
+      return Vec3(rng.uniform(-scale, scale), rng.uniform(-scale, scale),
+                  rng.uniform(-scale, scale));
+    };
+    const auto n = static_cast<Index>(particles);
+    const auto any = [&] { return static_cast<Index>(rng.uniform(0.0, 1.0) * (n - 1)); };
+    for (std::size_t b = 0; b < bonds; ++b) {
+      const Index i = local ? static_cast<Index>(b * particles / bonds) : any();
+      Index j =
+          local ? std::min<Index>(n - 1, i + 1 + static_cast<Index>(rng.uniform(0, 30))) : any();
+      if (j == i) j = (i + 1) % n;
+      first.push_back(i);
+      second.push_back(j);
+      fa.push_back(vec(1.0));
+      ma.push_back(vec(1e-3));
+      mb.push_back(vec(1e-3));
+    }
+    for (std::size_t p = 0; p < particles; ++p) {
+      force0.push_back(vec(1.0));
+      torque0.push_back(vec(1e-3));
+    }
+    lowest_bond.assign(particles, std::numeric_limits<std::uint32_t>::max());
+    for (std::size_t b = bonds; b-- > 0;)
+      lowest_bond[first[b]] = lowest_bond[second[b]] = static_cast<std::uint32_t>(b);
+  }
+
+  /// Every third bond holds no load (broken, or breaking in this step): it is not added.
+  bool adds(std::size_t b) const { return b % 3 != 1; }
+
+  void serial(std::vector<Vec3>& force, std::vector<Vec3>& torque) const {
+    force = force0;
+    torque = torque0;
+    for (std::size_t b = 0; b < first.size(); ++b) {
+      if (!adds(b)) continue;
+      force[first[b]] += fa[b];
+      torque[first[b]] += ma[b];
+      force[second[b]] -= fa[b];
+      torque[second[b]] += mb[b];
+    }
+  }
+
+  void in_ranges(BondLoadSums& sums, std::size_t granule, std::vector<Vec3>& force,
+                 std::vector<Vec3>& torque) const {
+    force = force0;
+    torque = torque0;
+    const BondLoadTarget target{force.data(), torque.data(), lowest_bond.data()};
+    sums.run(target, first.size(), granule, 1,
+             [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
+               for (std::size_t b = begin; b < end; ++b)
+                 if (adds(b)) writer.add(first[b], second[b], fa[b], ma[b], mb[b]);
+             });
+  }
+};
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("Bond loads summed in ranges have the serial loop's bits for any thread count",
+          "[bond][determinism][threads]") {
+  const int threads_before = omp_get_max_threads();
+  for (const bool local : {true, false}) {
+    const RandomBonds bonds(500, 1800, local, local ? 3 : 4);
+    std::vector<Vec3> force_serial, torque_serial;
+    bonds.serial(force_serial, torque_serial);
+    REQUIRE(!same_bits(force_serial, bonds.force0));
+    BondLoadSums sums;  // one object over every case: its kept-aside lists are reused
+    for (const std::size_t granule : {std::size_t{1}, std::size_t{7}, std::size_t{512}}) {
+      for (const int threads : {1, 2, 3, 5}) {
+        INFO((local ? "local" : "random")
+             << " bonds, granule " << granule << ", " << threads << " threads");
+        omp_set_num_threads(threads);
+        std::vector<Vec3> force, torque;
+        bonds.in_ranges(sums, granule, force, torque);
+        CHECK(same_bits(force, force_serial));
+        CHECK(same_bits(torque, torque_serial));
+      }
+    }
+    // Called from inside a parallel region (a sweep's runs side by side): the inner team has
+    // one thread, which runs every range in turn.
+    omp_set_num_threads(3);
+    std::vector<std::vector<Vec3>> force(2), torque(2);
+#pragma omp parallel num_threads(2)
+    {
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      BondLoadSums own;
+      bonds.in_ranges(own, 7, force[t], torque[t]);
+    }
+    for (std::size_t t = 0; t < 2; ++t) {
+      CHECK(same_bits(force[t], force_serial));
+      CHECK(same_bits(torque[t], torque_serial));
+    }
+  }
+  omp_set_num_threads(threads_before);
+}
+
+TEST_CASE("Keeping the per-bond loads for output changes no particle's bits",
+          "[bond][determinism]") {
+  Rng rng(8);
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int k = 0; k < 343; ++k) {
+    const Vec3 pos = 0.42e-3 * Vec3(k % 7, (k / 7) % 7, k / 49) +
+                     1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    spheres.push_back(test::sphere(
+        pos, 0.2e-3, 2.0 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
+  }
+  for (const std::string model : {"timoshenko_beam", "parallel_bond"}) {
+    INFO("bond model " << model);
+    const auto doc = test::bonded_scenario(spheres, 1.2, {{"breakage", true}}, model);
+    auto kept = test::build(doc), not_kept = test::build(doc);
+    kept->keep_bond_loads(true);
+    not_kept->keep_bond_loads(false);  // the test scenario writes frames, so it keeps them
+    REQUIRE(kept->bonds.size() > 600);
+    for (int n = 0; n < 1500; ++n) {
+      kept->step();
+      not_kept->step();
+    }
+    CHECK(kept->breaks.size() > 10);
+    CHECK(kept->breaks.size() == not_kept->breaks.size());
+    CHECK(same_bits(kept->particles.position, not_kept->particles.position));
+    CHECK(same_bits(kept->particles.velocity, not_kept->particles.velocity));
+    CHECK(same_bits(kept->particles.angular_velocity, not_kept->particles.angular_velocity));
+    CHECK(not_kept->bonds.force_on_first.empty());
+    REQUIRE(kept->bonds.force_on_first.size() == kept->bonds.size());
+    // The kept loads are the step's: at least one intact bond carries a load.
+    double largest = 0.0;
+    for (std::size_t b = 0; b < kept->bonds.size(); ++b)
+      if (kept->bonds.intact()[b])
+        largest = std::max(largest, kept->bonds.force_on_first[b].norm());
+    CHECK(largest > 0.0);
+  }
+}
