@@ -74,7 +74,7 @@ struct RandomBonds {
     force = force0;
     torque = torque0;
     const BondLoadTarget target{force.data(), torque.data(), lowest_bond.data()};
-    sums.run(target, first.size(), granule, 1,
+    sums.run(target, first.size(), granule,
              [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
                for (std::size_t b = begin; b < end; ++b)
                  if (adds(b)) writer.add(first[b], second[b], fa[b], ma[b], mb[b]);
@@ -108,8 +108,8 @@ TEST_CASE("Bond loads summed in ranges have the serial loop's bits for any threa
         CHECK(same_bits(torque, torque_serial));
       }
     }
-    // Called from inside a parallel region (a sweep's runs side by side): the inner team has
-    // one thread, which runs every range in turn.
+    // Called from inside a parallel region (a caller that runs models side by side): one range
+    // per call, with the serial bits.
     omp_set_num_threads(3);
     std::vector<std::vector<Vec3>> force(2), torque(2);
 #pragma omp parallel num_threads(2)

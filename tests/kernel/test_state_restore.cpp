@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <pelletdem/error.hpp>
+#include <pelletdem/random.hpp>
 #include <pelletdem/simulation.hpp>
 #include <pelletdem/state_archive.hpp>
 
@@ -93,4 +94,54 @@ TEST_CASE("A restored state whose per-particle bond lists lost an entry is refus
   bytes.erase(bytes.begin() + static_cast<std::ptrdiff_t>(last_entry),
               bytes.begin() + static_cast<std::ptrdiff_t>(last_entry + 8));
   check_refused(doc, bytes, "bond lists are inconsistent");
+}
+
+TEST_CASE("A checkpoint restores exactly whether the saving and the resumed run keep bond loads",
+          "[checkpoint][kernel]") {
+  // A bonded cluster thrown apart (bonds break), saved after 200 steps by a run that keeps the
+  // per-bond loads and by one that does not; each state resumed both ways, 100 steps on, against
+  // the uninterrupted run.
+  Rng rng(12);
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int k = 0; k < 64; ++k) {
+    const Vec3 pos = 0.42e-3 * Vec3(k % 4, (k / 4) % 4, k / 16);
+    spheres.push_back(test::sphere(
+        pos, 0.2e-3, 3.0 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
+  }
+  const nlohmann::json doc = test::bonded_scenario(spheres, 1.2, {{"breakage", true}});
+  auto uninterrupted = test::build(doc);
+  for (int n = 0; n < 300; ++n) uninterrupted->step();
+  const std::vector<Vec3> expected = uninterrupted->particles.position;
+  const auto same = [](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+  };
+  std::vector<std::vector<char>> saved;
+  std::size_t bonds = 0;
+  for (const bool keep : {false, true}) {
+    auto sim = test::build(doc);
+    sim->keep_bond_loads(keep);
+    for (int n = 0; n < 200; ++n) sim->step();
+    bonds = sim->bonds.size();
+    StateWriter out;
+    sim->save_state(out);
+    saved.push_back(out.bytes());
+  }
+  REQUIRE(bonds > 100);
+  CHECK(uninterrupted->breaks.size() > 5);
+  // The kept state carries three vectors a bond more.
+  CHECK(saved[1].size() == saved[0].size() + 3 * sizeof(Vec3) * bonds);
+  for (std::size_t s = 0; s < saved.size(); ++s) {
+    for (const bool keep : {false, true}) {
+      INFO("saved " << (s == 1 ? "with" : "without") << " the loads, resumed "
+                    << (keep ? "keeping" : "not keeping") << " them");
+      auto sim = test::build(doc);
+      sim->keep_bond_loads(keep);
+      StateReader in(saved[s].data(), saved[s].size());
+      sim->restore_state(in);
+      CHECK(sim->bonds.loads_kept() == keep);
+      CHECK(sim->bonds.force_on_first.size() == (keep ? bonds : 0));
+      for (int n = 0; n < 100; ++n) sim->step();
+      CHECK(same(sim->particles.position, expected));
+    }
+  }
 }

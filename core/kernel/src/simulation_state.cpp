@@ -226,8 +226,8 @@ void Simulation::restore_state(StateReader& in) {
       bonds.state.size() % std::max<std::size_t>(n, 1) != 0 ||
       bonds.torque_on_first.size() != kept || bonds.torque_on_second.size() != kept)
     throw StateFormatError("a bond column is out of range");
-  bonds.keep_loads_ = kept == n && n > 0;
-  bonds.keep_loads(keep_bond_loads_);  // this run's choice; zero loads until the next step
+  // This run's choice: restored loads stay; loads the checkpoint lacks are zero until a step.
+  bonds.keep_loads(keep_bond_loads_);
   index_lowest_bonds();
   std::vector<double> model_state;
   in.get(model_state);

@@ -233,7 +233,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   // particles receive the loads in bond order (BondLoadSums), so neither the split nor the
   // thread count changes the results.
   constexpr std::size_t kChunk = 512;
-  load_sums_.run(ctx.loads, bonds.size(), kChunk, kChunk + 1,
+  load_sums_.run(ctx.loads, bonds.size(), kChunk,
                  [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
                    KernelArgs range_args = args;
                    range_args.loads = &writer;

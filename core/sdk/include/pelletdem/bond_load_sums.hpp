@@ -45,23 +45,27 @@ class BondLoadWriter {
       : target_(target), begin_(range_begin), deferred_(deferred) {}
 
   /// The loads of one intact bond between α = i and β = j: force fa and torque ma on α,
-  /// −fa and mb on β (an exact negation).
-  void add(Index i, Index j, const Vec3& fa, const Vec3& ma, const Vec3& mb) {
+  /// −fa and mb on β (an exact negation). Inlined into the bond loops (it runs once a bond).
+  [[gnu::always_inline]] void add(Index i, Index j, const Vec3& fa, const Vec3& ma,
+                                  const Vec3& mb) {
     add_to(i, fa, ma);
     add_to(j, -fa, mb);
   }
 
  private:
-  void add_to(Index p, const Vec3& f, const Vec3& t) {
-    if (target_.lowest_bond[p] >= begin_) {
+  [[gnu::always_inline]] void add_to(Index p, const Vec3& f, const Vec3& t) {
+    if (target_.lowest_bond[p] >= begin_) [[likely]] {
       target_.force[p] += f;
       target_.torque[p] += t;
     } else {
-      deferred_.push_back(DeferredBondLoad{p, f, t});
+      defer(p, f, t);
     }
   }
+  [[gnu::noinline]] void defer(Index p, const Vec3& f, const Vec3& t) {
+    deferred_.push_back(DeferredBondLoad{p, f, t});
+  }
 
-  const BondLoadTarget& target_;
+  BondLoadTarget target_;  // three pointers, by value
   std::size_t begin_;
   std::vector<DeferredBondLoad>& deferred_;
 };
@@ -70,39 +74,38 @@ class BondLoadWriter {
 /// kept-aside lists keep their memory from step to step.
 class BondLoadSums {
  public:
-  /// Calls body(writer, begin, end) for one contiguous range per thread (a single range when
-  /// n < min_parallel), each range a multiple of `granule` bonds but the last; body adds the
-  /// loads of its range's bonds through `writer`, in bond order. Then adds the kept-aside loads.
+  /// Calls body(writer, begin, end) for one contiguous range per thread (one range for a
+  /// single granule, or when called inside a parallel region), each range a multiple of
+  /// `granule` bonds but the last; body adds the loads of its range's bonds through `writer`,
+  /// in bond order. Then adds the kept-aside loads, in range order.
   template <class Body>
-  void run(const BondLoadTarget& target, std::size_t n, std::size_t granule,
-           std::size_t min_parallel, Body&& body) {
+  void run(const BondLoadTarget& target, std::size_t n, std::size_t granule, Body&& body) {
     const std::size_t g = std::max<std::size_t>(granule, 1), granules = (n + g - 1) / g;
-    const auto range = [&](std::size_t r, std::size_t ranges) {
-      return std::min(n, g * (granules * r / ranges));
-    };
-    const auto run_range = [&](std::size_t r, std::size_t ranges) {
-      const std::size_t begin = range(r, ranges), end = range(r + 1, ranges);
+    std::size_t ranges = 1;
+#if defined(_OPENMP)
+    if (granules > 1 && !omp_in_parallel())
+      ranges = std::min(granules, static_cast<std::size_t>(omp_get_max_threads()));
+#endif
+    if (deferred_.size() < ranges) deferred_.resize(ranges);
+    const auto run_range = [&](std::size_t r) {
+      const std::size_t begin = std::min(n, g * (granules * r / ranges));
+      const std::size_t end = std::min(n, g * (granules * (r + 1) / ranges));
       deferred_[r].clear();
       BondLoadWriter writer(target, begin, deferred_[r]);
       if (begin < end) body(writer, begin, end);
     };
-    std::size_t ranges = 1;
-#if defined(_OPENMP)
-    if (n >= min_parallel && granules > 1) {
-      ranges = static_cast<std::size_t>(omp_get_max_threads());
-      ranges = std::min(ranges, granules);
+    if (ranges == 1) {
+      run_range(0);
+      return;  // one range owns every particle: nothing was kept aside
     }
-    if (deferred_.size() < ranges) deferred_.resize(ranges);
-#pragma omp parallel num_threads(static_cast <int>(ranges)) if (ranges > 1)
+#if defined(_OPENMP)
+#pragma omp parallel num_threads(static_cast <int>(ranges))
     {
       // A team smaller than asked for runs the missing ranges on its threads, in turn.
       const auto team = static_cast<std::size_t>(omp_get_num_threads());
       for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r < ranges; r += team)
-        run_range(r, ranges);
+        run_range(r);
     }
-#else
-    if (deferred_.empty()) deferred_.resize(1);
-    run_range(0, 1);
 #endif
     for (std::size_t r = 1; r < ranges; ++r) {
       for (const DeferredBondLoad& d : deferred_[r]) {

@@ -109,7 +109,7 @@ class BondLoop : public BondModel {
     measured_.resize(bonds.size());
     const bool keep = bonds.loads_kept();
     // One range of bonds per thread; each particle receives its loads in bond order.
-    sums_.run(ctx.loads, bonds.size(), 64, 65,
+    sums_.run(ctx.loads, bonds.size(), 64,
               [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
                 for (std::size_t b = begin; b < end; ++b) {
                   if (!intact[b]) continue;

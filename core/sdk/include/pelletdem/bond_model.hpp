@@ -56,8 +56,9 @@ class BondStore {
   std::vector<Index> second;  ///< particle β
   std::vector<double> state;  ///< the model's per-bond state, in the model's own layout
   // Each bond's loads on the particles, at their centres, for output (the bond VTK frames,
-  // checks): empty unless loads_kept(), and then written by the model for every intact bond each
-  // step. The particles' sums never read them. The force on the second particle is
+  // checks): empty unless loads_kept(), and then written by the model each step for every bond
+  // that holds (a model may write any value for the others). The particles' sums never read
+  // them. The force on the second particle is
   // −force_on_first (Newton's third law: a bond is a pair of particles with no load from
   // outside), so it is not stored; the torques differ.
   std::vector<Vec3> force_on_first, torque_on_first, torque_on_second;
@@ -67,7 +68,8 @@ class BondStore {
   /// Room for `n` bonds in every column, so that adding them reallocates nothing.
   void reserve(std::size_t n);
   /// Whether the per-bond loads are kept (three vectors a bond, 72 bytes); keeping them sizes
-  /// the columns (zero until the next step), not keeping them frees them.
+  /// the columns (loads already there stay, new ones are zero until a step), not keeping them
+  /// frees them.
   void keep_loads(bool keep);
   bool loads_kept() const { return keep_loads_; }
   /// 0 once broken; never re-formed. Only the kernel marks breaks.
