@@ -121,6 +121,10 @@ template <BendingMoment kMoment>
   double* const __restrict kept_tfa = a.kept_torque_on_first;
   double* const __restrict kept_tfb = a.kept_torque_on_second;
   const bool keep = kept_ffa != nullptr;
+  double* const __restrict sum_force = a.loads->target().force->data();
+  double* const __restrict sum_torque = a.loads->target().torque->data();
+  const std::uint32_t* const __restrict lowest = a.loads->target().lowest_bond;
+  const std::size_t range_begin = a.loads->range_begin();
   std::uint8_t* const __restrict broke = a.broke_now;
   const double dt = a.dt;
   const double damp = a.damping_per_dt;
@@ -248,22 +252,41 @@ template <BendingMoment kMoment>
       }
     }
 
-    // Pass 3, scalar: the loads into the particles' sums in bond order (two bonds of one vector
-    // may share a particle), and into the kept per-bond loads where the store keeps them.
-    for (std::size_t b = b0; b < b1; ++b) {
-      const std::size_t k = b - b0;
-      const Vec3 fa(scratch[0][k], scratch[1][k], scratch[2][k]);
-      const Vec3 ma(scratch[3][k], scratch[4][k], scratch[5][k]);
-      const Vec3 mb(scratch[6][k], scratch[7][k], scratch[8][k]);
-      if (keep) {
+    for (std::size_t b = b0; b < b1; ++b) broke[b] = static_cast<std::uint8_t>(broke_block[b - b0]);
+    if (keep) {
+      for (std::size_t b = b0; b < b1; ++b) {
         for (int c = 0; c < 3; ++c) {
-          kept_ffa[3 * b + c] = fa[c];
-          kept_tfa[3 * b + c] = ma[c];
-          kept_tfb[3 * b + c] = mb[c];
+          kept_ffa[3 * b + c] = scratch[c][b - b0];
+          kept_tfa[3 * b + c] = scratch[3 + c][b - b0];
+          kept_tfb[3 * b + c] = scratch[6 + c][b - b0];
         }
       }
-      broke[b] = static_cast<std::uint8_t>(broke_block[k]);
-      if (live_block[k] != 0 && broke_block[k] == 0) a.loads->add(first[b], second[b], fa, ma, mb);
+    }
+    // Pass 3, scalar: the loads of the bonds that hold into the particles' sums in bond order
+    // (two bonds of one vector may share a particle), as BondLoadWriter::add does, with plain
+    // double stores through restrict pointers so that nothing is reloaded between bonds.
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::size_t k = b - b0;
+      if (live_block[k] == 0 || broke_block[k] != 0) continue;
+      const Index i = first[b], j = second[b];
+      if (lowest[i] >= range_begin) [[likely]] {
+        for (int c = 0; c < 3; ++c) {
+          sum_force[3 * i + c] += scratch[c][k];
+          sum_torque[3 * i + c] += scratch[3 + c][k];
+        }
+      } else {
+        a.loads->defer(i, Vec3(scratch[0][k], scratch[1][k], scratch[2][k]),
+                       Vec3(scratch[3][k], scratch[4][k], scratch[5][k]));
+      }
+      if (lowest[j] >= range_begin) [[likely]] {
+        for (int c = 0; c < 3; ++c) {
+          sum_force[3 * j + c] -= scratch[c][k];  // + (−F): the same bits
+          sum_torque[3 * j + c] += scratch[6 + c][k];
+        }
+      } else {
+        a.loads->defer(j, -Vec3(scratch[0][k], scratch[1][k], scratch[2][k]),
+                       Vec3(scratch[6][k], scratch[7][k], scratch[8][k]));
+      }
     }
   }
 }

@@ -52,6 +52,14 @@ class BondLoadWriter {
     add_to(j, -fa, mb);
   }
 
+  // For a vectorised kernel that adds in place itself (with its own restrict pointers):
+  // whether this range adds particle p's loads in place, and else keeping them aside.
+  const BondLoadTarget& target() const { return target_; }
+  std::size_t range_begin() const { return begin_; }
+  [[gnu::noinline]] void defer(Index p, const Vec3& f, const Vec3& t) {
+    deferred_.push_back(DeferredBondLoad{p, f, t});
+  }
+
  private:
   [[gnu::always_inline]] void add_to(Index p, const Vec3& f, const Vec3& t) {
     if (target_.lowest_bond[p] >= begin_) [[likely]] {
@@ -60,9 +68,6 @@ class BondLoadWriter {
     } else {
       defer(p, f, t);
     }
-  }
-  [[gnu::noinline]] void defer(Index p, const Vec3& f, const Vec3& t) {
-    deferred_.push_back(DeferredBondLoad{p, f, t});
   }
 
   BondLoadTarget target_;  // three pointers, by value
