@@ -268,14 +268,14 @@ template <BendingMoment kMoment>
     for (std::size_t b = b0; b < b1; ++b) {
       const std::size_t k = b - b0;
       if (live_block[k] == 0 || broke_block[k] != 0) continue;
-      const Index i = first[b], j = second[b];
+      const std::size_t i = first[b], j = second[b];
       if (lowest[i] >= range_begin) [[likely]] {
         for (int c = 0; c < 3; ++c) {
           sum_force[3 * i + c] += scratch[c][k];
           sum_torque[3 * i + c] += scratch[3 + c][k];
         }
       } else {
-        a.loads->defer(i, Vec3(scratch[0][k], scratch[1][k], scratch[2][k]),
+        a.loads->defer(first[b], Vec3(scratch[0][k], scratch[1][k], scratch[2][k]),
                        Vec3(scratch[3][k], scratch[4][k], scratch[5][k]));
       }
       if (lowest[j] >= range_begin) [[likely]] {
@@ -284,7 +284,7 @@ template <BendingMoment kMoment>
           sum_torque[3 * j + c] += scratch[6 + c][k];
         }
       } else {
-        a.loads->defer(j, -Vec3(scratch[0][k], scratch[1][k], scratch[2][k]),
+        a.loads->defer(second[b], -Vec3(scratch[0][k], scratch[1][k], scratch[2][k]),
                        Vec3(scratch[6][k], scratch[7][k], scratch[8][k]));
       }
     }

@@ -47,7 +47,7 @@ struct KernelArgs {
   double* kept_torque_on_first;
   double* kept_torque_on_second;
   /// Where the loads of the intact bonds that do not break go: the particles' sums, in bond
-  /// order (set per range of bonds).
+  /// order (set per range of bonds; never null, update_bonds reads it on entry).
   BondLoadWriter* loads;
   std::uint8_t* broke_now;  ///< BreakMode flags of the bonds that break in this step
   BeamMaterial material;    ///< E_b, ν_b, f_s of the stiffnesses

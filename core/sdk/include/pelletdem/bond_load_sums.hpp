@@ -11,6 +11,7 @@
 /// load slot of its own. With the particles in spatial order, few loads are kept aside (those
 /// of the particles whose bonds straddle a range boundary).
 #include <algorithm>
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -52,11 +53,14 @@ class BondLoadWriter {
     add_to(j, -fa, mb);
   }
 
-  // For a vectorised kernel that adds in place itself (with its own restrict pointers):
-  // whether this range adds particle p's loads in place, and else keeping them aside.
+  // For a kernel that adds in place itself, through its own restrict pointers (the beam
+  // kernel's third pass, which follows add_to below: keep the two alike). A particle p is added
+  // in place iff target().lowest_bond[p] >= range_begin(); defer() is for the others only
+  // (deferring an owned particle would break its bond order).
   const BondLoadTarget& target() const { return target_; }
   std::size_t range_begin() const { return begin_; }
   [[gnu::noinline]] void defer(Index p, const Vec3& f, const Vec3& t) {
+    assert(target_.lowest_bond[p] < begin_);
     deferred_.push_back(DeferredBondLoad{p, f, t});
   }
 
