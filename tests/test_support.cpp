@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "test_support.hpp"
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <pelletdem/error.hpp>
+#include <system_error>
+#include <vector>
 
 namespace pelletdem::test {
 
@@ -71,6 +76,28 @@ void add_steel_plates(nlohmann::json& doc) {
 std::unique_ptr<Simulation> build(const nlohmann::json& doc) {
   auto scenario = load_scenario(doc, ".", builtin_registry());
   return build_simulation(scenario, builtin_registry());
+}
+
+namespace {
+std::vector<std::filesystem::path>& scratch_dirs() {
+  static std::vector<std::filesystem::path> dirs;
+  return dirs;
+}
+}  // namespace
+
+std::filesystem::path scratch_dir(const std::string& name) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  if (scratch_dirs().empty() && std::getenv("PELLETDEM_KEEP_TEST_DIRS") == nullptr) {
+    // Removed when the test process ends, so runs do not pile up copies under /tmp
+    // (PELLETDEM_KEEP_TEST_DIRS=1 keeps them for a look at a failure).
+    std::atexit([] {
+      std::error_code ignored;
+      for (const auto& d : scratch_dirs()) std::filesystem::remove_all(d, ignored);
+    });
+  }
+  scratch_dirs().push_back(dir);
+  return dir;
 }
 
 std::string input_error_pointer(const std::function<void()>& f) {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <filesystem>
 #include <functional>
 /// Shared helpers for the tests: a registry with the built-in plugins and a
 /// minimal valid scenario document to modify.
@@ -47,6 +48,11 @@ void add_steel_plates(nlohmann::json& doc);
 
 /// Validates and builds a simulation from a document.
 std::unique_ptr<Simulation> build(const nlohmann::json& doc);
+
+/// A directory path in the system's temporary directory, `name` with this process's id
+/// appended, so that two test runs at once (a release and a sanitizer build) do not share it;
+/// removed when the process ends unless PELLETDEM_KEEP_TEST_DIRS is set.
+std::filesystem::path scratch_dir(const std::string& name);
 
 /// The pointer of the InputError that `f` throws, or "<no error>".
 std::string input_error_pointer(const std::function<void()>& f);

@@ -101,7 +101,7 @@ TEST_CASE("A bonded run writes breaks.csv, the bond network and bond counts", "[
   auto run = build_run(scenario, test::builtin_registry());
   auto& sim = run.simulation;
   RunOptions options;
-  options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_bond_outputs";
+  options.out_dir = test::scratch_dir("pelletdem_bond_outputs");
   options.quiet = true;
   std::filesystem::remove_all(options.out_dir);
   const auto summary = run_simulation(scenario, run, options);

@@ -84,7 +84,7 @@ std::string resume_error(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("a run interrupted half-way and resumed equals the uninterrupted run", "[checkpoint]") {
-  const fs::path root = fs::temp_directory_path() / "pelletdem_checkpoint";
+  const fs::path root = pelletdem::test::scratch_dir("pelletdem_checkpoint");
   fs::remove_all(root);
   const Json straight = run_in(root / "straight", pellet());
   REQUIRE(straight["status"] == "failure");
@@ -125,7 +125,7 @@ TEST_CASE("a run interrupted half-way and resumed equals the uninterrupted run",
 
 TEST_CASE("a checkpoint that does not belong to the run is refused with its reason",
           "[checkpoint]") {
-  const fs::path root = fs::temp_directory_path() / "pelletdem_checkpoint_refused";
+  const fs::path root = pelletdem::test::scratch_dir("pelletdem_checkpoint_refused");
   fs::remove_all(root);
   const fs::path dir = root / "run";
   (void)run_in(dir, pellet(), 2000);
@@ -165,7 +165,7 @@ TEST_CASE("a checkpoint that does not belong to the run is refused with its reas
 }
 
 TEST_CASE("periodic checkpoints are whole files and resume like the last one", "[checkpoint]") {
-  const fs::path root = fs::temp_directory_path() / "pelletdem_checkpoint_periodic";
+  const fs::path root = pelletdem::test::scratch_dir("pelletdem_checkpoint_periodic");
   fs::remove_all(root);
   auto& registry = pelletdem::test::builtin_registry();
   const auto scenario = pelletdem::load_scenario(pellet(), kFixtures, registry);
@@ -191,7 +191,7 @@ TEST_CASE("Thinned outputs resume exactly: bonds formed late and a geometry name
           "[checkpoint][output]") {
   // Bonds that form after the first frames start their series late; it must thin in step with
   // the particles'. A geometry named across two lines makes a two-line forces.csv header.
-  const fs::path root = fs::temp_directory_path() / "pelletdem_checkpoint_thinned";
+  const fs::path root = pelletdem::test::scratch_dir("pelletdem_checkpoint_thinned");
   fs::remove_all(root);
   Json doc = pellet();
   doc["output"] = {{"vtk_frames", 6}, {"force_samples", 30}};

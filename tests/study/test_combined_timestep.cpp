@@ -26,7 +26,7 @@ Json run_with_step(const Json& time_step, const std::string& name) {
   const auto scenario = pelletdem::load_scenario(doc, kFixtures, registry);
   auto run = pelletdem::build_run(scenario, registry);
   pelletdem::RunOptions options;
-  options.out_dir = fs::temp_directory_path() / ("pelletdem_combined_dt_" + name);
+  options.out_dir = pelletdem::test::scratch_dir("pelletdem_combined_dt_" + name);
   options.quiet = true;
   options.overwrite = true;
   try {

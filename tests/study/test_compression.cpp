@@ -91,7 +91,7 @@ TEST_CASE("T18 bonded cubic block: modulus through the whole pipeline", "[compre
   auto scenario = load_scenario(cubic_block(n, m, false), ".", test::builtin_registry());
   auto run = build_run(scenario, test::builtin_registry());
   RunOptions options;
-  options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_t18";
+  options.out_dir = test::scratch_dir("pelletdem_t18");
   options.quiet = true;
   options.overwrite = true;  // the test's own earlier run
   const auto summary = run_simulation(scenario, run, options);
@@ -152,7 +152,7 @@ TEST_CASE("A short uniaxial compression fails, stops on the force drop and write
   auto scenario = load_scenario(small_pellet(), ".", test::builtin_registry());
   auto run = build_run(scenario, test::builtin_registry());
   RunOptions options;
-  options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_short_uniaxial";
+  options.out_dir = test::scratch_dir("pelletdem_short_uniaxial");
   options.quiet = true;
   std::filesystem::remove_all(options.out_dir);
   const auto summary = run_simulation(scenario, run, options);
@@ -191,7 +191,7 @@ TEST_CASE("A compression that fails early still writes the frames and force rows
   auto run = build_run(scenario, test::builtin_registry());
   const double bound_steps = planned_run_steps(scenario, run);
   RunOptions options;
-  options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_cadence_uniaxial";
+  options.out_dir = test::scratch_dir("pelletdem_cadence_uniaxial");
   options.quiet = true;
   options.overwrite = true;
   options.progress_interval_s = 1e-3;  // progress.json at nearly every check (every 256 steps)
@@ -257,8 +257,7 @@ TEST_CASE("Halving the time step changes the peak stress by less than 1 %",
     auto& sim = run.simulation;
     if (!halving) dt_auto = sim->dt;
     RunOptions options;
-    options.out_dir = std::filesystem::temp_directory_path() /
-                      ("pelletdem_dt_halving_" + std::to_string(halving));
+    options.out_dir = test::scratch_dir("pelletdem_dt_halving_" + std::to_string(halving));
     options.quiet = true;
     options.overwrite = true;
     peaks.push_back(run_simulation(scenario, run, options)["peak_stress_Pa"].get<double>());

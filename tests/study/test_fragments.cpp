@@ -131,7 +131,7 @@ TEST_CASE("every run reports its fragments; a compressed pellet's damage matches
   const auto scenario = pelletdem::load_scenario(doc, fixtures, registry);
   auto run = pelletdem::build_run(scenario, registry);
   pelletdem::RunOptions options;
-  options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_fragments_run";
+  options.out_dir = pelletdem::test::scratch_dir("pelletdem_fragments_run");
   options.quiet = true;
   options.overwrite = true;
   const auto summary = pelletdem::run_simulation(scenario, run, options);

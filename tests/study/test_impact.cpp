@@ -26,7 +26,7 @@ nlohmann::json run_impact(const nlohmann::json& doc, const std::string& name) {
   auto scenario = load_scenario(doc, ".", test::builtin_registry());
   auto run = build_run(scenario, test::builtin_registry());
   RunOptions options;
-  options.out_dir = std::filesystem::temp_directory_path() / ("pelletdem_impact_" + name);
+  options.out_dir = test::scratch_dir("pelletdem_impact_" + name);
   options.quiet = true;
   options.overwrite = true;
   return run_simulation(scenario, run, options);
@@ -117,7 +117,7 @@ TEST_CASE("Impact: an unbreakable block conserves momentum and takes the plate's
   CHECK((sim.linear_momentum() - mass * 2.0 * d).norm() < 1e-12 * mass * 2.0);
 
   RunOptions options;
-  options.out_dir = std::filesystem::temp_directory_path() / "pelletdem_impact_block";
+  options.out_dir = test::scratch_dir("pelletdem_impact_block");
   options.quiet = true;
   options.overwrite = true;
   const auto s = run_simulation(scenario, run, options);

@@ -10,13 +10,15 @@
 #include <pelletdem/stress_strain_plot.hpp>
 #include <sstream>
 
+#include "test_support.hpp"
+
 using namespace pelletdem;
 namespace fs = std::filesystem;
 
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("pelletdem_plot_" + name);
+  const fs::path dir = test::scratch_dir("pelletdem_plot_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

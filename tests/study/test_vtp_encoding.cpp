@@ -12,6 +12,8 @@
 #include <pelletdem/vtp_file.hpp>
 #include <sstream>
 
+#include "test_support.hpp"
+
 using namespace pelletdem;
 namespace fs = std::filesystem;
 
@@ -52,7 +54,7 @@ TEST_CASE("Base64 round trips and refuses what is not base64", "[vtk]") {
 }
 
 TEST_CASE("A particle frame reads back the same in ascii, binary and base64", "[vtk]") {
-  const fs::path dir = fs::temp_directory_path() / "pelletdem_vtp_encoding";
+  const fs::path dir = test::scratch_dir("pelletdem_vtp_encoding");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const ParticleStore p = three_spheres();
