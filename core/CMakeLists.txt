@@ -64,6 +64,7 @@ pelletdem_layer(pelletdem_kernel_objects
   kernel/src/bond_creation.cpp
   kernel/src/integrator.cpp
   kernel/src/neighbor_list.cpp
+  kernel/src/plate_detection.cpp
   kernel/src/simulation.cpp
   kernel/src/simulation_state.cpp
   kernel/src/spatial_order.cpp

@@ -13,6 +13,7 @@
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
 #include "pelletdem/integrator.hpp"
+#include "pelletdem/plate_detection.hpp"
 
 namespace pelletdem {
 namespace {
@@ -383,17 +384,34 @@ void Simulation::gather_pairs() {
 
 void Simulation::gather_walls() {
   walls_.clear();
-  for (std::size_t w = 0; w < geometry.size(); ++w) {
+  // Removed debris meets nothing again, not even an infinite plane sweeping past it: the plates
+  // skip it, and it is dropped from what other shapes report.
+  const std::vector<std::uint8_t> none;
+  const auto& skip = removed_ > 0 ? removed_flag_ : none;
+  std::vector<const Plane*> run;  // consecutive planes, detected together over the threads
+  for (std::size_t w = 0; w < geometry.size();) {
+    run.clear();
+    const std::size_t first = w;
+    while (w < geometry.size() && geometry[w].plane() != nullptr)
+      run.push_back(geometry[w++].plane());
+    if (!run.empty()) {
+      detect_plates(particles, run, static_cast<Index>(first), skip, walls_);
+      continue;
+    }
+    const std::size_t before = walls_.size();
     geometry[w].detect(particles, static_cast<Index>(w), walls_);
+    if (removed_ > 0 && walls_.size() > before) walls_.drop_particles(removed_flag_);
+    ++w;
   }
-  // Removed debris meets nothing again, not even an infinite plane sweeping past it.
-  if (removed_ > 0) walls_.drop_particles(removed_flag_);
+  const auto contacts = static_cast<std::ptrdiff_t>(walls_.size());
   walls_.tangential_spring.resize(walls_.size());
   walls_.rolling_spring.resize(walls_.size());
   // A contact that was there at the last evaluation continues with its history; a new one
   // starts from zero. (A geometry reports each touching particle once; should a plugin report
   // one twice, both entries continue from its history, and the later one's is kept.)
-  for (std::size_t k = 0; k < walls_.size(); ++k) {
+#pragma omp parallel for schedule(static) if (contacts > 1024)
+  for (std::ptrdiff_t kk = 0; kk < contacts; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
     const GeometryEntry& g = geometry[walls_.wall[k]];
     const Index p = walls_.particle[k];
     const auto& touched = g.history_particle;

@@ -32,6 +32,7 @@ class PlanePlugin final : public Geometry {
   void detect(const ParticleStore& p, Index wall_index, WallContactBatch& out) const override {
     plane_.detect(p, wall_index, out);
   }
+  const Plane* as_plane() const override { return &plane_; }
   void advance(double dt) override { plane_.advance(dt); }
   Vec3 anchor() const override { return plane_.point; }
   std::vector<double> save_state() const override {
