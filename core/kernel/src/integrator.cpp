@@ -36,18 +36,18 @@ void kick(ParticleStore& p, double dt) {
 }
 
 void kick_drift(ParticleStore& p, double dt) {
-  kick(p, dt);
+  // The kick and the drift in one pass (one parallel region): per particle the same operations
+  // as a kick over all particles followed by a drift.
+  const double half = 0.5 * dt;
   const auto n = static_cast<std::ptrdiff_t>(p.size());
-  if (p.tracks_orientation()) {
+  const bool orientation = p.tracks_orientation();
 #pragma omp parallel for schedule(static) if (n > 2048)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      p.position[i] += dt * p.velocity[i];
-      rotate(p.orientation[i], p.angular_velocity[i], dt);
-    }
-    return;
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    p.velocity[i] += (half * p.inv_mass[i]) * p.force[i];
+    p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
+    p.position[i] += dt * p.velocity[i];
+    if (orientation) rotate(p.orientation[i], p.angular_velocity[i], dt);
   }
-#pragma omp parallel for schedule(static) if (n > 2048)
-  for (std::ptrdiff_t i = 0; i < n; ++i) p.position[i] += dt * p.velocity[i];
 }
 
 }  // namespace pelletdem

@@ -436,8 +436,21 @@ void Simulation::scatter() {
   const auto& fo = neighbors.first_offset;
   const auto& so = neighbors.second_offset;
   const auto& as_second = neighbors.as_second;
-#pragma omp parallel for schedule(static) if (indexed > 2048)
-  for (std::ptrdiff_t pi = 0; pi < indexed; ++pi) {
+  const bool few = 8 * static_cast<std::ptrdiff_t>(pairs_.size()) < indexed;
+  if (few) {
+    // Few contacts a particle (a bonded pellet): a serial loop over the batch, which is in slot
+    // order, adds each particle's loads in the same order as the merge below.
+    for (std::size_t c = 0; c < pairs_.size(); ++c) {
+      const Index i = pairs_.first[c], j = pairs_.second[c];
+      f[i] += pairs_.force_on_first[c];
+      t[i] += pairs_.torque_on_first[c];
+      f[j] -= pairs_.force_on_first[c];
+      t[j] += pairs_.torque_on_second[c];
+    }
+  }
+  const std::ptrdiff_t merged = few ? 0 : indexed;  // the particles the merge visits
+#pragma omp parallel for schedule(static) if (merged > 2048)
+  for (std::ptrdiff_t pi = 0; pi < merged; ++pi) {
     const auto p = static_cast<std::size_t>(pi);
     std::size_t a = fo[p], b = so[p];
     const std::size_t a_end = fo[p + 1], b_end = so[p + 1];

@@ -153,25 +153,60 @@ void HertzMindlin::evaluate(const ContactContext& ctx, PairContactBatch& pairs,
 void HertzMindlin::apply_cdt(const ContactContext& ctx, PairContactBatch& pairs,
                              WallContactBatch& walls) {
   const ParticleStore& p = ctx.particles;
-  const auto n_particles = static_cast<std::ptrdiff_t>(p.size());
-  cdt_spin_.resize(p.size());
-#pragma omp parallel for schedule(static) if (n_particles > 4096)
-  for (std::ptrdiff_t ii = 0; ii < n_particles; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    cdt_spin_[i] = p.angular_velocity[i].norm();
-  }
-  // Per-particle scale: the torques of all contacts together stop a rotation at most.
-  cdt_scale_.assign(p.size(), 1.0);
-  if (params_.limit_rolling_torque && ctx.step_dt > 0.0) {
-    cdt_demand_.assign(p.size(), 0.0);  // Σ μ_r F_n R over the particle's contacts, N·m
-    for (std::size_t k = 0; k < pairs.size(); ++k) {  // serial: a fixed summation order
+  const std::size_t n = p.size();
+  const bool limit = params_.limit_rolling_torque && ctx.step_dt > 0.0;
+  cdt_spin_.resize(n);
+  cdt_scale_.resize(n);
+  if (cdt_demand_.size() != n) cdt_demand_.assign(n, 0.0);  // all zero between calls
+  // Σ μ_r F_n R over each particle's contacts, N·m: serial, a fixed summation order.
+  const auto add_demand = [&] {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
       cdt_demand_[pairs.first[k]] += cdt_first_[k];
       cdt_demand_[pairs.second[k]] += cdt_second_[k];
     }
     for (std::size_t k = 0; k < walls.size(); ++k) cdt_demand_[walls.particle[k]] += cdt_wall_[k];
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const double stop = p.inertia[i] * cdt_spin_[i] / ctx.step_dt;
-      if (cdt_demand_[i] > stop) cdt_scale_[i] = stop / cdt_demand_[i];
+  };
+  // Per-particle scale: the torques of all contacts together stop a rotation at most.
+  const auto scale_of = [&](std::size_t i) {
+    const double stop = p.inertia[i] * cdt_spin_[i] / ctx.step_dt;
+    return cdt_demand_[i] > stop ? stop / cdt_demand_[i] : 1.0;
+  };
+  // |ω| and the scale are read for the contacts' particles only. With few contacts a particle
+  // (a bonded pellet: its bonded pairs are no contacts) they are formed for those alone, in
+  // passes over the contacts; with many (a bed), over all particles in parallel. The same values
+  // either way.
+  if (8 * (2 * pairs.size() + walls.size()) < n) {
+    const auto each_particle = [&](const auto& f) {
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        f(pairs.first[k]);
+        f(pairs.second[k]);
+      }
+      for (std::size_t k = 0; k < walls.size(); ++k) f(walls.particle[k]);
+    };
+    each_particle([&](Index i) { cdt_spin_[i] = p.angular_velocity[i].norm(); });
+    if (limit) {
+      add_demand();
+      each_particle([&](Index i) { cdt_scale_[i] = scale_of(i); });
+      each_particle([&](Index i) { cdt_demand_[i] = 0.0; });
+    } else {
+      each_particle([&](Index i) { cdt_scale_[i] = 1.0; });
+    }
+  } else {
+    const auto count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (count > 4096)
+    for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      cdt_spin_[i] = p.angular_velocity[i].norm();
+      cdt_scale_[i] = 1.0;
+    }
+    if (limit) {
+      add_demand();
+#pragma omp parallel for schedule(static) if (count > 4096)
+      for (std::ptrdiff_t ii = 0; ii < count; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        cdt_scale_[i] = scale_of(i);
+        cdt_demand_[i] = 0.0;
+      }
     }
   }
   if (pairs.size() > 0) add_cdt_pairs(ctx, pairs);
