@@ -108,3 +108,50 @@ TEST_CASE("Neighbour list asks for a rebuild when any one particle moves half th
     p.position[who] = kept;
   }
 }
+
+TEST_CASE("Inserting pairs a list excluded gives the rebuilt list, histories kept", "[neighbor]") {
+  auto p = random_cloud(1500, 5);
+  NeighborList full;
+  full.set_skin(0.1e-3);
+  full.rebuild(p, {});
+  REQUIRE(full.size() > 100);
+  // Exclude every seventh pair, as bonds exclude theirs, and give each listed pair a history.
+  std::vector<std::uint64_t> excluded;
+  for (std::size_t k = 0; k < full.size(); k += 7)
+    excluded.push_back(NeighborList::key(full.first[k], full.second[k]));
+  NeighborList list;
+  list.set_skin(0.1e-3);
+  list.rebuild(p, excluded);
+  REQUIRE(list.size() + excluded.size() == full.size());
+  for (std::size_t k = 0; k < list.size(); ++k)
+    list.tangential_spring[k] = Vec3(static_cast<double>(k), 1.0, 2.0);
+  const std::vector<Vec3> springs = list.tangential_spring;
+  const std::vector<Index> before_first = list.first, before_second = list.second;
+  // The excluded pairs "break", given in any order, one twice, and one pair already listed.
+  std::vector<std::uint64_t> broken(excluded.rbegin(), excluded.rend());
+  broken.push_back(excluded.front());
+  broken.push_back(NeighborList::key(list.first[3], list.second[3]));
+  list.insert(broken);
+  REQUIRE(list.size() == full.size());
+  CHECK(list.first == full.first);
+  CHECK(list.second == full.second);
+  CHECK(list.rebuild_count() == 1);  // no rebuild
+  // The old pairs keep their histories; the added ones start from zero.
+  std::size_t old_k = 0, added = 0;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    if (old_k < before_first.size() && list.first[k] == before_first[old_k] &&
+        list.second[k] == before_second[old_k]) {
+      CHECK(list.tangential_spring[k] == springs[old_k]);
+      ++old_k;
+    } else {
+      CHECK(list.tangential_spring[k] == Vec3::Zero());
+      ++added;
+    }
+  }
+  CHECK(added == excluded.size());
+  // The per-particle index is that of the rebuilt list.
+  full.index_particles(p.size());
+  CHECK(list.first_offset == full.first_offset);
+  CHECK(list.second_offset == full.second_offset);
+  CHECK(list.as_second == full.as_second);
+}

@@ -119,6 +119,44 @@ void NeighborList::rebuild(const ParticleStore& p, const std::vector<std::uint64
   index_particles(n);
 }
 
+void NeighborList::insert(std::vector<std::uint64_t> keys) {
+  if (reference_position_.empty()) return;  // a rebuild comes first
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  const std::size_t old_size = first.size();
+  std::vector<Index> new_first, new_second;
+  std::vector<Vec3> new_spring, new_rolling;
+  new_first.reserve(old_size + keys.size());
+  new_second.reserve(old_size + keys.size());
+  new_spring.reserve(old_size + keys.size());
+  new_rolling.reserve(old_size + keys.size());
+  std::size_t k = 0;
+  for (const std::uint64_t add : keys) {
+    for (; k < old_size && key(first[k], second[k]) < add; ++k) {
+      new_first.push_back(first[k]);
+      new_second.push_back(second[k]);
+      new_spring.push_back(tangential_spring[k]);
+      new_rolling.push_back(rolling_spring[k]);
+    }
+    if (k < old_size && key(first[k], second[k]) == add) continue;  // already listed
+    new_first.push_back(static_cast<Index>(add >> 32));
+    new_second.push_back(static_cast<Index>(add & 0xffffffffu));
+    new_spring.push_back(Vec3::Zero());
+    new_rolling.push_back(Vec3::Zero());
+  }
+  for (; k < old_size; ++k) {
+    new_first.push_back(first[k]);
+    new_second.push_back(second[k]);
+    new_spring.push_back(tangential_spring[k]);
+    new_rolling.push_back(rolling_spring[k]);
+  }
+  first = std::move(new_first);
+  second = std::move(new_second);
+  tangential_spring = std::move(new_spring);
+  rolling_spring = std::move(new_rolling);
+  index_particles(first_offset.empty() ? 0 : first_offset.size() - 1);
+}
+
 void NeighborList::index_particles(std::size_t particles) {
   const std::size_t pairs = first.size();
   for (std::size_t k = 0; k < pairs; ++k) {

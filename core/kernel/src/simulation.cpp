@@ -234,6 +234,7 @@ void Simulation::compute_bonds(double history_dt) {
                          std::to_string(e.bond) + ", modes " + std::to_string(e.modes) + ")");
     }
   }
+  std::vector<std::uint64_t> unbonded;  // pairs that become ordinary contact pairs
   for (const BreakEvent& e : new_breaks_) {
     const Index i = bonds.first[e.bond], j = bonds.second[e.bond];
     breaks.push_back(BreakRecord{e, time_ + history_dt, steps_ + (history_dt > 0.0 ? 1 : 0),
@@ -243,8 +244,10 @@ void Simulation::compute_bonds(double history_dt) {
     const auto key = NeighborList::key(std::min(i, j), std::max(i, j));
     const auto it = std::lower_bound(excluded_pairs_.begin(), excluded_pairs_.end(), key);
     if (it != excluded_pairs_.end() && *it == key) excluded_pairs_.erase(it);
+    unbonded.push_back(key);
   }
-  if (!new_breaks_.empty()) neighbors.invalidate();
+  // The neighbour list lacks them (it excluded bonded pairs): added, not rebuilt.
+  if (!unbonded.empty()) neighbors.insert(std::move(unbonded));
 }
 
 void Simulation::index_lowest_bonds() {

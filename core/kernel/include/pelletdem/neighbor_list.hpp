@@ -27,6 +27,11 @@ class NeighborList {
   void invalidate() { reference_position_.clear(); }
   /// True if some particle moved more than half the skin since the last build.
   bool needs_rebuild(const ParticleStore& particles) const;
+  /// Adds the pairs of `keys` (i < j; e.g. bonds that just broke, which the list excluded) that
+  /// it lacks, with fresh history, keeping it sorted and indexed; a pair already in it is left
+  /// alone. Instead of a rebuild: the list stays a superset of the pairs within reach, and the
+  /// contacts found from it (the touching pairs, in key order) are those a rebuild would give.
+  void insert(std::vector<std::uint64_t> keys);
   /// Rebuilds from a cell list; pairs whose key is in `excluded` (sorted keys, e.g. bonded pairs)
   /// are skipped.
   void rebuild(const ParticleStore& particles, const std::vector<std::uint64_t>& excluded);
