@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
-// The kernel's plate detection over the threads (pelletdem/plate_detection.hpp) appends what
-// Plane::detect appends for each plate in turn, bit for bit and in the same order, on any thread
-// count, skipping removed particles as a drop afterwards would.
+// Plane contacts from candidate lists (pelletdem/plate_detection.hpp) are those Plane::detect
+// appends, bit for bit and in the same order, step after step while particles and plates move
+// and the candidates are reused between neighbour-list rebuilds; the candidate search gives the
+// same list on any thread count.
 #include <omp.h>
 
 #include <catch2/catch.hpp>
 #include <cstring>
+#include <pelletdem/neighbor_list.hpp>
 #include <pelletdem/plate_detection.hpp>
 #include <pelletdem/random.hpp>
 
@@ -18,52 +20,83 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
-void require_same(const WallContactBatch& a, const WallContactBatch& b) {
-  REQUIRE(a.size() == b.size());
-  CHECK(a.particle == b.particle);
-  CHECK(a.wall == b.wall);
-  CHECK(same_bits(a.normal, b.normal));
-  CHECK(same_bits(a.overlap, b.overlap));
-  CHECK(same_bits(a.wall_velocity, b.wall_velocity));
+bool same(const WallContactBatch& a, const WallContactBatch& b) {
+  return a.particle == b.particle && a.wall == b.wall && same_bits(a.normal, b.normal) &&
+         same_bits(a.overlap, b.overlap) && same_bits(a.wall_velocity, b.wall_velocity);
 }
 
-}  // namespace
-
-TEST_CASE("Plate detection over the threads equals Plane::detect plate by plate",
-          "[kernel][geometry]") {
-  // 5 000 spheres in a 10 mm box (several chunks of 1 024 and a partial one), three tilted,
-  // moving planes that each cut part of the box, a wall before them that is not one of them.
-  Rng rng(11);
+ParticleStore random_box(std::size_t n, std::uint64_t seed) {
+  Rng rng(seed);
   ParticleStore p;
-  for (int i = 0; i < 5000; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     ParticleInit init;
     init.position = Vec3(rng.uniform(0, 0.01), rng.uniform(0, 0.01), rng.uniform(0, 0.01));
     init.radius = rng.uniform(2e-4, 4e-4);
     p.add(init, 1000.0);
   }
-  std::vector<Plane> planes(3);
-  planes[0] = {Vec3(0.0, 0.0, 0.002), Vec3(0.1, 0.0, 1.0).normalized(), Vec3(0, 0, 0.01)};
-  planes[1] = {Vec3(0.008, 0.0, 0.0), Vec3(-1.0, 0.2, 0.1).normalized(), Vec3(-0.01, 0, 0)};
-  planes[2] = {Vec3(0.0, 0.005, 0.0), Vec3(0.0, 1.0, 0.0), Vec3::Zero()};
-  const std::vector<const Plane*> run{&planes[0], &planes[1], &planes[2]};
-  std::vector<std::uint8_t> removed(p.size(), 0);
-  for (std::size_t i = 0; i < removed.size(); i += 7) removed[i] = 1;
+  return p;
+}
 
-  for (const bool skip : {false, true}) {
-    WallContactBatch serial;
-    serial.push(17, 0, Vec3::UnitX(), 1e-5, Vec3::Zero());  // an earlier wall's contact
-    for (std::size_t q = 0; q < planes.size(); ++q)
-      planes[q].detect(p, static_cast<Index>(q + 1), serial);
-    if (skip) serial.drop_particles(removed);
-    REQUIRE(serial.size() > 500);  // every plate touches many spheres
-    for (const int threads : {1, 2, 3}) {
-      INFO("skip " << skip << ", " << threads << " threads");
-      omp_set_num_threads(threads);
-      WallContactBatch batch;
-      batch.push(17, 0, Vec3::UnitX(), 1e-5, Vec3::Zero());
-      detect_plates(p, run, 1, skip ? removed : std::vector<std::uint8_t>{}, batch);
-      require_same(batch, serial);
-    }
+}  // namespace
+
+TEST_CASE("The plate candidate search is the same on any thread count", "[kernel][geometry]") {
+  const ParticleStore p = random_box(5000, 3);  // several chunks of 1 024 and a partial one
+  const Plane plate{Vec3(0.0, 0.0, 0.002), Vec3(0.1, 0.0, 1.0).normalized(), Vec3::Zero()};
+  omp_set_num_threads(1);
+  const std::vector<Index> serial = plate_candidates(p, plate, 1e-4);
+  REQUIRE(serial.size() > 500);
+  for (std::size_t k = 0; k < serial.size(); ++k) {
+    const double delta =
+        p.radius[serial[k]] - (p.position[serial[k]] - plate.point).dot(plate.normal);
+    REQUIRE(delta > -1e-4);
+  }
+  for (const int threads : {2, 3}) {
+    omp_set_num_threads(threads);
+    CHECK(plate_candidates(p, plate, 1e-4) == serial);
   }
   omp_set_num_threads(1);
+}
+
+TEST_CASE("Plate contacts from candidates equal Plane::detect while particles and plates move",
+          "[kernel][geometry]") {
+  ParticleStore p = random_box(3000, 11);
+  NeighborList list;
+  const double skin = 2e-5;
+  list.set_skin(skin);
+  list.rebuild(p, {});
+  // Two plates that close in on the box at 1 m/s per step of 1 µs (1 µm a step), a third that
+  // stands still; particles jiggle by up to 3 µm a step, so the list rebuilds now and then.
+  std::vector<Plane> planes{
+      {Vec3(0.0, 0.0, 0.002), Vec3(0.0, 0.0, 1.0), Vec3(0.0, 0.0, 1.0)},
+      {Vec3(0.0, 0.0, 0.008), Vec3(0.05, 0.0, -1.0).normalized(), Vec3(0.0, 0.0, -1.0)},
+      {Vec3(0.004, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3::Zero()}};
+  std::vector<PlateCandidates> candidates(planes.size());
+  std::vector<std::uint8_t> removed(p.size(), 0);
+  for (std::size_t i = 0; i < removed.size(); i += 13) removed[i] = 1;
+  Rng rng(5);
+  std::size_t contacts = 0;
+  for (int step = 0; step < 200; ++step) {
+    for (auto& x : p.position)
+      x += Vec3(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)) * 1.5e-6;
+    for (auto& plane : planes) plane.advance(1e-6);
+    if (list.needs_rebuild(p)) list.rebuild(p, {});
+    const auto& skip = step % 2 == 0 ? removed : std::vector<std::uint8_t>{};
+    WallContactBatch expected, batch;
+    for (std::size_t q = 0; q < planes.size(); ++q) {
+      planes[q].detect(p, static_cast<Index>(q), expected);
+      candidates[q].detect(p, planes[q], static_cast<Index>(q), skin, list.rebuild_count(), skip,
+                           batch);
+    }
+    if (!skip.empty()) expected.drop_particles(skip);
+    INFO("step " << step);
+    REQUIRE(same(batch, expected));
+    contacts += batch.size();
+  }
+  CHECK(contacts > 200 * 300);  // every step has many contacts
+  CHECK(list.rebuild_count() > 5);
+  for (const auto& c : candidates) {
+    CHECK(c.searches() > 5);    // found again at rebuilds and as the plates moved
+    CHECK(c.searches() < 150);  // and reused between
+    CHECK(c.size() < p.size() / 2);
+  }
 }

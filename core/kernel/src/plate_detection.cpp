@@ -2,6 +2,7 @@
 #include "pelletdem/plate_detection.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <pelletdem/kernel_isa.hpp>
 #include <pelletdem/kernel_v3.hpp>
 
@@ -30,70 +31,72 @@ using OverlapKernel = KernelVariants<OverlapArgs, &overlap_body>;
 
 }  // namespace
 
-void detect_plates(const ParticleStore& particles, const std::vector<const Plane*>& plates,
-                   Index first_wall, const std::vector<std::uint8_t>& skip, WallContactBatch& out) {
-  const std::size_t n = particles.size(), n_plates = plates.size();
+std::vector<Index> plate_candidates(const ParticleStore& particles, const Plane& plate,
+                                    double margin) {
+  const std::size_t n = particles.size();
   const std::size_t chunks = (n + kPlateChunk - 1) / kPlateChunk;
-  if (chunks == 0 || n_plates == 0) return;
-  const auto skipped = [&](std::size_t i) { return i < skip.size() && skip[i] != 0; };
-  // offset[q * chunks + c]: where plate q's contacts in chunk c begin, after the counts.
-  std::vector<std::size_t> offset(n_plates * chunks + 1, 0);
-  const std::size_t base = out.size();
+  std::vector<Index> out;
+  if (chunks == 0) return out;
+  std::vector<std::size_t> offset(chunks + 1, 0);  // chunk c's candidates begin at offset[c]
   const auto n_chunks = static_cast<std::ptrdiff_t>(chunks);
   const KernelIsa isa = best_kernel_isa();
+  const OverlapArgs proto{particles.position.data()->data(),
+                          particles.radius.data(),
+                          {plate.point.x(), plate.point.y(), plate.point.z()},
+                          {plate.normal.x(), plate.normal.y(), plate.normal.z()},
+                          nullptr};
 #pragma omp parallel if (n_chunks > 1)
   {
-    double delta[kPlateChunk];  // δ_n of the chunk's particles on one plate
-    const auto overlaps = [&](std::size_t q, std::size_t i0, std::size_t i1) {
-      const Plane& plate = *plates[q];
-      const OverlapArgs args{particles.position.data()->data(),
-                             particles.radius.data(),
-                             {plate.point.x(), plate.point.y(), plate.point.z()},
-                             {plate.normal.x(), plate.normal.y(), plate.normal.z()},
-                             delta};
-      OverlapKernel::run(isa, args, i0, i1);
-    };
+    double delta[kPlateChunk];  // δ_n of the chunk's particles
+    OverlapArgs args = proto;
+    args.overlap = delta;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t cc = 0; cc < n_chunks; ++cc) {
       const auto c = static_cast<std::size_t>(cc);
       const std::size_t i0 = c * kPlateChunk, i1 = std::min(i0 + kPlateChunk, n);
-      for (std::size_t q = 0; q < n_plates; ++q) {
-        overlaps(q, i0, i1);
-        std::size_t count = 0;
-        for (std::size_t i = i0; i < i1; ++i) count += delta[i - i0] > 0.0 && !skipped(i);
-        offset[q * chunks + c + 1] = count;
-      }
+      OverlapKernel::run(isa, args, i0, i1);
+      std::size_t count = 0;
+      for (std::size_t i = i0; i < i1; ++i) count += delta[i - i0] > -margin;
+      offset[c + 1] = count;
     }
 #pragma omp single
     {
-      for (std::size_t k = 0; k + 1 < offset.size(); ++k) offset[k + 1] += offset[k];
-      const std::size_t size = base + offset.back();
-      out.particle.resize(size);
-      out.wall.resize(size);
-      out.normal.resize(size);
-      out.overlap.resize(size);
-      out.wall_velocity.resize(size);
-    }  // the barrier: every thread sees the offsets and the sized columns
+      for (std::size_t c = 0; c < chunks; ++c) offset[c + 1] += offset[c];
+      out.resize(offset[chunks]);
+    }  // the barrier: every thread sees the offsets and the sized list
 #pragma omp for schedule(static)
     for (std::ptrdiff_t cc = 0; cc < n_chunks; ++cc) {
       const auto c = static_cast<std::size_t>(cc);
       const std::size_t i0 = c * kPlateChunk, i1 = std::min(i0 + kPlateChunk, n);
-      for (std::size_t q = 0; q < n_plates; ++q) {
-        const Plane& plate = *plates[q];
-        const Vec3 normal = -plate.normal;
-        std::size_t at = base + offset[q * chunks + c];
-        overlaps(q, i0, i1);
-        for (std::size_t i = i0; i < i1; ++i) {
-          if (!(delta[i - i0] > 0.0) || skipped(i)) continue;
-          out.particle[at] = static_cast<Index>(i);
-          out.wall[at] = first_wall + static_cast<Index>(q);
-          out.normal[at] = normal;
-          out.overlap[at] = delta[i - i0];
-          out.wall_velocity[at] = plate.velocity;
-          ++at;
-        }
-      }
+      OverlapKernel::run(isa, args, i0, i1);
+      std::size_t at = offset[c];
+      for (std::size_t i = i0; i < i1; ++i)
+        if (delta[i - i0] > -margin) out[at++] = static_cast<Index>(i);
     }
+  }
+  return out;
+}
+
+void PlateCandidates::detect(const ParticleStore& p, const Plane& plate, Index wall, double skin,
+                             std::uint64_t epoch, const std::vector<std::uint8_t>& skip,
+                             WallContactBatch& out) {
+  // The plane's allowance is a little under s/2, so rounding cannot close the margin.
+  const bool moved = std::abs((plate.point - point_).dot(plate.normal)) > 0.499 * skin;
+  if (!valid_ || epoch != epoch_ || p.size() != particles_ || plate.normal != normal_ || moved) {
+    candidates_ = plate_candidates(p, plate, 1.5 * skin);
+    valid_ = true;
+    epoch_ = epoch;
+    particles_ = p.size();
+    point_ = plate.point;
+    normal_ = plate.normal;
+    ++searches_;
+  }
+  const Vec3 n = -plate.normal;
+  for (const Index i : candidates_) {
+    // Plane::detect's test and operations.
+    const double delta = p.radius[i] - (p.position[i] - plate.point).dot(plate.normal);
+    if (delta > 0.0 && !(i < skip.size() && skip[i] != 0))
+      out.push(i, wall, n, delta, plate.velocity);
   }
 }
 

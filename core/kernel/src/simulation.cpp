@@ -391,20 +391,17 @@ void Simulation::gather_walls() {
   // skip it, and it is dropped from what other shapes report.
   const std::vector<std::uint8_t> none;
   const auto& skip = removed_ > 0 ? removed_flag_ : none;
-  std::vector<const Plane*> run;  // consecutive planes, detected together over the threads
-  for (std::size_t w = 0; w < geometry.size();) {
-    run.clear();
-    const std::size_t first = w;
-    while (w < geometry.size() && geometry[w].plane() != nullptr)
-      run.push_back(geometry[w++].plane());
-    if (!run.empty()) {
-      detect_plates(particles, run, static_cast<Index>(first), skip, walls_);
+  for (std::size_t w = 0; w < geometry.size(); ++w) {
+    GeometryEntry& g = geometry[w];
+    if (const Plane* plane = g.plane()) {
+      // From the particles near it (pelletdem/plate_detection.hpp): the contacts detect() gives.
+      g.candidates.detect(particles, *plane, static_cast<Index>(w), neighbors.skin(),
+                          neighbors.rebuild_count(), skip, walls_);
       continue;
     }
     const std::size_t before = walls_.size();
-    geometry[w].detect(particles, static_cast<Index>(w), walls_);
+    g.detect(particles, static_cast<Index>(w), walls_);
     if (removed_ > 0 && walls_.size() > before) walls_.drop_particles(removed_flag_);
-    ++w;
   }
   const auto contacts = static_cast<std::ptrdiff_t>(walls_.size());
   walls_.tangential_spring.resize(walls_.size());

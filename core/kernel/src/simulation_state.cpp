@@ -156,6 +156,7 @@ void Simulation::restore_state(StateReader& in) {
   if (in.get<std::uint64_t>() != geometry.size())
     throw StateFormatError("the checkpoint has another number of geometries");
   for (GeometryEntry& g : geometry) {
+    g.candidates.reset();  // found again from the restored positions
     const bool plate = in.get<std::uint8_t>() != 0;
     if (plate != g.plate.has_value())
       throw StateFormatError("geometry '" + g.name + "' is a plate in one and not the other");

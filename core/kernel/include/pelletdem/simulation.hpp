@@ -15,6 +15,7 @@
 #include "pelletdem/contact_model.hpp"
 #include "pelletdem/geometry.hpp"
 #include "pelletdem/neighbor_list.hpp"
+#include "pelletdem/plate_detection.hpp"
 #include "pelletdem/plugin_handle.hpp"
 #include "pelletdem/state_archive.hpp"
 
@@ -36,6 +37,7 @@ struct GeometryEntry {
   std::vector<Index> history_particle;
   std::vector<Vec3> history_spring;
   std::vector<Vec3> history_rolling;
+  PlateCandidates candidates;  ///< for a plane: the particles that may touch it
 
   /// The reference point (m): the plate's point, or the plugin's anchor.
   Vec3 anchor() const { return plate ? plate->point : object->anchor(); }
