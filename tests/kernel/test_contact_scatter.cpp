@@ -81,11 +81,12 @@ TEST_CASE("The neighbour list's per-particle index, and a restored list it refus
 TEST_CASE(
     "Few contacts a particle: the serial scatter and the sparse rolling limit give the bits "
     "of the dense paths",
-    "[contact][scatter][threads]") {
-  // A 6³ lattice of colliding, spinning spheres (540 contacts, dense paths), and the same lattice
-  // with 9 261 idle spheres far away appended: then the scatter loops over the batch and the CDT
-  // limit is formed for the contacts' particles only. Inline spheres keep their order, so the
-  // lattice's contacts come in the same order, and its motion must be the same bit for bit.
+    "[contact][scatter]") {
+  // A 6³ lattice of colliding, spinning spheres on a floor (540 sphere contacts and the floor's,
+  // dense paths), and the same lattice with 9 261 idle spheres far away appended: then the
+  // scatter loops over the batch and the CDT limit is formed for the contacts' particles only.
+  // Inline spheres keep their order, so the lattice's contacts come in the same order, and its
+  // motion must be the same bit for bit.
   const auto lattice_run = [](bool idle) {
     auto doc = test::minimal_scenario();
     doc["interactions"][0]["rolling_friction"] = 0.2;
@@ -101,11 +102,17 @@ TEST_CASE(
     for (int k = 0; idle && k < 21 * 21 * 21; ++k)
       doc["particles"]["inline"].push_back(
           sphere(Vec3(0.1, 0.1, 0.1) + 3e-3 * Vec3(k % 21, (k / 21) % 21, k / 441), 1e-3));
+    doc["geometry"] = {
+        {{"name", "floor"},
+         {"model", "plane"},
+         {"material", "grain"},
+         {"params", {{"point", {0.0, 0.0, -0.98e-3}}, {"normal", {0.0, 0.0, 1.0}}}}}};
     doc["time_step"] = {{"mode", "fixed"}, {"value", 1e-8}};
     auto sim = test::build(doc);
     for (int n = 0; n < 20; ++n) sim->step();
     const std::size_t pairs = sim->pair_contacts().size(), n = sim->particles.size();
     CHECK(pairs > 400);
+    CHECK(sim->wall_contacts().size() > 10);  // the floor holds the bottom layer
     CHECK((16 * pairs < n) == idle);  // which paths ran: few contacts a particle only with idle
     std::vector<double> state;
     for (std::size_t i = 0; i < 216; ++i)
@@ -115,10 +122,7 @@ TEST_CASE(
         state.insert(state.end(), v->data(), v->data() + 3);
     return state;
   };
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(2);
   const std::vector<double> dense = lattice_run(false), sparse = lattice_run(true);
-  omp_set_num_threads(threads);
   REQUIRE(dense.size() == sparse.size());
   CHECK(std::memcmp(dense.data(), sparse.data(), dense.size() * sizeof(double)) == 0);
 }

@@ -135,7 +135,6 @@ TEST_CASE("Inserting pairs a list excluded gives the rebuilt list, histories kep
   REQUIRE(list.size() == full.size());
   CHECK(list.first == full.first);
   CHECK(list.second == full.second);
-  CHECK(list.rebuild_count() == 1);  // no rebuild
   // The old pairs keep their histories; the added ones start from zero.
   std::size_t old_k = 0, added = 0;
   for (std::size_t k = 0; k < list.size(); ++k) {

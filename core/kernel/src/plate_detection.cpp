@@ -93,8 +93,7 @@ void PlateCandidates::detect(const ParticleStore& p, const Plane& plate, Index w
   }
   const Vec3 n = -plate.normal;
   for (const Index i : candidates_) {
-    // Plane::detect's test and operations.
-    const double delta = p.radius[i] - (p.position[i] - plate.point).dot(plate.normal);
+    const double delta = plate.overlap(p, i);  // Plane::detect's test and operations
     if (delta > 0.0 && !(i < skip.size() && skip[i] != 0))
       out.push(i, wall, n, delta, plate.velocity);
   }

@@ -61,6 +61,9 @@ ContactContext Simulation::context(double history_dt) const {
 }
 
 std::size_t Simulation::add_plate(std::string name, Index material, const Plane& plane) {
+  // The plate contact candidates' margin (plate_detection.hpp) assumes a unit normal.
+  if (!(std::abs(plane.normal.norm() - 1.0) < 1e-9))
+    throw std::invalid_argument("plate '" + name + "' needs a unit normal");
   GeometryEntry entry;
   entry.name = std::move(name);
   entry.info = PluginInfo{PluginKind::geometry,

@@ -20,11 +20,15 @@ struct Plane {
   Vec3 normal = Vec3::UnitZ();
   Vec3 velocity = Vec3::Zero();
 
+  /// δ_n of particle i (m; the contact is δ_n > 0): the one formula every plane detection uses.
+  double overlap(const ParticleStore& p, std::size_t i) const {
+    return p.radius[i] - (p.position[i] - point).dot(normal);
+  }
   /// Appends every particle that overlaps the plane, in particle order.
   void detect(const ParticleStore& p, Index wall_index, WallContactBatch& out) const {
     const Vec3 n = -normal;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const double delta = p.radius[i] - (p.position[i] - point).dot(normal);
+      const double delta = overlap(p, i);
       if (delta > 0.0) out.push(static_cast<Index>(i), wall_index, n, delta, velocity);
     }
   }
