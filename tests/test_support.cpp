@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <pelletdem/error.hpp>
+#include <pelletdem/random.hpp>
 #include <system_error>
 #include <vector>
 
@@ -98,6 +99,19 @@ std::filesystem::path scratch_dir(const std::string& name) {
   }
   scratch_dirs().push_back(dir);
   return dir;
+}
+
+ParticleStore random_spheres(std::size_t n, std::uint64_t seed, const Vec3& box, double r_min,
+                             double r_max) {
+  Rng rng(seed);
+  ParticleStore p;
+  for (std::size_t i = 0; i < n; ++i) {
+    ParticleInit init;
+    init.position = Vec3(rng.uniform(0, box.x()), rng.uniform(0, box.y()), rng.uniform(0, box.z()));
+    init.radius = rng.uniform(r_min, r_max);
+    p.add(init, 1000.0);
+  }
+  return p;
 }
 
 std::string input_error_pointer(const std::function<void()>& f) {

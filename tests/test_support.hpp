@@ -54,6 +54,11 @@ std::unique_ptr<Simulation> build(const nlohmann::json& doc);
 /// removed when the process ends unless PELLETDEM_KEEP_TEST_DIRS is set.
 std::filesystem::path scratch_dir(const std::string& name);
 
+/// `n` spheres of density 1000 kg/m³ at seeded random positions in the box [0, box], radii
+/// uniform in [r_min, r_max] (they may overlap).
+ParticleStore random_spheres(std::size_t n, std::uint64_t seed, const Vec3& box, double r_min,
+                             double r_max);
+
 /// The pointer of the InputError that `f` throws, or "<no error>".
 std::string input_error_pointer(const std::function<void()>& f);
 

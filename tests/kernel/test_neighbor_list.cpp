@@ -6,20 +6,14 @@
 #include <pelletdem/random.hpp>
 #include <set>
 
+#include "test_support.hpp"
+
 using namespace pelletdem;
 
 namespace {
 
 ParticleStore random_cloud(std::size_t n, std::uint64_t seed) {
-  ParticleStore p;
-  Rng rng(seed);
-  for (std::size_t i = 0; i < n; ++i) {
-    ParticleInit init;
-    init.position = Vec3(rng.uniform(0, 0.01), rng.uniform(0, 0.004), rng.uniform(0, 0.02));
-    init.radius = rng.uniform(0.2e-3, 0.35e-3);
-    p.add(init, 1000.0);
-  }
-  return p;
+  return test::random_spheres(n, seed, Vec3(0.01, 0.004, 0.02), 0.2e-3, 0.35e-3);
 }
 
 std::set<std::uint64_t> brute_force(const ParticleStore& p, double skin) {

@@ -11,6 +11,8 @@
 #include <pelletdem/plate_detection.hpp>
 #include <pelletdem/random.hpp>
 
+#include "test_support.hpp"
+
 using namespace pelletdem;
 
 namespace {
@@ -26,15 +28,7 @@ bool same(const WallContactBatch& a, const WallContactBatch& b) {
 }
 
 ParticleStore random_box(std::size_t n, std::uint64_t seed) {
-  Rng rng(seed);
-  ParticleStore p;
-  for (std::size_t i = 0; i < n; ++i) {
-    ParticleInit init;
-    init.position = Vec3(rng.uniform(0, 0.01), rng.uniform(0, 0.01), rng.uniform(0, 0.01));
-    init.radius = rng.uniform(2e-4, 4e-4);
-    p.add(init, 1000.0);
-  }
-  return p;
+  return test::random_spheres(n, seed, Vec3::Constant(0.01), 2e-4, 4e-4);
 }
 
 }  // namespace
