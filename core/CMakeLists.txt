@@ -126,10 +126,6 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   set_source_files_properties(study/src/schema_validation.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
 endif()
 
-# The plate-overlap kernel has one variant per instruction set, which must round alike.
-set_source_files_properties(kernel/src/plate_detection.cpp
-  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
-
 add_library(pelletdem_core SHARED
   $<TARGET_OBJECTS:pelletdem_sdk_objects>
   $<TARGET_OBJECTS:pelletdem_kernel_objects>

@@ -1,12 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Plane contacts from candidate lists (pelletdem/plate_detection.hpp) are those Plane::detect
 // appends, bit for bit and in the same order, step after step while particles and plates move
-// and the candidates are reused between neighbour-list rebuilds; the candidate search gives the
-// same list on any thread count.
-#include <omp.h>
-
+// and the candidates are reused between neighbour-list rebuilds; the candidates are exactly the
+// particles within the margin.
 #include <catch2/catch.hpp>
-#include <cstring>
 #include <pelletdem/neighbor_list.hpp>
 #include <pelletdem/plate_detection.hpp>
 #include <pelletdem/random.hpp>
@@ -14,13 +11,9 @@
 #include "test_support.hpp"
 
 using namespace pelletdem;
+using test::same_bits;
 
 namespace {
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
 
 bool same(const WallContactBatch& a, const WallContactBatch& b) {
   return a.particle == b.particle && a.wall == b.wall && same_bits(a.normal, b.normal) &&
@@ -33,22 +26,20 @@ ParticleStore random_box(std::size_t n, std::uint64_t seed) {
 
 }  // namespace
 
-TEST_CASE("The plate candidate search is the same on any thread count", "[kernel][geometry]") {
-  const ParticleStore p = random_box(5000, 3);  // several chunks of 1 024 and a partial one
+TEST_CASE("The plate candidates are the particles within the margin, ascending",
+          "[kernel][geometry]") {
+  const ParticleStore p = random_box(5000, 3);
   const Plane plate{Vec3(0.0, 0.0, 0.002), Vec3(0.1, 0.0, 1.0).normalized(), Vec3::Zero()};
-  omp_set_num_threads(1);
-  const std::vector<Index> serial = plate_candidates(p, plate, 1e-4);
-  REQUIRE(serial.size() > 500);
-  for (std::size_t k = 0; k < serial.size(); ++k) {
-    const double delta =
-        p.radius[serial[k]] - (p.position[serial[k]] - plate.point).dot(plate.normal);
-    REQUIRE(delta > -1e-4);
+  const double margin = 1e-4;
+  std::vector<Index> expected;  // by the distance to the plane, not by Plane::overlap
+  for (Index i = 0; i < p.size(); ++i) {
+    const double height = (p.position[i] - plate.point).dot(plate.normal);
+    if (height < p.radius[i] + margin) expected.push_back(i);
   }
-  for (const int threads : {2, 3}) {
-    omp_set_num_threads(threads);
-    CHECK(plate_candidates(p, plate, 1e-4) == serial);
-  }
-  omp_set_num_threads(1);
+  const std::vector<Index> found = plate_candidates(p, plate, margin);
+  REQUIRE(found.size() > 500);
+  REQUIRE(found.size() < p.size() / 2);
+  CHECK(found == expected);
 }
 
 TEST_CASE("Plate contacts from candidates equal Plane::detect while particles and plates move",
@@ -65,8 +56,6 @@ TEST_CASE("Plate contacts from candidates equal Plane::detect while particles an
       {Vec3(0.0, 0.0, 0.008), Vec3(0.05, 0.0, -1.0).normalized(), Vec3(0.0, 0.0, -1.0)},
       {Vec3(0.004, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3::Zero()}};
   std::vector<PlateCandidates> candidates(planes.size());
-  std::vector<std::uint8_t> removed(p.size(), 0);
-  for (std::size_t i = 0; i < removed.size(); i += 13) removed[i] = 1;
   Rng rng(5);
   std::size_t contacts = 0;
   for (int step = 0; step < 200; ++step) {
@@ -74,14 +63,11 @@ TEST_CASE("Plate contacts from candidates equal Plane::detect while particles an
       x += Vec3(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)) * 1.5e-6;
     for (auto& plane : planes) plane.advance(1e-6);
     if (list.needs_rebuild(p)) list.rebuild(p, {});
-    const auto& skip = step % 2 == 0 ? removed : std::vector<std::uint8_t>{};
     WallContactBatch expected, batch;
     for (std::size_t q = 0; q < planes.size(); ++q) {
       planes[q].detect(p, static_cast<Index>(q), expected);
-      candidates[q].detect(p, planes[q], static_cast<Index>(q), skin, list.rebuild_count(), skip,
-                           batch);
+      candidates[q].detect(p, planes[q], static_cast<Index>(q), skin, list.rebuild_count(), batch);
     }
-    if (!skip.empty()) expected.drop_particles(skip);
     INFO("step " << step);
     REQUIRE(same(batch, expected));
     contacts += batch.size();

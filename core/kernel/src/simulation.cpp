@@ -390,22 +390,18 @@ void Simulation::gather_pairs() {
 
 void Simulation::gather_walls() {
   walls_.clear();
-  // Removed debris meets nothing again, not even an infinite plane sweeping past it: the plates
-  // skip it, and it is dropped from what other shapes report.
-  const std::vector<std::uint8_t> none;
-  const auto& skip = removed_ > 0 ? removed_flag_ : none;
   for (std::size_t w = 0; w < geometry.size(); ++w) {
     GeometryEntry& g = geometry[w];
     if (const Plane* plane = g.plane()) {
       // From the particles near it (pelletdem/plate_detection.hpp): the contacts detect() gives.
       g.candidates.detect(particles, *plane, static_cast<Index>(w), neighbors.skin(),
-                          neighbors.rebuild_count(), skip, walls_);
-      continue;
+                          neighbors.rebuild_count(), walls_);
+    } else {
+      g.detect(particles, static_cast<Index>(w), walls_);
     }
-    const std::size_t before = walls_.size();
-    g.detect(particles, static_cast<Index>(w), walls_);
-    if (removed_ > 0 && walls_.size() > before) walls_.drop_particles(removed_flag_);
   }
+  // Removed debris meets nothing again, not even an infinite plane sweeping past it.
+  if (removed_ > 0) walls_.drop_particles(removed_flag_);
   const auto contacts = static_cast<std::ptrdiff_t>(walls_.size());
   walls_.tangential_spring.resize(walls_.size());
   walls_.rolling_spring.resize(walls_.size());

@@ -12,8 +12,7 @@
 
 namespace pelletdem {
 
-/// The particles with δ_n > −margin on `plate`, ascending; found over the threads in fixed
-/// chunks (a vectorised overlap kernel), so the thread count never changes the list.
+/// The particles with δ_n > −margin on `plate`, ascending.
 std::vector<Index> plate_candidates(const ParticleStore& particles, const Plane& plate,
                                     double margin);
 
@@ -28,10 +27,9 @@ std::vector<Index> plate_candidates(const ParticleStore& particles, const Plane&
 /// count changed, or after reset() (a restored state).
 class PlateCandidates {
  public:
-  /// Appends the contacts of `plate` as wall `wall`, in particle order, skipping the particles
-  /// flagged in `skip` (indexed by particle; empty: none).
+  /// Appends the contacts of `plate` as wall `wall`, in particle order.
   void detect(const ParticleStore& particles, const Plane& plate, Index wall, double skin,
-              std::uint64_t epoch, const std::vector<std::uint8_t>& skip, WallContactBatch& out);
+              std::uint64_t epoch, WallContactBatch& out);
   void reset() { valid_ = false; }
   std::size_t size() const { return candidates_.size(); }
   /// How many times the candidates were found (for tests and diagnostics).

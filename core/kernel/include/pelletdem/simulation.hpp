@@ -48,8 +48,8 @@ struct GeometryEntry {
     else
       object->detect(p, wall_index, out);
   }
-  /// The plane, for a kernel plate or a plane plugin (whose contacts the kernel detects over
-  /// the threads); nullptr for any other shape.
+  /// The plane, for a kernel plate or a plane plugin (whose contacts the kernel finds among
+  /// candidates, plate_detection.hpp); nullptr for any other shape.
   const Plane* plane() const { return plate ? &*plate : object->as_plane(); }
   /// Moves it by its prescribed velocity over dt.
   void advance(double dt) {

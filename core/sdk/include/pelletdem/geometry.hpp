@@ -43,8 +43,9 @@ class Geometry : public PluginObject {
   /// Appends every particle that touches this geometry (one call per geometry per step).
   virtual void detect(const ParticleStore& particles, Index wall_index,
                       WallContactBatch& out) const = 0;
-  /// A plane returns its Plane, and the kernel then detects its contacts itself over the
-  /// threads (the contacts detect() would append, in the same order); other shapes: nullptr.
+  /// A plane returns its Plane, and the kernel then finds its contacts itself among the
+  /// particles near it (the contacts detect() would append, in the same order); other shapes:
+  /// nullptr.
   virtual const Plane* as_plane() const { return nullptr; }
   /// Moves the geometry by its prescribed velocity over dt.
   virtual void advance(double dt) = 0;
