@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <cstring>
 #include <filesystem>
 #include <functional>
+#include <vector>
 /// Shared helpers for the tests: a registry with the built-in plugins and a
 /// minimal valid scenario document to modify.
 #include <nlohmann/json.hpp>
@@ -53,6 +55,12 @@ std::unique_ptr<Simulation> build(const nlohmann::json& doc);
 /// appended, so that two test runs at once (a release and a sanitizer build) do not share it;
 /// removed when the process ends unless PELLETDEM_KEEP_TEST_DIRS is set.
 std::filesystem::path scratch_dir(const std::string& name);
+
+/// Whether two arrays hold the same bits (not merely equal values).
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
 
 /// `n` spheres of density 1000 kg/m³ at seeded random positions in the box [0, box], radii
 /// uniform in [r_min, r_max] (they may overlap).

@@ -15,6 +15,7 @@
 #include "test_support.hpp"
 
 using namespace pelletdem;
+using test::same_bits;
 
 namespace {
 
@@ -81,10 +82,6 @@ struct RandomBonds {
              });
   }
 };
-
-bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
-}
 
 }  // namespace
 

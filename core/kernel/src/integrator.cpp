@@ -23,16 +23,19 @@ inline void rotate(Quaternion& q, const Vec3& w, double dt) {
   q = Quaternion{nw * inv, nx * inv, ny * inv, nz * inv};
 }
 
+/// The half kick of particle i: v += dt/(2m)·F, w += dt/(2I)·T (half = dt/2).
+inline void kick_one(ParticleStore& p, std::ptrdiff_t i, double half) {
+  p.velocity[i] += (half * p.inv_mass[i]) * p.force[i];
+  p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
+}
+
 }  // namespace
 
 void kick(ParticleStore& p, double dt) {
   const double half = 0.5 * dt;
   const auto n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static) if (n > 2048)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    p.velocity[i] += (half * p.inv_mass[i]) * p.force[i];
-    p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
-  }
+  for (std::ptrdiff_t i = 0; i < n; ++i) kick_one(p, i, half);
 }
 
 void kick_drift(ParticleStore& p, double dt) {
@@ -43,8 +46,7 @@ void kick_drift(ParticleStore& p, double dt) {
   const bool orientation = p.tracks_orientation();
 #pragma omp parallel for schedule(static) if (n > 2048)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    p.velocity[i] += (half * p.inv_mass[i]) * p.force[i];
-    p.angular_velocity[i] += (half * p.inv_inertia[i]) * p.torque[i];
+    kick_one(p, i, half);
     p.position[i] += dt * p.velocity[i];
     if (orientation) rotate(p.orientation[i], p.angular_velocity[i], dt);
   }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace pelletdem {
 
@@ -130,26 +131,24 @@ void NeighborList::insert(std::vector<std::uint64_t> keys) {
   new_second.reserve(old_size + keys.size());
   new_spring.reserve(old_size + keys.size());
   new_rolling.reserve(old_size + keys.size());
+  const auto append = [&](Index i, Index j, const Vec3& spring, const Vec3& rolling) {
+    new_first.push_back(i);
+    new_second.push_back(j);
+    new_spring.push_back(spring);
+    new_rolling.push_back(rolling);
+  };
   std::size_t k = 0;
+  const auto keep_below = [&](std::uint64_t limit) {  // the old pairs up to key `limit`
+    for (; k < old_size && key(first[k], second[k]) < limit; ++k)
+      append(first[k], second[k], tangential_spring[k], rolling_spring[k]);
+  };
   for (const std::uint64_t add : keys) {
-    for (; k < old_size && key(first[k], second[k]) < add; ++k) {
-      new_first.push_back(first[k]);
-      new_second.push_back(second[k]);
-      new_spring.push_back(tangential_spring[k]);
-      new_rolling.push_back(rolling_spring[k]);
-    }
+    keep_below(add);
     if (k < old_size && key(first[k], second[k]) == add) continue;  // already listed
-    new_first.push_back(static_cast<Index>(add >> 32));
-    new_second.push_back(static_cast<Index>(add & 0xffffffffu));
-    new_spring.push_back(Vec3::Zero());
-    new_rolling.push_back(Vec3::Zero());
+    append(static_cast<Index>(add >> 32), static_cast<Index>(add & 0xffffffffu), Vec3::Zero(),
+           Vec3::Zero());
   }
-  for (; k < old_size; ++k) {
-    new_first.push_back(first[k]);
-    new_second.push_back(second[k]);
-    new_spring.push_back(tangential_spring[k]);
-    new_rolling.push_back(rolling_spring[k]);
-  }
+  keep_below(std::numeric_limits<std::uint64_t>::max());  // the rest (no pair i < j has it)
   first = std::move(new_first);
   second = std::move(new_second);
   tangential_spring = std::move(new_spring);
