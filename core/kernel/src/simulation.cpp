@@ -367,7 +367,8 @@ void Simulation::gather_pairs() {
     chunk_contacts_[static_cast<std::size_t>(c) + 1] = count;
   }
   for (std::size_t c = 0; c < chunks; ++c) chunk_contacts_[c + 1] += chunk_contacts_[c];
-  pairs_.resize(chunk_contacts_[chunks]);
+  const bool rolling = contact_model->uses_rolling_history();
+  pairs_.resize(chunk_contacts_[chunks], rolling);
   pair_source_.resize(chunk_contacts_[chunks]);
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
   for (std::ptrdiff_t c = 0; c < n_chunks; ++c) {
@@ -379,8 +380,8 @@ void Simulation::gather_pairs() {
       const Index i = neighbors.first[k], j = neighbors.second[k];
       const Vec3 dx = x[j] - x[i];
       const double d = std::sqrt(dx.squaredNorm());
-      pairs_.set(at, i, j, dx / d, d, r[i] + r[j] - d, neighbors.tangential_spring[k],
-                 neighbors.rolling_spring[k]);
+      pairs_.set(at, i, j, dx / d, d, r[i] + r[j] - d, neighbors.tangential_spring[k]);
+      if (rolling) pairs_.rolling_spring[at] = neighbors.rolling_spring[k];
       pair_source_[at] = static_cast<std::uint32_t>(k);
       contact_of_slot_[k] = static_cast<std::uint32_t>(at);
       ++at;
@@ -472,12 +473,13 @@ void Simulation::scatter() {
     t[p] = tp;
   }
   const auto contacts = static_cast<std::ptrdiff_t>(pairs_.size());
+  const bool rolling = pairs_.rolling_spring.size() == pairs_.size();  // kept for the model
 #pragma omp parallel for schedule(static) if (contacts > 4096)
   for (std::ptrdiff_t ci = 0; ci < contacts; ++ci) {
     const auto c = static_cast<std::size_t>(ci);
     const std::uint32_t slot = pair_source_[c];
     neighbors.tangential_spring[slot] = pairs_.tangential_spring[c];
-    neighbors.rolling_spring[slot] = pairs_.rolling_spring[c];
+    if (rolling) neighbors.rolling_spring[slot] = pairs_.rolling_spring[c];
   }
   for (auto& g : geometry) {
     g.reaction_force.setZero();

@@ -24,14 +24,14 @@ void PairContactBatch::push(Index i, Index j, const Vec3& n, double d, double de
   rolling_spring.push_back(rolling);
 }
 
-void PairContactBatch::resize(std::size_t n) {
+void PairContactBatch::resize(std::size_t n, bool rolling_history) {
   first.resize(n);
   second.resize(n);
   normal.resize(n);
   distance.resize(n);
   overlap.resize(n);
   tangential_spring.resize(n);
-  rolling_spring.resize(n);
+  rolling_spring.resize(rolling_history ? n : 0);
 }
 
 void PairContactBatch::resize_outputs() {

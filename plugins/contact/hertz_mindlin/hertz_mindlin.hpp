@@ -35,6 +35,8 @@ class HertzMindlin final : public ContactModel {
                 WallContactBatch& walls) override;
   double critical_timestep(const ContactContext& ctx, const PairContactBatch& pairs,
                            const WallContactBatch& walls) const override;
+  /// Only EPSD keeps a rolling spring; CDT's torque has no history.
+  bool uses_rolling_history() const override { return params_.rolling == RollingModel::epsd; }
 
   const Parameters& parameters() const { return params_; }
   const PairConstants& constants(Index a, Index b) const { return table_[a * n_materials_ + b]; }

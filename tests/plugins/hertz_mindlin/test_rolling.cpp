@@ -95,6 +95,49 @@ TEST_CASE("T14 EPSD rolling spring: M = k_r θ, then the plateau μ_r R_r F_n",
   CHECK(worst_plateau < 1e-9);
 }
 
+TEST_CASE("T14b EPSD between two spheres: the rolling spring's history carries over steps",
+          "[hertz][rolling][T14]") {
+  // Sphere 0 spins against sphere 1 at a fixed overlap (both kinematic, no sliding friction):
+  // the moment grows by k_r |ω| Δt a step from the history the kernel keeps for the pair, up to
+  // μ_r R* F_n, with R* = R/2 and E* = E/(2(1 − ν²)) for two grains.
+  const double mu_r = 0.1, delta = 1e-6, w = 10.0, dt = 1e-7;
+  auto doc = test::minimal_scenario();
+  doc["interactions"][0] = {{"materials", {"grain", "grain"}},
+                            {"friction", 0.0},
+                            {"rolling_friction", mu_r},
+                            {"restitution", 0.5}};
+  doc["contact"]["params"] = {{"rolling_model", "epsd"}, {"rolling_damping_ratio", 0.0}};
+  doc["particles"]["inline"] = {
+      sphere(Vec3::Zero(), kR, Vec3::Zero(), Vec3(w, 0, 0), true),
+      sphere(Vec3(0, 0, 2.0 * kR - delta), kR, Vec3::Zero(), Vec3::Zero(), true)};
+  doc["time_step"] = {{"mode", "fixed"}, {"value", dt}};
+  auto sim = test::build(doc);
+
+  const double e_star = 15e9 / (2.0 * (1.0 - 0.25 * 0.25)), r_star = 0.5 * kR;
+  const double s_n = 2.0 * e_star * std::sqrt(r_star * delta);
+  const double k_r = 2.25 * s_n * mu_r * mu_r * r_star * r_star;
+  const double m_max =
+      mu_r * r_star * (4.0 / 3.0 * e_star * std::sqrt(r_star) * std::pow(delta, 1.5));
+  double worst_elastic = 0.0, worst_plateau = 0.0;
+  bool plateau = false;
+  for (int n = 1; n <= 8000; ++n) {  // the plateau from step 5 926
+    sim->step();
+    const double m = -sim->particles.torque[0].x();
+    CHECK(sim->particles.torque[1].x() == Approx(m).epsilon(1e-12));  // equal and opposite
+    const double elastic = k_r * w * dt * n;
+    if (elastic < m_max * (1.0 - 1e-9)) {
+      worst_elastic = std::max(worst_elastic, std::abs(m - elastic) / elastic);
+    } else if (elastic > m_max * (1.0 + 1e-9)) {
+      plateau = true;
+      worst_plateau = std::max(worst_plateau, std::abs(m - m_max) / m_max);
+    }
+  }
+  INFO("elastic max rel error " << worst_elastic << ", plateau " << worst_plateau);
+  CHECK(plateau);
+  CHECK(worst_elastic < 1e-9);
+  CHECK(worst_plateau < 1e-9);
+}
+
 TEST_CASE("T13b CDT limit: four contacts together stop a rotation, never reverse it",
           "[hertz][rolling][T13]") {
   // A sphere squeezed between four frictionless plates (x = ±d, z = ±d), spinning about y.
