@@ -39,6 +39,7 @@
 
 #include "contact_law.hpp"
 #include "pair_kernel.hpp"
+#include "step_limit_kernel.hpp"
 
 namespace pelletdem::hertz_mindlin {
 namespace {
@@ -78,23 +79,6 @@ Vec3 epsd_torque(double mu_r, double f_n, double s_n, double r_roll, double i_ro
   }
   const double c_r = eta * 2.0 * std::sqrt(i_roll * k_r);
   return moment - c_r * w_t;
-}
-
-/// Step limit of one contact (docs/theory.md §1.3): the normal mode (stiffness S_n, mass m*) and
-/// the tangential mode, whose mass 1/m_t = 1/m_i + 1/m_j + l_i²/I_i + l_j²/I_j includes the
-/// rotations the tangential force drives; both dashpots are sized with m*, so the tangential mode
-/// is the more strongly damped: ξ_t = sqrt(5/6)|β| sqrt(m*/m_t).
-double contact_step_limit(const PairConstants& c, double r_delta, double inv_m, double inv_m_t) {
-  const double sqrt_rd = std::sqrt(r_delta);
-  if (!(sqrt_rd > 0.0)) return std::numeric_limits<double>::infinity();
-  const double xi_n = -kSqrt56 * c.beta;
-  const double s_n = 2.0 * c.e_star * sqrt_rd;
-  const double s_t = 8.0 * c.g_star * sqrt_rd;
-  const double normal = damped_step_limit(std::sqrt(s_n * inv_m), xi_n);
-  if (c.mu_s == 0.0) return normal;  // frictionless: no tangential spring
-  const double tangential =
-      damped_step_limit(std::sqrt(s_t * inv_m_t), xi_n * std::sqrt(inv_m_t / inv_m));
-  return std::min(normal, tangential);
 }
 
 PairConstants pair_constants(const Material& a, const Material& b,
@@ -334,16 +318,27 @@ double HertzMindlin::critical_timestep(const ContactContext& ctx, const PairCont
   // With mass shares n_i (docs/theory.md §1.3) each particle enters with m_i/n_i and I_i/n_i.
   const auto share = [&](Index i) { return ctx.mass_shares ? (*ctx.mass_shares)[i] : 1.0; };
   double bound = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const Index i = pairs.first[k], j = pairs.second[k];
-    const double delta = pairs.overlap[k];
-    const double l_i = p.radius[i] - 0.5 * delta, l_j = p.radius[j] - 0.5 * delta;
-    const double r_eff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-    const double n_i = share(i), n_j = share(j);
-    const double inv_m = n_i / p.mass[i] + n_j / p.mass[j];
-    const double inv_m_t = inv_m + n_i * l_i * l_i / p.inertia[i] + n_j * l_j * l_j / p.inertia[j];
-    bound = std::min(bound, contact_step_limit(constants(p.material[i], p.material[j]),
-                                               r_eff * delta, inv_m, inv_m_t));
+  const std::size_t n = pairs.size();
+  if (n > 0) {
+    // Each contact's limit through the vectorised kernel, then the smallest in batch order.
+    step_limits_.resize(n);
+    const StepLimitKernelArgs args{pairs.first.data(),
+                                   pairs.second.data(),
+                                   pairs.overlap.data(),
+                                   p.radius.data(),
+                                   p.mass.data(),
+                                   p.inertia.data(),
+                                   ctx.mass_shares ? ctx.mass_shares->data() : nullptr,
+                                   p.material.data(),
+                                   n_materials_,
+                                   e_star_.data(),
+                                   g_star_.data(),
+                                   beta_.data(),
+                                   mu_s_.data(),
+                                   step_limits_.data()};
+    for_each_pair_chunk(
+        n, [&](std::size_t begin, std::size_t end) { step_limit_range(isa_, args, begin, end); });
+    for (const double limit : step_limits_) bound = std::min(bound, limit);
   }
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const Index i = walls.particle[k];

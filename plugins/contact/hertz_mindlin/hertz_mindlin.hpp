@@ -57,8 +57,9 @@ class HertzMindlin final : public ContactModel {
   std::vector<PairConstants> table_;
   // The table's fields as columns, for the kernel.
   std::vector<double> e_star_, g_star_, beta_, mu_s_, mu_r_;
-  KernelIsa isa_ = best_kernel_isa();  ///< instruction set of the pair kernel
-  std::vector<double> normal_force_;   ///< F_n per pair contact (kernel output), N
+  KernelIsa isa_ = best_kernel_isa();        ///< instruction set of the pair kernel
+  std::vector<double> normal_force_;         ///< F_n per pair contact (kernel output), N
+  mutable std::vector<double> step_limits_;  ///< critical_timestep's per-contact limits, s
   // CDT scratch, reused between steps: magnitudes per contact side, per-particle sums and scales.
   std::vector<double> cdt_first_, cdt_second_, cdt_wall_, cdt_demand_, cdt_scale_;
   std::vector<double> cdt_spin_;  ///< |ω| per particle, rad/s
