@@ -13,6 +13,7 @@
 #include "pelletdem/error.hpp"
 #include "pelletdem/format.hpp"
 #include "pelletdem/integrator.hpp"
+#include "pelletdem/pair_geometry.hpp"
 #include "pelletdem/plate_detection.hpp"
 
 namespace pelletdem {
@@ -370,22 +371,28 @@ void Simulation::gather_pairs() {
   const bool rolling = contact_model->uses_rolling_history();
   pairs_.resize(chunk_contacts_[chunks], rolling);
   pair_source_.resize(chunk_contacts_[chunks]);
+  if (pairs_.size() == 0) return;  // (no arrays to point into)
+  const PairGeometryArgs geometry_args{
+      pairs_.first.data(),          pairs_.second.data(),   x.data()->data(),     r.data(),
+      pairs_.normal.data()->data(), pairs_.distance.data(), pairs_.overlap.data()};
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
   for (std::ptrdiff_t c = 0; c < n_chunks; ++c) {
     const std::size_t k0 = static_cast<std::size_t>(c) * kGatherChunk;
     const std::size_t k1 = std::min(k0 + kGatherChunk, slots);
-    std::size_t at = chunk_contacts_[static_cast<std::size_t>(c)];
+    const std::size_t begin = chunk_contacts_[static_cast<std::size_t>(c)];
+    std::size_t at = begin;
     for (std::size_t k = k0; k < k1; ++k) {
       if (contact_of_slot_[k] == kNoContact) continue;
-      const Index i = neighbors.first[k], j = neighbors.second[k];
-      const Vec3 dx = x[j] - x[i];
-      const double d = std::sqrt(dx.squaredNorm());
-      pairs_.set(at, i, j, dx / d, d, r[i] + r[j] - d, neighbors.tangential_spring[k]);
+      pairs_.first[at] = neighbors.first[k];
+      pairs_.second[at] = neighbors.second[k];
+      pairs_.tangential_spring[at] = neighbors.tangential_spring[k];
       if (rolling) pairs_.rolling_spring[at] = neighbors.rolling_spring[k];
       pair_source_[at] = static_cast<std::uint32_t>(k);
       contact_of_slot_[k] = static_cast<std::uint32_t>(at);
       ++at;
     }
+    // Normal, distance and overlap of the chunk's contacts, over whole vectors.
+    pair_geometry_range(geometry_args, begin, at);
   }
 }
 
@@ -426,9 +433,8 @@ void Simulation::gather_walls() {
 void Simulation::scatter() {
   auto& f = particles.force;
   auto& t = particles.torque;
-  // Each particle adds its contacts' loads in neighbour-slot order, merging the slots where it
-  // is first with those where it is second: the order a serial loop over the batch would add
-  // them in, so the sums are the same bit for bit, in parallel over particles, with no atomics.
+  // Each particle adds its contacts' loads in neighbour-slot order, the order of a serial loop
+  // over the batch (which is in slot order), so every way below gives the same sums bit for bit.
   const auto indexed = static_cast<std::ptrdiff_t>(
       neighbors.first_offset.empty()
           ? 0
@@ -438,8 +444,7 @@ void Simulation::scatter() {
   const auto& as_second = neighbors.as_second;
   const bool few = 8 * static_cast<std::ptrdiff_t>(pairs_.size()) < indexed;
   if (few) {
-    // Few contacts a particle (a bonded pellet): a serial loop over the batch, which is in slot
-    // order, adds each particle's loads in the same order as the merge below.
+    // Few contacts a particle (a bonded pellet): the serial loop over the batch.
     for (std::size_t c = 0; c < pairs_.size(); ++c) {
       const Index i = pairs_.first[c], j = pairs_.second[c];
       f[i] += pairs_.force_on_first[c];
@@ -448,26 +453,25 @@ void Simulation::scatter() {
       t[j] += pairs_.torque_on_second[c];
     }
   }
+  // In parallel over particles, with no atomics: the slots where p is second have a lower first
+  // particle, so in the list (sorted by key, i < j) they all come before those where p is first.
   const std::ptrdiff_t merged = few ? 0 : indexed;  // the particles the merge visits
 #pragma omp parallel for schedule(static) if (merged > 2048)
   for (std::ptrdiff_t pi = 0; pi < merged; ++pi) {
     const auto p = static_cast<std::size_t>(pi);
-    std::size_t a = fo[p], b = so[p];
-    const std::size_t a_end = fo[p + 1], b_end = so[p + 1];
-    if (a == a_end && b == b_end) continue;
+    if (fo[p] == fo[p + 1] && so[p] == so[p + 1]) continue;
     Vec3 fp = f[p], tp = t[p];
-    while (a < a_end || b < b_end) {
-      const bool take_first = b == b_end || (a < a_end && a < as_second[b]);
-      const std::size_t slot = take_first ? a++ : as_second[b++];
-      const std::uint32_t c = contact_of_slot_[slot];
+    for (std::size_t b = so[p]; b < so[p + 1]; ++b) {
+      const std::uint32_t c = contact_of_slot_[as_second[b]];
       if (c == kNoContact) continue;
-      if (take_first) {
-        fp += pairs_.force_on_first[c];
-        tp += pairs_.torque_on_first[c];
-      } else {
-        fp -= pairs_.force_on_first[c];
-        tp += pairs_.torque_on_second[c];
-      }
+      fp -= pairs_.force_on_first[c];
+      tp += pairs_.torque_on_second[c];
+    }
+    for (std::size_t a = fo[p]; a < fo[p + 1]; ++a) {
+      const std::uint32_t c = contact_of_slot_[a];
+      if (c == kNoContact) continue;
+      fp += pairs_.force_on_first[c];
+      tp += pairs_.torque_on_first[c];
     }
     f[p] = fp;
     t[p] = tp;

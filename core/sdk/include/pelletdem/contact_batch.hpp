@@ -28,19 +28,9 @@ struct PairContactBatch {
   void clear();
   void push(Index i, Index j, const Vec3& n, double d, double delta, const Vec3& spring,
             const Vec3& rolling);
-  /// `n` entries in every input column, to be filled by set() (in parallel); rolling_spring is
+  /// `n` entries in every input column, to be filled in place (in parallel); rolling_spring is
   /// left empty when `rolling_history` is false (ContactModel::uses_rolling_history).
   void resize(std::size_t n, bool rolling_history = true);
-  /// Every input column of entry c but rolling_spring, which the caller fills if it is kept.
-  void set(std::size_t c, Index i, Index j, const Vec3& n, double d, double delta,
-           const Vec3& spring) {
-    first[c] = i;
-    second[c] = j;
-    normal[c] = n;
-    distance[c] = d;
-    overlap[c] = delta;
-    tangential_spring[c] = spring;
-  }
   void resize_outputs();
 };
 
