@@ -32,6 +32,7 @@
 // the EPSD moments use the scalar law of contact_law.hpp, which the kernel equals bit for bit.
 #include "hertz_mindlin.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -228,30 +229,36 @@ void HertzMindlin::evaluate_pairs(const ContactContext& ctx, PairContactBatch& b
   cdt_first_.resize(n);
   cdt_second_.resize(n);
   if (n == 0) return;  // no arrays to point into (never allocated before the first contact)
-  const PairKernelArgs args{b.first.data(),
-                            b.second.data(),
-                            b.normal.data()->data(),
-                            b.overlap.data(),
-                            b.tangential_spring.data()->data(),
-                            p.velocity.data()->data(),
-                            p.angular_velocity.data()->data(),
-                            p.radius.data(),
-                            p.mass.data(),
-                            p.material.data(),
-                            n_materials_,
-                            e_star_.data(),
-                            g_star_.data(),
-                            beta_.data(),
-                            mu_s_.data(),
-                            mu_r_.data(),
-                            ctx.dt,
-                            params_.clip_attractive_normal,
-                            b.force_on_first.data()->data(),
-                            b.torque_on_first.data()->data(),
-                            b.torque_on_second.data()->data(),
-                            normal_force_.data(),
-                            cdt_first_.data(),
-                            cdt_second_.data()};
+  PairKernelArgs args{b.first.data(),
+                      b.second.data(),
+                      b.normal.data()->data(),
+                      b.overlap.data(),
+                      b.tangential_spring.data()->data(),
+                      p.velocity.data()->data(),
+                      p.angular_velocity.data()->data(),
+                      p.radius.data(),
+                      p.mass.data(),
+                      p.material.data(),
+                      n_materials_,
+                      e_star_.data(),
+                      g_star_.data(),
+                      beta_.data(),
+                      mu_s_.data(),
+                      mu_r_.data(),
+                      ctx.dt,
+                      params_.clip_attractive_normal,
+                      b.force_on_first.data()->data(),
+                      b.torque_on_first.data()->data(),
+                      b.torque_on_second.data()->data(),
+                      normal_force_.data(),
+                      cdt_first_.data(),
+                      cdt_second_.data()};
+  // All particles of one material (a pellet, a bed): one material pair, its constants read once.
+  if (!p.material.empty()) {
+    const auto [lowest, highest] = std::minmax_element(p.material.begin(), p.material.end());
+    args.uniform = *lowest == *highest;
+    args.uniform_pair = static_cast<std::size_t>(*lowest) * n_materials_ + *lowest;
+  }
   for_each_pair_chunk(
       n, [&](std::size_t begin, std::size_t end) { evaluate_pair_range(isa_, args, begin, end); });
   if (params_.rolling == RollingModel::epsd) add_epsd_pairs(ctx, b);

@@ -28,9 +28,10 @@ using namespace pelletdem::kernel;
   return select_bits(x < 0.0, 0.0, x);
 }
 
-/// The whole law; inlined into one function per instruction set below.
-[[gnu::always_inline]] inline void evaluate_body(const PairKernelArgs& a, std::size_t begin,
-                                                 std::size_t end) {
+/// The whole law; inlined into one function per instruction set and material mode below.
+template <bool Uniform>
+[[gnu::always_inline]] inline void evaluate_law(const PairKernelArgs& a, std::size_t begin,
+                                                std::size_t end) {
   const Index* const __restrict first = a.first;
   const Index* const __restrict second = a.second;
   const double* const __restrict nrm = a.normal;
@@ -41,11 +42,13 @@ using namespace pelletdem::kernel;
   const double* const __restrict rad = a.radius;
   const double* const __restrict mas = a.mass;
   const Index* const __restrict mat = a.material;
-  const double* const __restrict es = a.e_star;
-  const double* const __restrict gs = a.g_star;
-  const double* const __restrict bt = a.beta;
-  const double* const __restrict ms = a.mu_s;
-  const double* const __restrict mr = a.mu_r;
+  // Uniform: the columns start at the one material pair, and every contact reads entry 0.
+  const std::size_t column_start = Uniform ? a.uniform_pair : 0;
+  const double* const __restrict es = a.e_star + column_start;
+  const double* const __restrict gs = a.g_star + column_start;
+  const double* const __restrict bt = a.beta + column_start;
+  const double* const __restrict ms = a.mu_s + column_start;
+  const double* const __restrict mr = a.mu_r + column_start;
   double* const __restrict fo = a.force_on_first;
   double* const __restrict to_i = a.torque_on_first;
   double* const __restrict to_j = a.torque_on_second;
@@ -62,7 +65,7 @@ using namespace pelletdem::kernel;
 #pragma GCC ivdep
   for (std::size_t k = begin; k < end; ++k) {
     const std::size_t i = first[k], j = second[k];
-    const std::size_t c = static_cast<std::size_t>(mat[i]) * n_mat + mat[j];
+    const std::size_t c = Uniform ? 0 : static_cast<std::size_t>(mat[i]) * n_mat + mat[j];
     const V3 n = load3(nrm, k);
     const double delta = ovl[k];
     const double r_i = rad[i], r_j = rad[j];
@@ -117,6 +120,15 @@ using namespace pelletdem::kernel;
   }
 }
 
+[[gnu::always_inline]] inline void evaluate_body(const PairKernelArgs& a, std::size_t begin,
+                                                 std::size_t end) {
+  evaluate_law<false>(a, begin, end);
+}
+[[gnu::always_inline]] inline void evaluate_uniform_body(const PairKernelArgs& a, std::size_t begin,
+                                                         std::size_t end) {
+  evaluate_law<true>(a, begin, end);
+}
+
 /// One side's CDT torque, −(m s/|ω|) ω, or zero while |ω| < 1e-12 or m = 0; added to t.
 [[gnu::always_inline]] inline V3 add_cdt_side(V3 t, V3 w, double spin, double magnitude,
                                               double scale) {
@@ -148,7 +160,10 @@ using namespace pelletdem::kernel;
 
 void evaluate_pair_range(KernelIsa isa, const PairKernelArgs& a, std::size_t begin,
                          std::size_t end) {
-  KernelVariants<PairKernelArgs, evaluate_body>::run(isa, a, begin, end);
+  if (a.uniform)
+    KernelVariants<PairKernelArgs, evaluate_uniform_body>::run(isa, a, begin, end);
+  else
+    KernelVariants<PairKernelArgs, evaluate_body>::run(isa, a, begin, end);
 }
 
 void add_cdt_range(KernelIsa isa, const CdtKernelArgs& a, std::size_t begin, std::size_t end) {

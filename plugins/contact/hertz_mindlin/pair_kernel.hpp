@@ -37,6 +37,10 @@ struct PairKernelArgs {
   double* normal_force;      ///< F_n, N (repulsive positive)
   double* cdt_first;         ///< μ_r max(F_n, 0) R_i, N·m
   double* cdt_second;        ///< μ_r max(F_n, 0) R_j, N·m
+  /// Whether every contact is of the material pair `uniform_pair` (all particles of one
+  /// material): the constants are then read once, not gathered per contact. Same results.
+  bool uniform = false;
+  std::size_t uniform_pair = 0;  ///< row-major index into the constant columns
 };
 
 /// The CDT rolling torques of the sphere–sphere contacts, added to the kernel's torques:
