@@ -47,6 +47,7 @@ add_executable(pelletdem_tests
   plugins/hertz_mindlin/test_contact_timestep.cpp
   plugins/hertz_mindlin/test_pair_kernel.cpp
   plugins/hertz_mindlin/test_step_limit_kernel.cpp
+  plugins/hertz_mindlin/test_wall_kernel.cpp
   plugins/timoshenko_beam/test_bond_elastic.cpp
   plugins/timoshenko_beam/test_bond_breakage.cpp
   plugins/timoshenko_beam/test_bond_dynamics.cpp
@@ -58,7 +59,8 @@ add_executable(pelletdem_tests
   properties/test_contact_properties.cpp
   ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp
   ${PROJECT_SOURCE_DIR}/plugins/contact/hertz_mindlin/pair_kernel.cpp
-  ${PROJECT_SOURCE_DIR}/plugins/contact/hertz_mindlin/step_limit_kernel.cpp)
+  ${PROJECT_SOURCE_DIR}/plugins/contact/hertz_mindlin/step_limit_kernel.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/contact/hertz_mindlin/wall_kernel.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::internal Catch2::Catch2)
 target_include_directories(pelletdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_support.hpp
 # The bond and pair kernels are also compiled into the tests (to call each instruction-set
@@ -68,6 +70,7 @@ target_include_directories(pelletdem_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugins
 set_source_files_properties(${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp
   ${PROJECT_SOURCE_DIR}/plugins/contact/hertz_mindlin/pair_kernel.cpp
   ${PROJECT_SOURCE_DIR}/plugins/contact/hertz_mindlin/step_limit_kernel.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/contact/hertz_mindlin/wall_kernel.cpp
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 target_compile_definitions(pelletdem_tests PRIVATE
   PELLETDEM_TEST_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// The Hertz–Mindlin normal and tangential law of one contact, scalar (equations at the top of
-/// hertz_mindlin.cpp; docs/theory.md §2). The plate contacts and the EPSD rolling path use it,
-/// and the tests hold the vectorised pair kernel (pair_kernel.hpp) to it bit for bit.
+/// hertz_mindlin.cpp; docs/theory.md §2). The tests hold the vectorised pair and wall kernels
+/// (kernel_law.hpp) to it bit for bit; the EPSD rolling path uses its helpers.
 #include <algorithm>
 #include <cmath>
 

@@ -28,8 +28,9 @@
 // Plates: R* = r_i, m* = m_i, the wall's E and ν enter E*, G*; v_c subtracts the
 // wall velocity.
 //
-// The sphere–sphere contacts go through the vectorised kernel of pair_kernel.cpp; the plates and
-// the EPSD moments use the scalar law of contact_law.hpp, which the kernel equals bit for bit.
+// The sphere–sphere and the wall contacts go through the vectorised kernels of pair_kernel.cpp
+// and wall_kernel.cpp, which equal the scalar law of contact_law.hpp bit for bit; the EPSD
+// moments are added after them with the scalar law.
 #include "hertz_mindlin.hpp"
 
 #include <algorithm>
@@ -41,6 +42,7 @@
 #include "contact_law.hpp"
 #include "pair_kernel.hpp"
 #include "step_limit_kernel.hpp"
+#include "wall_kernel.hpp"
 
 namespace pelletdem::hertz_mindlin {
 namespace {
@@ -290,32 +292,53 @@ void HertzMindlin::add_epsd_pairs(const ContactContext& ctx, PairContactBatch& b
 void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b) {
   const ParticleStore& p = ctx.particles;
   b.resize_outputs();
-  if (params_.rolling == RollingModel::cdt) cdt_wall_.resize(b.size());
+  const std::size_t n = b.size();
+  cdt_wall_.resize(n);
+  wall_normal_force_.resize(n);
+  if (n == 0) return;  // no arrays to point into
+  const WallKernelArgs args{b.particle.data(),
+                            b.wall.data(),
+                            b.normal.data()->data(),
+                            b.overlap.data(),
+                            b.wall_velocity.data()->data(),
+                            b.tangential_spring.data()->data(),
+                            p.velocity.data()->data(),
+                            p.angular_velocity.data()->data(),
+                            p.radius.data(),
+                            p.mass.data(),
+                            p.material.data(),
+                            ctx.wall_material.data(),
+                            n_materials_,
+                            e_star_.data(),
+                            g_star_.data(),
+                            beta_.data(),
+                            mu_s_.data(),
+                            mu_r_.data(),
+                            ctx.dt,
+                            params_.clip_attractive_normal,
+                            b.force_on_particle.data()->data(),
+                            b.torque_on_particle.data()->data(),
+                            wall_normal_force_.data(),
+                            cdt_wall_.data()};
+  for_each_pair_chunk(
+      n, [&](std::size_t begin, std::size_t end) { evaluate_wall_range(isa_, args, begin, end); });
+  if (params_.rolling == RollingModel::epsd) add_epsd_walls(ctx, b);
+}
+
+void HertzMindlin::add_epsd_walls(const ContactContext& ctx, WallContactBatch& b) {
+  const ParticleStore& p = ctx.particles;
   const auto count = static_cast<std::ptrdiff_t>(b.size());
 #pragma omp parallel for schedule(static) if (count > 64)
   for (std::ptrdiff_t kk = 0; kk < count; ++kk) {
     const auto k = static_cast<std::size_t>(kk);
     const Index i = b.particle[k];
     const PairConstants& c = constants(p.material[i], ctx.wall_material[b.wall[k]]);
-    const Vec3& n = b.normal[k];
-    const double delta = b.overlap[k];
-    const double lever = p.radius[i] - 0.5 * delta;
-    const Vec3 v_c = p.velocity[i] + p.angular_velocity[i].cross(lever * n) - b.wall_velocity[k];
-    const Kinematics kin{n, delta, p.radius[i], p.mass[i], v_c};
-    const Loads loads = normal_and_tangential(kin, c, params_.clip_attractive_normal, ctx.dt,
-                                              b.tangential_spring[k]);
-    const Vec3 f_t = loads.force_on_first + loads.f_n * n;
-    b.force_on_particle[k] = loads.force_on_first;
-    Vec3 t = (lever * n).cross(f_t);
-    if (params_.rolling == RollingModel::cdt) {
-      cdt_wall_[k] = cdt_magnitude(c.mu_r, loads.f_n, lever);
-    } else if (c.mu_r > 0.0) {
-      t += epsd_torque(c.mu_r, loads.f_n, loads.s_n, p.radius[i],
-                       p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i], n,
-                       p.angular_velocity[i], ctx.dt, params_.rolling_damping_ratio,
-                       b.rolling_spring[k]);
-    }
-    b.torque_on_particle[k] = t;
+    if (!(c.mu_r > 0.0)) continue;
+    const double s_n = 2.0 * c.e_star * std::sqrt(p.radius[i] * b.overlap[k]);  // as in the kernel
+    b.torque_on_particle[k] += epsd_torque(c.mu_r, wall_normal_force_[k], s_n, p.radius[i],
+                                           p.inertia[i] + p.mass[i] * p.radius[i] * p.radius[i],
+                                           b.normal[k], p.angular_velocity[i], ctx.dt,
+                                           params_.rolling_damping_ratio, b.rolling_spring[k]);
   }
 }
 

@@ -46,7 +46,10 @@ class HertzMindlin final : public ContactModel {
   void evaluate_pairs(const ContactContext& ctx, PairContactBatch& pairs);
   /// Adds the EPSD rolling moments of the sphere–sphere contacts (after the kernel).
   void add_epsd_pairs(const ContactContext& ctx, PairContactBatch& pairs);
+  /// The wall law through the vectorised kernel (wall_kernel.hpp).
   void evaluate_walls(const ContactContext& ctx, WallContactBatch& walls);
+  /// Adds the EPSD rolling moments of the wall contacts (after the kernel).
+  void add_epsd_walls(const ContactContext& ctx, WallContactBatch& walls);
   /// Adds the CDT rolling torques, limited per particle over all its contacts.
   void apply_cdt(const ContactContext& ctx, PairContactBatch& pairs, WallContactBatch& walls);
   /// The sphere–sphere half of apply_cdt, through the CDT kernel (pairs not empty).
@@ -58,6 +61,7 @@ class HertzMindlin final : public ContactModel {
   // The table's fields as columns, for the kernel.
   std::vector<double> e_star_, g_star_, beta_, mu_s_, mu_r_;
   KernelIsa isa_ = best_kernel_isa();        ///< instruction set of the pair kernel
+  std::vector<double> wall_normal_force_;    ///< F_n per wall contact (kernel output), N
   std::vector<double> normal_force_;         ///< F_n per pair contact (kernel output), N
   mutable std::vector<double> step_limits_;  ///< critical_timestep's per-contact limits, s
   // CDT scratch, reused between steps: magnitudes per contact side, per-particle sums and scales.

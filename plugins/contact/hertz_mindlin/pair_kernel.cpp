@@ -9,8 +9,9 @@
 //   F_s = −S_t δ_t,  F_d = 2 sqrt(5/6) β sqrt(S_t m*) v_t,  |F_s| > μ_s max(F_n, 0): slide,
 //   F_i = −F_n n + F_s + F_d,  τ_i = R_i n × F_t,  τ_j = R_j n × F_t,
 //   CDT magnitudes μ_r max(F_n, 0) R_i and μ_r max(F_n, 0) R_j.
-// The same IEEE operations in the same order as the scalar law of contact_law.hpp; its branches
-// become selects, so the loop has none and the compiler vectorises it. Each instruction-set
+// The law itself is kernel_law.hpp's, which the wall kernel shares: the same IEEE operations in
+// the same order as the scalar law of contact_law.hpp, with selects for its branches, so the
+// loop has none and the compiler vectorises it. Each instruction-set
 // variant (AVX-512, AVX2, baseline SSE2; chosen at run time) is built without contraction
 // (-ffp-contract=off) and with sqrt free of errno (-fno-math-errno), so all agree bit for bit.
 #include "pair_kernel.hpp"
@@ -18,15 +19,12 @@
 #include <cmath>
 #include <pelletdem/kernel_v3.hpp>
 
+#include "kernel_law.hpp"
+
 namespace pelletdem::hertz_mindlin {
 namespace {
 
 using namespace pelletdem::kernel;
-
-/// std::max(x, 0.0) as a select: (x < 0) ? 0 : x.
-[[gnu::always_inline]] inline double positive_part(double x) {
-  return select_bits(x < 0.0, 0.0, x);
-}
 
 /// The whole law; inlined into one function per instruction set and material mode below.
 template <bool Uniform>
@@ -58,9 +56,6 @@ template <bool Uniform>
   const std::size_t n_mat = a.n_materials;
   const double dt = a.dt;
   const bool clip = a.clip_attractive_normal;
-  const double sqrt56 = std::sqrt(5.0 / 6.0);
-  const double normal_damping = -2.0 * sqrt56;  // c_n = this β sqrt(S_n m*)
-  const double tangent_damping = 2.0 * sqrt56;  // −c_t = this β sqrt(S_t m*)
 
 #pragma GCC ivdep
   for (std::size_t k = begin; k < end; ++k) {
@@ -77,40 +72,12 @@ template <bool Uniform>
     const double r_eff = r_i * r_j / (r_i + r_j);
     const double m_eff = m_i * m_j / (m_i + m_j);
 
-    // Normal.
-    const double sqrt_rd = std::sqrt(r_eff * delta);
-    const double s_n = 2.0 * es[c] * sqrt_rd;
-    const double v_n = dot(v_c, n);
-    const double c_n = normal_damping * bt[c] * std::sqrt(s_n * m_eff);
-    const double f_n_raw = (2.0 / 3.0) * s_n * delta + c_n * v_n;
-    const double f_n = select_bits(clip & (f_n_raw < 0.0), 0.0, f_n_raw);
-    const double f_n_pos = positive_part(f_n);
-
-    // Tangential: the spring turned into the tangent plane at its length, then advanced.
-    const V3 v_t = v_c - n * v_n;
-    const V3 old = load3(spr, k);
-    const double len2 = dot(old, old);
-    const V3 in_plane = old - n * dot(old, n);
-    const double s2 = dot(in_plane, in_plane);
-    const V3 turned = select3(
-        len2 == 0.0, old, select3(s2 == 0.0, V3{0.0, 0.0, 0.0}, in_plane * std::sqrt(len2 / s2)));
-    const V3 spring = turned + v_t * dt;
-    const double s_t = 8.0 * gs[c] * sqrt_rd;
-    const V3 f_s = spring * (-s_t);
-    const V3 f_d = v_t * (tangent_damping * bt[c] * std::sqrt(s_t * m_eff));
-    const double cap = ms[c] * f_n_pos;
-    const double f_s_norm = std::sqrt(dot(f_s, f_s));
-    // Also sliding (no tangential load) without friction or normal load; bitwise, not
-    // short-circuit.
-    const bool slide = (f_s_norm > cap) | (cap == 0.0);
-    const V3 slid = spring * select_bits(f_s_norm > 0.0, cap / f_s_norm, 0.0);
-    const V3 spring_out = select3(slide, slid, spring);
-    const V3 f_s_out = select3(slide, slid * (-s_t), f_s);
-    const V3 f_d_out = select3(slide, V3{0.0, 0.0, 0.0}, f_d);
-
-    const V3 force = n * (-f_n) + f_s_out + f_d_out;
+    const KernelLoads law = kernel_law(n, delta, r_eff, m_eff, v_c, load3(spr, k),
+                                       KernelConstants{es[c], gs[c], bt[c], ms[c]}, dt, clip);
+    const V3 force = law.force;
+    const double f_n = law.f_n, f_n_pos = law.f_n_pos;
     const V3 f_t = force + n * f_n;  // tangential part only
-    store3(spr, k, spring_out);
+    store3(spr, k, law.spring);
     store3(fo, k, force);
     store3(to_i, k, cross(n * lever_i, f_t));
     store3(to_j, k, cross(n * lever_j, f_t));  // (x_c − x_j) × (−F_t), x_c − x_j = −R_j n
