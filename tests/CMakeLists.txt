@@ -63,8 +63,8 @@ add_executable(pelletdem_tests
   ${PROJECT_SOURCE_DIR}/plugins/contact/hertz_mindlin/wall_kernel.cpp)
 target_link_libraries(pelletdem_tests PRIVATE pelletdem::internal Catch2::Catch2)
 target_include_directories(pelletdem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_support.hpp
-# The bond and pair kernels are also compiled into the tests (to call each instruction-set
-# variant), with the plugins' own flags for those files.
+# The bond kernel and the Hertz-Mindlin pair, wall and step-limit kernels are also compiled
+# into the tests (to call each instruction-set variant), with the plugins' own flags.
 target_include_directories(pelletdem_tests PRIVATE ${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam
   ${PROJECT_SOURCE_DIR}/plugins/contact/hertz_mindlin)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/plugins/bond/timoshenko_beam/beam_kernel.cpp

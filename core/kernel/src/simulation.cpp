@@ -368,7 +368,7 @@ void Simulation::gather_pairs() {
     chunk_contacts_[static_cast<std::size_t>(c) + 1] = count;
   }
   for (std::size_t c = 0; c < chunks; ++c) chunk_contacts_[c + 1] += chunk_contacts_[c];
-  const bool rolling = contact_model->uses_rolling_history();
+  const bool rolling = pairs_rolling_ = contact_model->uses_rolling_history();
   pairs_.resize(chunk_contacts_[chunks], rolling);
   pair_source_.resize(chunk_contacts_[chunks]);
   if (pairs_.size() == 0) return;  // (no arrays to point into)
@@ -477,7 +477,7 @@ void Simulation::scatter() {
     t[p] = tp;
   }
   const auto contacts = static_cast<std::ptrdiff_t>(pairs_.size());
-  const bool rolling = pairs_.rolling_spring.size() == pairs_.size();  // kept for the model
+  const bool rolling = pairs_rolling_;  // as the gather decided
 #pragma omp parallel for schedule(static) if (contacts > 4096)
   for (std::ptrdiff_t ci = 0; ci < contacts; ++ci) {
     const auto c = static_cast<std::size_t>(ci);

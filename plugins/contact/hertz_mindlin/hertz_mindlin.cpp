@@ -47,9 +47,9 @@
 namespace pelletdem::hertz_mindlin {
 namespace {
 
-// Fixed-size chunks of the pair kernels: each contact writes only its own slots and every kernel
-// variant computes the same IEEE operations, so neither the split nor the thread count changes a
-// result.
+// Fixed-size chunks of the contact kernels (pairs, walls, step limits): each contact writes only
+// its own slots and every kernel variant computes the same IEEE operations, so neither the split
+// nor the thread count changes a result.
 constexpr std::size_t kPairChunk = 1024;
 
 /// Calls range(begin, end) for the fixed chunks of [0, n), spread over the OpenMP threads.

@@ -60,7 +60,7 @@ class HertzMindlin final : public ContactModel {
   std::vector<PairConstants> table_;
   // The table's fields as columns, for the kernel.
   std::vector<double> e_star_, g_star_, beta_, mu_s_, mu_r_;
-  KernelIsa isa_ = best_kernel_isa();        ///< instruction set of the pair kernel
+  KernelIsa isa_ = best_kernel_isa();  ///< instruction set of the pair, wall and step-limit kernels
   std::vector<double> wall_normal_force_;    ///< F_n per wall contact (kernel output), N
   std::vector<double> normal_force_;         ///< F_n per pair contact (kernel output), N
   mutable std::vector<double> step_limits_;  ///< critical_timestep's per-contact limits, s

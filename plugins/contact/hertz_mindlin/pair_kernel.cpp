@@ -87,15 +87,6 @@ template <bool Uniform>
   }
 }
 
-[[gnu::always_inline]] inline void evaluate_body(const PairKernelArgs& a, std::size_t begin,
-                                                 std::size_t end) {
-  evaluate_law<false>(a, begin, end);
-}
-[[gnu::always_inline]] inline void evaluate_uniform_body(const PairKernelArgs& a, std::size_t begin,
-                                                         std::size_t end) {
-  evaluate_law<true>(a, begin, end);
-}
-
 /// One side's CDT torque, −(m s/|ω|) ω, or zero while |ω| < 1e-12 or m = 0; added to t.
 [[gnu::always_inline]] inline V3 add_cdt_side(V3 t, V3 w, double spin, double magnitude,
                                               double scale) {
@@ -128,9 +119,9 @@ template <bool Uniform>
 void evaluate_pair_range(KernelIsa isa, const PairKernelArgs& a, std::size_t begin,
                          std::size_t end) {
   if (a.uniform)
-    KernelVariants<PairKernelArgs, evaluate_uniform_body>::run(isa, a, begin, end);
+    KernelVariants<PairKernelArgs, evaluate_law<true>>::run(isa, a, begin, end);
   else
-    KernelVariants<PairKernelArgs, evaluate_body>::run(isa, a, begin, end);
+    KernelVariants<PairKernelArgs, evaluate_law<false>>::run(isa, a, begin, end);
 }
 
 void add_cdt_range(KernelIsa isa, const CdtKernelArgs& a, std::size_t begin, std::size_t end) {

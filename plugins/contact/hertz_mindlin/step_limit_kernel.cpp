@@ -53,24 +53,14 @@ template <bool Shares>
   }
 }
 
-// One function per instruction set and share mode (KernelVariants inlines these).
-[[gnu::always_inline]] inline void shared_body(const StepLimitKernelArgs& a, std::size_t begin,
-                                               std::size_t end) {
-  step_limit_body<true>(a, begin, end);
-}
-[[gnu::always_inline]] inline void whole_body(const StepLimitKernelArgs& a, std::size_t begin,
-                                              std::size_t end) {
-  step_limit_body<false>(a, begin, end);
-}
-
 }  // namespace
 
 void step_limit_range(KernelIsa isa, const StepLimitKernelArgs& a, std::size_t begin,
                       std::size_t end) {
   if (a.shares)
-    KernelVariants<StepLimitKernelArgs, shared_body>::run(isa, a, begin, end);
+    KernelVariants<StepLimitKernelArgs, step_limit_body<true>>::run(isa, a, begin, end);
   else
-    KernelVariants<StepLimitKernelArgs, whole_body>::run(isa, a, begin, end);
+    KernelVariants<StepLimitKernelArgs, step_limit_body<false>>::run(isa, a, begin, end);
 }
 
 }  // namespace pelletdem::hertz_mindlin

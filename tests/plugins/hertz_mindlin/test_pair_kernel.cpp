@@ -230,35 +230,40 @@ TEST_CASE("The Hertz-Mindlin pair kernel equals the scalar law on every instruct
 
 TEST_CASE("The one-material pair kernel equals the general one on every instruction set",
           "[contact][kernel]") {
-  // All particles of material 1: every contact is of the pair (1,1), row-major entry 3.
-  PairCase initial;
-  for (Index& m : initial.material) m = 1;
-  PairCase general = initial;
-  evaluate_pair_range(KernelIsa::baseline, general.args(false), 0, PairCase::kContacts);
-  for (const KernelIsa isa : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512}) {
-    if (!kernel_isa_supported(isa)) continue;
-    INFO("instruction set " << static_cast<int>(isa));
-    PairCase uniform = initial;
-    PairKernelArgs args = uniform.args(false);
+  // All particles of one material: every contact is of the pair (m,m), row-major entry 3m.
+  // Material 0 has friction (sticking and sliding springs), material 1 none.
+  for (const Index m : {Index{0}, Index{1}}) {
+    INFO("material " << m);
+    PairCase initial;
+    for (Index& mat : initial.material) mat = m;
+    PairCase general = initial;
+    evaluate_pair_range(KernelIsa::baseline, general.args(false), 0, PairCase::kContacts);
+    for (const KernelIsa isa : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512}) {
+      if (!kernel_isa_supported(isa)) continue;
+      INFO("instruction set " << static_cast<int>(isa));
+      PairCase uniform = initial;
+      PairKernelArgs args = uniform.args(false);
+      args.uniform = true;
+      args.uniform_pair = 3 * m;
+      evaluate_pair_range(isa, args, 0, 400);
+      evaluate_pair_range(isa, args, 400, PairCase::kContacts);
+      CHECK(same_bits(uniform.spring, general.spring));
+      CHECK(same_bits(uniform.force, general.force));
+      CHECK(same_bits(uniform.torque_i, general.torque_i));
+      CHECK(same_bits(uniform.torque_j, general.torque_j));
+      CHECK(same_bits(uniform.f_n, general.f_n));
+      CHECK(same_bits(uniform.cdt_i, general.cdt_i));
+      CHECK(same_bits(uniform.cdt_j, general.cdt_j));
+    }
+    // The pair index is used: the constants of the other material's pair give other forces.
+    PairCase other = initial;
+    PairKernelArgs args = other.args(false);
     args.uniform = true;
-    args.uniform_pair = 3;
-    evaluate_pair_range(isa, args, 0, 400);
-    evaluate_pair_range(isa, args, 400, PairCase::kContacts);
-    CHECK(same_bits(uniform.spring, general.spring));
-    CHECK(same_bits(uniform.force, general.force));
-    CHECK(same_bits(uniform.torque_i, general.torque_i));
-    CHECK(same_bits(uniform.torque_j, general.torque_j));
-    CHECK(same_bits(uniform.f_n, general.f_n));
-    CHECK(same_bits(uniform.cdt_i, general.cdt_i));
-    CHECK(same_bits(uniform.cdt_j, general.cdt_j));
+    args.uniform_pair = 3 * (1 - m);
+    evaluate_pair_range(best_kernel_isa(), args, 0, PairCase::kContacts);
+    CHECK_FALSE(same_bits(other.force, general.force));
+    if (m == 0) CHECK_FALSE(same_bits(other.spring, general.spring));  // the tangential part
   }
-  // The pair index is used: the constants of (0,0) give other forces.
-  PairCase other = initial;
-  PairKernelArgs args = other.args(false);
-  args.uniform = true;
-  args.uniform_pair = 0;
-  evaluate_pair_range(best_kernel_isa(), args, 0, PairCase::kContacts);
-  CHECK_FALSE(same_bits(other.force, general.force));
 }
 
 TEST_CASE("The CDT torque kernel equals the scalar rolling law on every instruction set",

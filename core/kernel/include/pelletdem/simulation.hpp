@@ -151,6 +151,8 @@ class Simulation {
 
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
+  /// The last evaluation's sphere pairs (rolling_spring empty when the contact model keeps no
+  /// rolling history, ContactModel::uses_rolling_history).
   const PairContactBatch& pair_contacts() const { return pairs_; }
   const WallContactBatch& wall_contacts() const { return walls_; }
   const PhaseTimes& phase_times() const { return phases_; }
@@ -207,7 +209,8 @@ class Simulation {
 
   PairContactBatch pairs_;
   WallContactBatch walls_;
-  std::vector<std::uint32_t> pair_source_;      // neighbour-list slot of each batch entry
+  std::vector<std::uint32_t> pair_source_;  // neighbour-list slot of each batch entry
+  bool pairs_rolling_ = true;  // the batch carries rolling springs (the model keeps them)
   std::vector<std::uint32_t> contact_of_slot_;  // batch entry of each slot (kNoContact: none)
   std::vector<std::size_t> chunk_contacts_;     // gather_pairs: contacts before each chunk
   std::vector<Index> wall_material_;

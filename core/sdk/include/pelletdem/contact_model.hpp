@@ -45,8 +45,9 @@ class ContactModel : public PluginObject {
                                    const WallContactBatch& walls) const = 0;
   /// Whether evaluate() reads and updates the sphere pairs' rolling history
   /// (PairContactBatch::rolling_spring), asked once per step after configure(). A model that
-  /// answers false gets that column empty and the kernel keeps no rolling history for it: two
-  /// copies of 24 bytes per contact and step fewer. Wall contacts keep theirs either way.
+  /// answers false gets that column empty (and must leave it so) and the kernel keeps no
+  /// rolling history for it: two copies of 24 bytes per contact and step fewer. Wall contacts
+  /// keep theirs either way.
   virtual bool uses_rolling_history() const { return true; }
 };
 
