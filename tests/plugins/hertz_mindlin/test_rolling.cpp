@@ -30,6 +30,32 @@ double static_overlap(double force) {
   return std::pow(3.0 * force / (4.0 * kEstarWall * std::sqrt(kR)), 2.0 / 3.0);
 }
 
+/// Steps `sim` and checks the EPSD moment on particle 0 (−τ_x): k_r |ω| Δt n after n steps
+/// while that is below μ_r R_r F_n = m_max, then m_max (relative error < 1e-9 both), and that
+/// the plateau is reached within `steps`. `each_step` may check more after every step.
+template <class EachStep>
+void check_epsd_moment(Simulation& sim, double k_r, double w, double dt, double m_max, int steps,
+                       const EachStep& each_step) {
+  double worst_elastic = 0.0, worst_plateau = 0.0;
+  bool plateau = false;
+  for (int n = 1; n <= steps; ++n) {
+    sim.step();
+    const double m = -sim.particles.torque[0].x();
+    each_step(m);
+    const double elastic = k_r * w * dt * n;
+    if (elastic < m_max * (1.0 - 1e-9)) {
+      worst_elastic = std::max(worst_elastic, std::abs(m - elastic) / elastic);
+    } else if (elastic > m_max * (1.0 + 1e-9)) {
+      plateau = true;
+      worst_plateau = std::max(worst_plateau, std::abs(m - m_max) / m_max);
+    }
+  }
+  INFO("elastic max rel error " << worst_elastic << ", plateau " << worst_plateau);
+  CHECK(plateau);
+  CHECK(worst_elastic < 1e-9);
+  CHECK(worst_plateau < 1e-9);
+}
+
 }  // namespace
 
 TEST_CASE("T13 constant directional torque decelerates a spinning sphere uniformly",
@@ -76,23 +102,7 @@ TEST_CASE("T14 EPSD rolling spring: M = k_r θ, then the plateau μ_r R_r F_n",
   const double k_r = 2.25 * s_n * mu_r * mu_r * kR * kR;
   const double f_n = 4.0 / 3.0 * kEstarWall * std::sqrt(kR) * std::pow(delta, 1.5);
   const double m_max = mu_r * kR * f_n;
-  double worst_elastic = 0.0, worst_plateau = 0.0;
-  bool plateau = false;
-  for (int n = 1; n <= 4000; ++n) {
-    sim->step();
-    const double m = -sim->particles.torque[0].x();
-    const double elastic = k_r * w * dt * n;
-    if (elastic < m_max * (1.0 - 1e-9)) {
-      worst_elastic = std::max(worst_elastic, std::abs(m - elastic) / elastic);
-    } else if (elastic > m_max * (1.0 + 1e-9)) {
-      plateau = true;
-      worst_plateau = std::max(worst_plateau, std::abs(m - m_max) / m_max);
-    }
-  }
-  INFO("elastic max rel error " << worst_elastic << ", plateau " << worst_plateau);
-  CHECK(plateau);
-  CHECK(worst_elastic < 1e-9);
-  CHECK(worst_plateau < 1e-9);
+  check_epsd_moment(*sim, k_r, w, dt, m_max, 4000, [](double) {});
 }
 
 TEST_CASE("T14b EPSD between two spheres: the rolling spring's history carries over steps",
@@ -118,24 +128,9 @@ TEST_CASE("T14b EPSD between two spheres: the rolling spring's history carries o
   const double k_r = 2.25 * s_n * mu_r * mu_r * r_star * r_star;
   const double m_max =
       mu_r * r_star * (4.0 / 3.0 * e_star * std::sqrt(r_star) * std::pow(delta, 1.5));
-  double worst_elastic = 0.0, worst_plateau = 0.0;
-  bool plateau = false;
-  for (int n = 1; n <= 8000; ++n) {  // the plateau from step 5 926
-    sim->step();
-    const double m = -sim->particles.torque[0].x();
+  check_epsd_moment(*sim, k_r, w, dt, m_max, 8000, [&](double m) {    // the plateau from step 5 926
     CHECK(sim->particles.torque[1].x() == Approx(m).epsilon(1e-12));  // equal and opposite
-    const double elastic = k_r * w * dt * n;
-    if (elastic < m_max * (1.0 - 1e-9)) {
-      worst_elastic = std::max(worst_elastic, std::abs(m - elastic) / elastic);
-    } else if (elastic > m_max * (1.0 + 1e-9)) {
-      plateau = true;
-      worst_plateau = std::max(worst_plateau, std::abs(m - m_max) / m_max);
-    }
-  }
-  INFO("elastic max rel error " << worst_elastic << ", plateau " << worst_plateau);
-  CHECK(plateau);
-  CHECK(worst_elastic < 1e-9);
-  CHECK(worst_plateau < 1e-9);
+  });
 }
 
 TEST_CASE("T13b CDT limit: four contacts together stop a rotation, never reverse it",
