@@ -64,15 +64,18 @@ pelletdem_layer(pelletdem_kernel_objects
   kernel/src/bond_creation.cpp
   kernel/src/integrator.cpp
   kernel/src/neighbor_list.cpp
+  kernel/src/orientation_kernel.cpp
   kernel/src/pair_geometry.cpp
   kernel/src/plate_detection.cpp
   kernel/src/simulation.cpp
   kernel/src/simulation_state.cpp
   kernel/src/spatial_order.cpp
   kernel/src/timestep.cpp)
-# The pair-geometry kernel vectorises (AVX-512 / AVX2 variants chosen at run time): sqrt must
-# not set errno, and no variant may contract, so every variant rounds as the scalar form does.
-set_source_files_properties(kernel/src/pair_geometry.cpp PROPERTIES
+# The pair-geometry and orientation kernels vectorise (AVX-512 / AVX2 variants chosen at run
+# time): sqrt must not set errno, and no variant may contract, so every variant rounds as the
+# scalar form does.
+set_source_files_properties(kernel/src/pair_geometry.cpp kernel/src/orientation_kernel.cpp
+  PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 pelletdem_layer(pelletdem_study_objects
   INCLUDES ${PELLETDEM_SDK_INCLUDE} ${PELLETDEM_SDK_GENERATED} ${PELLETDEM_KERNEL_INCLUDE}

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 // The orientation integrated from the angular velocity (docs/theory.md §1.2): a free sphere
 // spinning at w for a time t turns by |w|·t about w (the quaternion (cos θ/2, sin θ/2·n)), two
-// rotations in turn compose in world order (the later on the left), and tracking the orientation
-// changes nothing in the dynamics.
+// rotations in turn compose in world order (the later on the left), tracking the orientation
+// changes nothing in the dynamics, and the vectorised orientation kernel gives the scalar step's
+// bits.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <pelletdem/orientation_kernel.hpp>
+#include <pelletdem/random.hpp>
 
 #include "test_support.hpp"
 
@@ -85,5 +88,49 @@ TEST_CASE("tracking the orientation leaves the dynamics bit for bit", "[orientat
   for (std::size_t i = 0; i < 2; ++i) {
     CHECK(plain->particles.position[i] == tracked->particles.position[i]);
     CHECK(plain->particles.angular_velocity[i] == tracked->particles.angular_velocity[i]);
+  }
+}
+
+TEST_CASE("the orientation kernel gives the scalar step's bits on every instruction set",
+          "[orientation][kernel]") {
+  // The scalar step, written out: h = (Δt/2)(1 + x²/3) ω, q ← normalise(q + (0, h) ⊗ q).
+  const auto scalar = [](Quaternion q, const Vec3& w, double dt) {
+    const double half = 0.5 * dt;
+    const double x2 = half * half * w.squaredNorm();
+    const double scale = half * (1.0 + x2 / 3.0);
+    const double hx = scale * w.x(), hy = scale * w.y(), hz = scale * w.z();
+    const double nw = q.w - (hx * q.x + hy * q.y + hz * q.z);
+    const double nx = q.x + (hx * q.w + hy * q.z - hz * q.y);
+    const double ny = q.y + (hy * q.w + hz * q.x - hx * q.z);
+    const double nz = q.z + (hz * q.w + hx * q.y - hy * q.x);
+    const double inv = 1.0 / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
+    return Quaternion{nw * inv, nx * inv, ny * inv, nz * inv};
+  };
+  Rng rng(31);
+  std::vector<Quaternion> start;
+  std::vector<Vec3> w;
+  for (std::size_t i = 0; i < 1037; ++i) {
+    Eigen::Quaterniond q(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1),
+                         rng.uniform(-1, 1));
+    q.normalize();
+    start.push_back(Quaternion{q.w(), q.x(), q.y(), q.z()});
+    const Vec3 spin(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    w.push_back(i % 10 == 0 ? Vec3(Vec3::Zero()) : Vec3(1e4 * spin));  // some at rest
+  }
+  const double dt = 3e-7;
+  std::vector<double> expect;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    const Quaternion q = scalar(start[i], w[i], dt);
+    expect.insert(expect.end(), {q.w, q.x, q.y, q.z});
+  }
+  for (const KernelIsa isa : {KernelIsa::baseline, KernelIsa::avx2, KernelIsa::avx512}) {
+    if (!kernel_isa_supported(isa)) continue;
+    INFO("instruction set " << static_cast<int>(isa));
+    std::vector<Quaternion> q = start;
+    rotate_range(isa, q.data(), w.data(), dt, 0, 5);
+    rotate_range(isa, q.data(), w.data(), dt, 5, q.size());
+    std::vector<double> got;
+    for (const Quaternion& r : q) got.insert(got.end(), {r.w, r.x, r.y, r.z});
+    CHECK(test::same_bits(got, expect));
   }
 }

@@ -1,27 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include "pelletdem/integrator.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "pelletdem/orientation_kernel.hpp"
 
 namespace pelletdem {
 namespace {
 
-/// q <- normalise(q + (0, h) ⊗ q) with h = tan(|w|dt/2)/|w| · w, the rotation by |w|·dt about
-/// w (world frame): normalised, (1, h) turns by 2·atan|h|, so h's length tan(|w|dt/2) makes the
-/// angle exact. tan is taken to fifth order (x + x³/3), an angle error of (4/15)(|w|dt/2)⁵ per
-/// step, below rounding for any stable step; no trigonometric call. docs/theory.md §1.2.
-inline void rotate(Quaternion& q, const Vec3& w, double dt) {
-  const double half = 0.5 * dt;
-  const double x2 = half * half * w.squaredNorm();
-  const double scale = half * (1.0 + x2 / 3.0);
-  const double hx = scale * w.x(), hy = scale * w.y(), hz = scale * w.z();
-  const double nw = q.w - (hx * q.x + hy * q.y + hz * q.z);
-  const double nx = q.x + (hx * q.w + hy * q.z - hz * q.y);
-  const double ny = q.y + (hy * q.w + hz * q.x - hx * q.z);
-  const double nz = q.z + (hz * q.w + hx * q.y - hy * q.x);
-  const double inv = 1.0 / std::sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
-  q = Quaternion{nw * inv, nx * inv, ny * inv, nz * inv};
-}
+// Particles per chunk of kick_drift with orientations: the orientation kernel's range, a split
+// the results do not depend on (each particle's update is its own).
+constexpr std::size_t kChunk = 1024;
 
 /// The half kick of particle i: v += dt/(2m)·F, w += dt/(2I)·T (half = dt/2).
 inline void kick_one(ParticleStore& p, std::ptrdiff_t i, double half) {
@@ -42,13 +32,26 @@ void kick_drift(ParticleStore& p, double dt) {
   // The kick and the drift in one pass (one parallel region): per particle the same operations
   // as a kick over all particles followed by a drift.
   const double half = 0.5 * dt;
-  const auto n = static_cast<std::ptrdiff_t>(p.size());
-  const bool orientation = p.tracks_orientation();
-#pragma omp parallel for schedule(static) if (n > 2048)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    kick_one(p, i, half);
+  const auto drift = [&](std::size_t i) {
+    kick_one(p, static_cast<std::ptrdiff_t>(i), half);
     p.position[i] += dt * p.velocity[i];
-    if (orientation) rotate(p.orientation[i], p.angular_velocity[i], dt);
+  };
+  const std::size_t n = p.size();
+  if (!p.tracks_orientation()) {
+    const auto count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (count > 2048)
+    for (std::ptrdiff_t i = 0; i < count; ++i) drift(static_cast<std::size_t>(i));
+    return;
+  }
+  // With orientations: each chunk's particles turn after their drift, through the vectorised
+  // kernel (pelletdem/orientation_kernel.hpp).
+  const auto chunks = static_cast<std::ptrdiff_t>((n + kChunk - 1) / kChunk);
+#pragma omp parallel for schedule(static) if (n > 2048)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = static_cast<std::size_t>(c) * kChunk;
+    const std::size_t end = std::min(begin + kChunk, n);
+    for (std::size_t i = begin; i < end; ++i) drift(i);
+    rotate_range(p.orientation.data(), p.angular_velocity.data(), dt, begin, end);
   }
 }
 
