@@ -14,12 +14,17 @@
 namespace pelletdem {
 namespace {
 
-[[gnu::always_inline]] inline void rotate_body(Quaternion* __restrict q,
-                                               const Vec3* __restrict angular_velocity, double dt,
-                                               std::size_t begin, std::size_t end) {
-  double* const __restrict qd = &q[0].w;  // w, x, y, z per particle
-  const double* const __restrict wd = angular_velocity[0].data();
-  const double half = 0.5 * dt;
+struct RotateArgs {
+  Quaternion* orientation;
+  const Vec3* angular_velocity;
+  double dt;
+};
+
+[[gnu::always_inline]] inline void rotate_body(const RotateArgs& a, std::size_t begin,
+                                               std::size_t end) {
+  double* const __restrict qd = &a.orientation[0].w;  // w, x, y, z per particle
+  const double* const __restrict wd = a.angular_velocity[0].data();
+  const double half = 0.5 * a.dt;
 #pragma GCC ivdep
   for (std::size_t i = begin; i < end; ++i) {
     const double wx = wd[3 * i], wy = wd[3 * i + 1], wz = wd[3 * i + 2];
@@ -39,23 +44,12 @@ namespace {
   }
 }
 
-struct RotateArgs {
-  Quaternion* orientation;
-  const Vec3* angular_velocity;
-  double dt;
-};
-
-[[gnu::always_inline]] inline void rotate_args_body(const RotateArgs& a, std::size_t begin,
-                                                    std::size_t end) {
-  rotate_body(a.orientation, a.angular_velocity, a.dt, begin, end);
-}
-
 }  // namespace
 
 void rotate_range(KernelIsa isa, Quaternion* orientation, const Vec3* angular_velocity, double dt,
                   std::size_t begin, std::size_t end) {
-  KernelVariants<RotateArgs, rotate_args_body>::run(
-      isa, RotateArgs{orientation, angular_velocity, dt}, begin, end);
+  KernelVariants<RotateArgs, rotate_body>::run(isa, RotateArgs{orientation, angular_velocity, dt},
+                                               begin, end);
 }
 
 void rotate_range(Quaternion* orientation, const Vec3* angular_velocity, double dt,
