@@ -62,6 +62,11 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
+/// Entry k of an xyz-interleaved array (the kernels' layout).
+inline Vec3 vec3_at(const std::vector<double>& v, std::size_t k) {
+  return Vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+}
+
 /// `n` spheres of density 1000 kg/m³ at seeded random positions in the box [0, box], radii
 /// uniform in [r_min, r_max] (they may overlap).
 ParticleStore random_spheres(std::size_t n, std::uint64_t seed, const Vec3& box, double r_min,

@@ -10,6 +10,7 @@
 
 #include "contact_law.hpp"
 #include "pair_kernel.hpp"
+#include "test_support.hpp"
 
 using namespace pelletdem;
 using namespace pelletdem::hertz_mindlin;
@@ -112,10 +113,6 @@ struct PairCase {
   }
 };
 
-Vec3 vec(const std::vector<double>& v, std::size_t k) {
-  return Vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
-}
-
 template <class T>
 bool same_bits(const T& a, const T& b) {
   return std::memcmp(&a, &b, sizeof(T)) == 0;
@@ -135,23 +132,24 @@ std::size_t check_against_scalar_law(const PairCase& initial, const PairCase& x,
     const std::size_t c = initial.material[i] * 2 + initial.material[j];
     const PairConstants pc{initial.e_star[c], initial.g_star[c], initial.beta[c], initial.mu_s[c],
                            initial.mu_r[c]};
-    const Vec3 n = vec(initial.normal, k);
+    const Vec3 n = test::vec3_at(initial.normal, k);
     const double delta = initial.overlap[k];
     const double r_i = initial.radius[i], r_j = initial.radius[j];
     const double lever_i = r_i - 0.5 * delta, lever_j = r_j - 0.5 * delta;
-    const Vec3 v_c =
-        (vec(initial.velocity, i) + vec(initial.angular_velocity, i).cross(lever_i * n)) -
-        (vec(initial.velocity, j) + vec(initial.angular_velocity, j).cross(-lever_j * n));
+    const Vec3 v_c = (test::vec3_at(initial.velocity, i) +
+                      test::vec3_at(initial.angular_velocity, i).cross(lever_i * n)) -
+                     (test::vec3_at(initial.velocity, j) +
+                      test::vec3_at(initial.angular_velocity, j).cross(-lever_j * n));
     const Kinematics kin{n, delta, r_i * r_j / (r_i + r_j),
                          initial.mass[i] * initial.mass[j] / (initial.mass[i] + initial.mass[j]),
                          v_c};
-    Vec3 spring = vec(initial.spring, k);
+    Vec3 spring = test::vec3_at(initial.spring, k);
     const Loads loads = normal_and_tangential(kin, pc, clip, 1e-7, spring);
     const Vec3 f_t = loads.force_on_first + loads.f_n * n;
-    const bool same = same_bits(spring, vec(x.spring, k)) &&
-                      same_bits(loads.force_on_first, vec(x.force, k)) &&
-                      same_bits(Vec3((lever_i * n).cross(f_t)), vec(x.torque_i, k)) &&
-                      same_bits(Vec3((lever_j * n).cross(f_t)), vec(x.torque_j, k)) &&
+    const bool same = same_bits(spring, test::vec3_at(x.spring, k)) &&
+                      same_bits(loads.force_on_first, test::vec3_at(x.force, k)) &&
+                      same_bits(Vec3((lever_i * n).cross(f_t)), test::vec3_at(x.torque_i, k)) &&
+                      same_bits(Vec3((lever_j * n).cross(f_t)), test::vec3_at(x.torque_j, k)) &&
                       same_bits(loads.f_n, x.f_n[k]) &&
                       same_bits(cdt_magnitude(pc.mu_r, loads.f_n, lever_i), x.cdt_i[k]) &&
                       same_bits(cdt_magnitude(pc.mu_r, loads.f_n, lever_j), x.cdt_j[k]);
@@ -160,14 +158,15 @@ std::size_t check_against_scalar_law(const PairCase& initial, const PairCase& x,
     const double cap = pc.mu_s * std::max(loads.f_n, 0.0);
     const double s_t = 8.0 * pc.g_star * std::sqrt(kin.r_eff * delta);
     sliding += cap > 0.0 && std::abs(s_t * spring.norm() - cap) <= 1e-9 * cap;
-    const Vec3 old = vec(initial.spring, k);
+    const Vec3 old = test::vec3_at(initial.spring, k);
     along_normal += old.squaredNorm() > 0.0 && (old - old.dot(n) * n).squaredNorm() == 0.0;
   }
   CHECK(along_normal > 0);
   // The resting frictionless contacts: no tangential load, the zero spring stays zero.
   for (std::size_t k = PairCase::kContacts - PairCase::kResting; k < PairCase::kContacts; ++k) {
-    CHECK(vec(x.spring, k).squaredNorm() == 0.0);
-    CHECK((vec(x.force, k) + x.f_n[k] * vec(x.normal, k)).norm() <= 1e-15 * std::abs(x.f_n[k]));
+    CHECK(test::vec3_at(x.spring, k).squaredNorm() == 0.0);
+    CHECK((test::vec3_at(x.force, k) + x.f_n[k] * test::vec3_at(x.normal, k)).norm() <=
+          1e-15 * std::abs(x.f_n[k]));
   }
   std::size_t pair_kinds[4] = {0, 0, 0, 0};
   for (std::size_t k = 0; k < PairCase::kContacts; ++k)
@@ -276,7 +275,7 @@ TEST_CASE("The CDT torque kernel equals the scalar rolling law on every instruct
   for (std::size_t i = 0; i < kParticles; ++i) {
     const double size = i % 9 == 0 ? 0.0 : i % 9 == 1 ? 1e-14 : 1e3;
     for (int a = 0; a < 3; ++a) omega.push_back(size * rng.uniform(-1.0, 1.0));
-    spin.push_back(vec(omega, i).norm());
+    spin.push_back(test::vec3_at(omega, i).norm());
     scale.push_back(i % 4 == 0 ? rng.uniform(0.1, 1.0) : 1.0);
   }
   std::vector<Index> first, second;
@@ -292,15 +291,15 @@ TEST_CASE("The CDT torque kernel equals the scalar rolling law on every instruct
     }
   }
   const auto scalar_side = [&](const Vec3& t, Index i, double m) -> Vec3 {
-    const Vec3 w = vec(omega, i);
+    const Vec3 w = test::vec3_at(omega, i);
     return t + cdt_torque(w, w.norm(), m, scale[i]);
   };
   std::vector<double> expect_i(t_i), expect_j(t_j);
   std::size_t turning = 0;
   for (std::size_t k = 0; k < kContacts; ++k) {
-    const Vec3 a = scalar_side(vec(t_i, k), first[k], m_i[k]);
-    const Vec3 b = scalar_side(vec(t_j, k), second[k], m_j[k]);
-    turning += !same_bits(a, vec(t_i, k));
+    const Vec3 a = scalar_side(test::vec3_at(t_i, k), first[k], m_i[k]);
+    const Vec3 b = scalar_side(test::vec3_at(t_j, k), second[k], m_j[k]);
+    turning += !same_bits(a, test::vec3_at(t_i, k));
     for (int c = 0; c < 3; ++c) {
       expect_i[3 * k + static_cast<std::size_t>(c)] = a[c];
       expect_j[3 * k + static_cast<std::size_t>(c)] = b[c];

@@ -17,10 +17,6 @@ using test::same_bits;
 
 namespace {
 
-Vec3 vec(const std::vector<double>& v, std::size_t k) {
-  return Vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
-}
-
 /// Particles of two materials against three walls (materials 0, 1, 1); springs zero, along the
 /// normal, sticking or sliding; some contacts pulling away fast (attractive before the clip);
 /// the (1,1) pair frictionless.
@@ -110,12 +106,13 @@ void check_wall_kernel(bool clip) {
     const std::size_t c = initial.material[i] * 2 + initial.wall_material[initial.wall[k]];
     const PairConstants pc{initial.e_star[c], initial.g_star[c], initial.beta[c], initial.mu_s[c],
                            initial.mu_r[c]};
-    const Vec3 n = vec(initial.normal, k);
+    const Vec3 n = test::vec3_at(initial.normal, k);
     const double delta = initial.overlap[k];
     const double lever = initial.radius[i] - 0.5 * delta;
-    const Vec3 v_c = vec(initial.velocity, i) + vec(initial.angular_velocity, i).cross(lever * n) -
-                     vec(initial.wall_velocity, k);
-    Vec3 spring = vec(initial.spring, k);
+    const Vec3 v_c = test::vec3_at(initial.velocity, i) +
+                     test::vec3_at(initial.angular_velocity, i).cross(lever * n) -
+                     test::vec3_at(initial.wall_velocity, k);
+    Vec3 spring = test::vec3_at(initial.spring, k);
     const Loads loads = normal_and_tangential(
         Kinematics{n, delta, initial.radius[i], initial.mass[i], v_c}, pc, clip, 1e-7, spring);
     const Vec3 f_t = loads.force_on_first + loads.f_n * n;
