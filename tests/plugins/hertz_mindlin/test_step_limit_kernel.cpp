@@ -109,11 +109,25 @@ TEST_CASE("The contact step-limit kernel equals the scalar limit on every instru
     CHECK(test::same_bits(
         x.limits(best_kernel_isa(), with_shares, {{0, 3}, {3, 4}, {4, 300}, {300, 613}}), expect));
   }
-  // Shares lower every finite limit (more mass on each contact's stiffness).
+  // Shares n lower the limits (more mass on each contact's stiffness). With the same n = 2 for
+  // every particle, 1/m* and 1/m_t double and ξ_t is unchanged, so every limit is exactly the
+  // unshared one / sqrt(2).
   const std::vector<double> plain = x.limits(best_kernel_isa(), false, whole);
   const std::vector<double> shared = x.limits(best_kernel_isa(), true, whole);
   std::size_t lower = 0;
   for (std::size_t k = 0; k < LimitCase::kContacts; ++k)
     lower += std::isfinite(plain[k]) && shared[k] < plain[k];
   CHECK(lower > 500);
+  x.shares.assign(LimitCase::kParticles, 2.0);
+  const std::vector<double> doubled = x.limits(best_kernel_isa(), true, whole);
+  std::size_t finite = 0;
+  for (std::size_t k = 0; k < LimitCase::kContacts; ++k) {
+    if (!std::isfinite(plain[k])) {
+      CHECK(std::isinf(doubled[k]));
+      continue;
+    }
+    ++finite;
+    CHECK(doubled[k] == Approx(plain[k] / std::sqrt(2.0)).epsilon(1e-14));
+  }
+  CHECK(finite > 500);
 }
