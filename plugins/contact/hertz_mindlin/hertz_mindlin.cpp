@@ -291,8 +291,13 @@ void HertzMindlin::add_epsd_pairs(const ContactContext& ctx, PairContactBatch& b
 
 void HertzMindlin::evaluate_walls(const ContactContext& ctx, WallContactBatch& b) {
   const ParticleStore& p = ctx.particles;
-  b.resize_outputs();
   const std::size_t n = b.size();
+  // The kernel writes every output slot, so they are sized, not zeroed; the springs come filled
+  // by the gather (a new one would start at zero).
+  b.force_on_particle.resize(n);
+  b.torque_on_particle.resize(n);
+  b.tangential_spring.resize(n, Vec3::Zero());
+  b.rolling_spring.resize(n, Vec3::Zero());
   cdt_wall_.resize(n);
   wall_normal_force_.resize(n);
   if (n == 0) return;  // no arrays to point into
