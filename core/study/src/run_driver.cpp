@@ -558,11 +558,13 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         stop_reason = "max_steps";
         break;
       }
+      // The governor compares thread counts by the steps' own time (not the outputs below).
+      const auto step_start = Clock::now();
       protocol.before_step(sim);
       sim.step();
       protocol.after_step(sim);
       const std::uint64_t n = sim.steps();
-      governor.after_step(n);
+      governor.after_step(n, std::chrono::duration<double>(Clock::now() - step_start).count());
       if (protocol.finished()) {
         status = protocol.status();
         stop_reason = protocol.stop_reason();

@@ -15,7 +15,6 @@ ThreadGovernor::ThreadGovernor(int max_threads, bool adaptive, Settings settings
       settings_(settings),
       current_(max_) {
   omp_set_num_threads(current_);
-  since_ = Clock::now();
 }
 
 void ThreadGovernor::use(int threads) {
@@ -25,41 +24,41 @@ void ThreadGovernor::use(int threads) {
   omp_set_num_threads(threads);
 }
 
-void ThreadGovernor::begin(Phase phase, std::uint64_t steps, Clock::time_point now) {
+void ThreadGovernor::begin(Phase phase) {
   phase_ = phase;
-  since_ = now;
-  steps_since_ = steps;
+  phase_seconds_ = 0.0;
+  phase_steps_ = 0;
 }
 
-void ThreadGovernor::after_step(std::uint64_t steps) {
+void ThreadGovernor::after_step(std::uint64_t steps, double step_seconds) {
   if (!started_) {  // a resumed run starts at a large step count: count from here
     started_ = true;
-    last_steps_ = steps_since_ = steps > 0 ? steps - 1 : 0;
+    last_steps_ = steps > 0 ? steps - 1 : 0;
   }
   const std::uint64_t done = steps > last_steps_ ? steps - last_steps_ : 0;
   last_steps_ = steps;
   all_steps_ += done;
   if (current_ == 1) single_steps_ += done;
-  if (!adaptive_ || steps % 16 != 0) return;
-  const auto now = Clock::now();
-  const double seconds = std::chrono::duration<double>(now - since_).count();
+  if (!adaptive_) return;
+  phase_seconds_ += step_seconds;
+  phase_steps_ += done;
   const double limit = phase_ == Phase::settled ? settings_.period_s : settings_.window_s;
-  if (seconds < limit || steps - steps_since_ < 16) return;
-  const double rate = static_cast<double>(steps - steps_since_) / seconds;
+  if (phase_seconds_ < limit || phase_steps_ < 16) return;
+  const double rate = static_cast<double>(phase_steps_) / phase_seconds_;
   switch (phase_) {
     case Phase::timing_max:  // then time one thread
       rate_max_ = rate;
       use(1);
-      begin(Phase::timing_one, steps, now);
+      begin(Phase::timing_one);
       break;
     case Phase::timing_one:  // keep the faster until the next probe
       ++probes_;
       use(rate > settings_.margin * rate_max_ ? 1 : max_);
-      begin(Phase::settled, steps, now);
+      begin(Phase::settled);
       break;
     case Phase::settled:  // probe again: the machine's load and the run's cost per step change
       use(max_);
-      begin(Phase::timing_max, steps, now);
+      begin(Phase::timing_max);
       break;
   }
 }

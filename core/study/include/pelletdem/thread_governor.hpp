@@ -7,7 +7,9 @@
 /// single thread, keeps the faster for a period, and probes again, so a run is never much slower
 /// than its best thread count, on a quiet machine or a busy one. The results do not depend on it:
 /// every step's arithmetic is the same for any thread count (no parallel reductions).
-#include <chrono>
+/// It counts only the steps' own time, which the caller measures: set-up, output writes and
+/// checkpoints run on one thread whatever the count, and a VTK frame written inside a window
+/// (tenths of a second for a 8 000-sphere pellet) would otherwise make that count look slow.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 
@@ -16,8 +18,8 @@ namespace pelletdem {
 class ThreadGovernor {
  public:
   struct Settings {
-    double window_s = 0.15;  ///< wall seconds each count is timed for in a probe
-    double period_s = 20.0;  ///< wall seconds between probes
+    double window_s = 0.15;  ///< seconds of steps each count is timed for in a probe
+    double period_s = 20.0;  ///< seconds of steps between probes
     /// The single thread is kept only when it is faster by this factor: a probe's noise must not
     /// take a quiet machine's second core away (a busy machine's team is 3-5x slower, not 1.2x).
     double margin = 1.2;
@@ -26,9 +28,10 @@ class ThreadGovernor {
   /// the CPU affinity mask); `adaptive` false: always that many (`--thread-policy fixed`).
   ThreadGovernor(int max_threads, bool adaptive, Settings settings);
   ThreadGovernor(int max_threads, bool adaptive) : ThreadGovernor(max_threads, adaptive, {}) {}
-  /// Call after each step with the run's step count; changes the OpenMP thread count when a
-  /// window or a period ends (cheap otherwise: a clock is read every 16 steps).
-  void after_step(std::uint64_t steps);
+  /// Call after each step with the run's step count and the wall seconds that step took (the
+  /// step alone, not the outputs written after it); changes the OpenMP thread count when a
+  /// window or a period ends.
+  void after_step(std::uint64_t steps, double step_seconds);
   int threads() const { return current_; }
   /// The most threads it uses: the request, capped at the cores.
   int max_threads() const { return max_; }
@@ -37,10 +40,9 @@ class ThreadGovernor {
   nlohmann::json report() const;
 
  private:
-  using Clock = std::chrono::steady_clock;
   enum class Phase { timing_max, timing_one, settled };
   void use(int threads);
-  void begin(Phase phase, std::uint64_t steps, Clock::time_point now);
+  void begin(Phase phase);
 
   int requested_;
   int max_;
@@ -48,9 +50,9 @@ class ThreadGovernor {
   Settings settings_;
   int current_;
   Phase phase_ = Phase::timing_max;
-  Clock::time_point since_;
+  double phase_seconds_ = 0.0;     ///< the steps' seconds since the phase began
+  std::uint64_t phase_steps_ = 0;  ///< the steps since the phase began
   bool started_ = false;
-  std::uint64_t steps_since_ = 0;
   std::uint64_t last_steps_ = 0;
   double rate_max_ = 0.0;
   std::uint64_t probes_ = 0, switches_ = 0, single_steps_ = 0, all_steps_ = 0;
