@@ -66,6 +66,7 @@ pelletdem_layer(pelletdem_kernel_objects
   kernel/src/neighbor_list.cpp
   kernel/src/orientation_kernel.cpp
   kernel/src/pair_geometry.cpp
+  kernel/src/particle_screen.cpp
   kernel/src/plate_detection.cpp
   kernel/src/simulation.cpp
   kernel/src/simulation_state.cpp

@@ -28,13 +28,21 @@ void kick(ParticleStore& p, double dt) {
   for (std::ptrdiff_t i = 0; i < n; ++i) kick_one(p, i, half);
 }
 
-void kick_drift(ParticleStore& p, double dt) {
+void kick_drift(ParticleStore& p, double dt, const Vec3& gravity) {
   // The kick and the drift in one pass (one parallel region): per particle the same operations
-  // as a kick over all particles followed by a drift.
+  // as a kick over all particles followed by a drift, and then the load reset of the next
+  // evaluation while the particle's lines are in cache.
   const double half = 0.5 * dt;
+  const bool weightless = gravity.squaredNorm() == 0.0;
   const auto drift = [&](std::size_t i) {
     kick_one(p, static_cast<std::ptrdiff_t>(i), half);
     p.position[i] += dt * p.velocity[i];
+    if (weightless) {
+      p.force[i].setZero();
+    } else {
+      p.force[i] = p.mass[i] * gravity;
+    }
+    p.torque[i].setZero();
   };
   const std::size_t n = p.size();
   if (!p.tracks_orientation()) {

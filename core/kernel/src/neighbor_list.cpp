@@ -13,12 +13,13 @@ bool NeighborList::needs_rebuild(const ParticleStore& p) const {
   const double limit2 = 0.25 * skin_ * skin_;
   const auto n = static_cast<std::ptrdiff_t>(p.size());
   // Every step scans all particles (a rebuild is rare), so the scan runs over the threads.
-  bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved) if (n > 2048)
+  // Branch-free (no early exit), so the scan vectorises.
+  int moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved) if (n > 2048)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    moved = moved || (p.position[i] - reference_position_[i]).squaredNorm() > limit2;
+    moved |= static_cast<int>((p.position[i] - reference_position_[i]).squaredNorm() > limit2);
   }
-  return moved;
+  return moved != 0;
 }
 
 void NeighborList::rebuild(const ParticleStore& p, const std::vector<std::uint64_t>& excluded) {

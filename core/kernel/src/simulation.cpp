@@ -14,6 +14,7 @@
 #include "pelletdem/format.hpp"
 #include "pelletdem/integrator.hpp"
 #include "pelletdem/pair_geometry.hpp"
+#include "pelletdem/particle_screen.hpp"
 #include "pelletdem/plate_detection.hpp"
 
 namespace pelletdem {
@@ -92,6 +93,7 @@ void Simulation::initialize() {
   if (bond_model && bond_creation.time <= 0.0) create_bonds();
   neighbors.rebuild(particles, excluded_pairs_);
   // Loads of the initial state for the first half kick; no spring increment (dt = 0).
+  loads_reset_ = false;
   compute_loads(0.0);
   remove_escaped_particles();
   limit_timestep_by_contacts();  // first: a step that fails it is the only cause of its error
@@ -101,7 +103,8 @@ void Simulation::initialize() {
 
 void Simulation::step() {
   auto t0 = Clock::now();
-  kick_drift(particles, dt);
+  kick_drift(particles, dt, gravity);  // and the loads reset for compute_loads
+  loads_reset_ = true;
   for (auto& g : geometry) g.advance(dt);
   phases_.integration += seconds_since(t0);
 
@@ -118,15 +121,20 @@ void Simulation::step() {
   time_ += dt;
   ++steps_;
   if (steps_ % 16 == 0) {
-    remove_escaped_particles();  // debris, when the scenario asks for it (on_exit: remove)
-    check_health();
+    // The serial checks run only where the screen flags something they would find.
+    const ParticleScreen screen = screen_particles(
+        particles, removed_flag_.data(), removed_flag_.size(), domain_min, domain_max, dt);
+    if (screen.outside) remove_escaped_particles();  // debris, when the scenario asks for it
+    if (screen.unhealthy) check_health();
     limit_timestep_by_contacts();
   }
 }
 
 void Simulation::compute_loads(double history_dt) {
   auto t0 = Clock::now();
-  if (gravity.squaredNorm() > 0.0) {
+  if (loads_reset_) {
+    loads_reset_ = false;  // kick_drift left F = m·g, T = 0
+  } else if (gravity.squaredNorm() > 0.0) {
     // The loads start from gravity (one pass: no zeroing first).
     const auto n = static_cast<std::ptrdiff_t>(particles.size());
 #pragma omp parallel for schedule(static) if (n > 2048)

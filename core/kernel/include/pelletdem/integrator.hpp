@@ -9,8 +9,9 @@
 namespace pelletdem {
 
 /// v += dt/(2m)·F, w += dt/(2I)·T, then x += dt·v (and, when the store tracks it, the
-/// orientation turned by w·dt).
-void kick_drift(ParticleStore& particles, double dt);
+/// orientation turned by w·dt). The loads are then spent, so the same pass starts the next
+/// evaluation's sums: F = m·g and T = 0 (F = 0 when g is zero, as ParticleStore::zero_loads).
+void kick_drift(ParticleStore& particles, double dt, const Vec3& gravity);
 /// v += dt/(2m)·F, w += dt/(2I)·T.
 void kick(ParticleStore& particles, double dt);
 

@@ -225,6 +225,7 @@ class Simulation {
   std::vector<std::uint32_t> lowest_bond_;
   void index_lowest_bonds();
   bool keep_bond_loads_ = false;
+  bool loads_reset_ = false;  // kick_drift has set F = m·g, T = 0 for this step's compute_loads
   std::uint64_t evaluation_ = 0;
   bool bonds_created_ = false;
   std::size_t removed_ = 0;
