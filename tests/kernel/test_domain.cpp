@@ -2,6 +2,7 @@
 // The domain: a particle leaving it stops the run (unstable), or, with on_exit "remove",
 // an unbonded particle is frozen where it left and counted.
 #include <catch2/catch.hpp>
+#include <limits>
 #include <pelletdem/error.hpp>
 
 #include "test_support.hpp"
@@ -87,4 +88,31 @@ TEST_CASE("Bonds go with removed debris: counted as removed, not broken", "[doma
   CHECK(sim->bonds_intact() == 0);
   CHECK(sim->bonds.intact()[0] == 0);
   CHECK(sim->breaks.empty());
+}
+
+TEST_CASE("A non-finite or too fast particle stops the run within one check interval", "[domain]") {
+  // The checks run every 16 steps behind the particle screen (pelletdem/particle_screen.hpp);
+  // each fault must still reach its error.
+  auto sim = test::build(test::minimal_scenario());
+  SECTION("non-finite") {
+    sim->particles.angular_velocity[1].y() = std::numeric_limits<double>::quiet_NaN();
+    try {
+      for (int n = 0; n < 16; ++n) sim->step();
+      FAIL("the non-finite state was not detected");
+    } catch (const RunError& e) {
+      CHECK_THAT(e.cause(), Catch::Contains("non-finite"));
+      CHECK(e.step() == 16);
+    }
+  }
+  SECTION("too fast") {
+    // Away from the other sphere, 0.6 radius a step.
+    sim->particles.velocity[1] = Vec3(0.6 * 1e-3 / sim->dt, 0.0, 0.0);
+    try {
+      for (int n = 0; n < 16; ++n) sim->step();
+      FAIL("the speed was not detected");
+    } catch (const RunError& e) {
+      CHECK_THAT(e.cause(), Catch::Contains("more than half its radius"));
+      CHECK(e.step() == 16);
+    }
+  }
 }

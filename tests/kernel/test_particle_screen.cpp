@@ -11,7 +11,6 @@
 #include <limits>
 #include <pelletdem/particle_screen.hpp>
 #include <pelletdem/random.hpp>
-#include <string>
 #include <utility>
 #include <vector>
 
@@ -64,22 +63,28 @@ TEST_CASE("The particle screen flags what the exact checks catch, and nothing el
       INFO("threads " << threads << ", particle " << i);
       const double r = base.radius[i];
       const Vec3 dir = base.velocity[i].normalized();
-      // Each fault alone; `outside` only for the position outside the domain.
-      const std::vector<std::pair<const char*, std::function<void(ParticleStore&)>>> faults = {
-          {"NaN spin", [&](ParticleStore& p) { p.angular_velocity[i].z() = nan; }},
-          {"infinite velocity", [&](ParticleStore& p) { p.velocity[i].y() = -inf; }},
-          {"NaN position", [&](ParticleStore& p) { p.position[i].x() = nan; }},
-          {"just too fast",
+      // Each fault alone, and whether it also lies outside the domain.
+      struct Fault {
+        const char* name;
+        bool outside;
+        std::function<void(ParticleStore&)> inject;
+      };
+      const std::vector<Fault> faults = {
+          {"NaN spin", false, [&](ParticleStore& p) { p.angular_velocity[i].z() = nan; }},
+          {"infinite velocity", false, [&](ParticleStore& p) { p.velocity[i].y() = -inf; }},
+          {"NaN position", false, [&](ParticleStore& p) { p.position[i].x() = nan; }},
+          {"infinite position", true, [&](ParticleStore& p) { p.position[i].z() = inf; }},
+          {"just too fast", false,
            [&](ParticleStore& p) { p.velocity[i] = (0.5 * r / kDt * (1.0 + 1e-12)) * dir; }},
-          {"outside", [&](ParticleStore& p) { p.position[i].y() = 0.0100001; }}};
-      for (const auto& [name, inject] : faults) {
-        INFO(name);
+          {"outside", true, [&](ParticleStore& p) { p.position[i].y() = 0.0100001; }}};
+      for (const Fault& fault : faults) {
+        INFO(fault.name);
         ParticleStore p = base;
-        inject(p);
+        fault.inject(p);
         REQUIRE(exact_fault(p, i));
         const ParticleScreen s = screen(p);
         CHECK(s.unhealthy);
-        CHECK(s.outside == (std::string(name) == "outside"));
+        CHECK(s.outside == fault.outside);
         // A removed particle is not screened; one past the removal flags is live.
         std::vector<std::uint8_t> removed(p.size(), 0);
         removed[i] = 1;
@@ -93,6 +98,9 @@ TEST_CASE("The particle screen flags what the exact checks catch, and nothing el
       p.velocity[i] = (0.5 * r / kDt * (1.0 - 1e-3)) * dir;
       REQUIRE_FALSE(exact_fault(p, i));
       CHECK_FALSE(screen(p).unhealthy);
+      // With no step (dt = 0) no speed is too fast, as in the exact check.
+      p.velocity[i] *= 1e6;
+      CHECK_FALSE(screen_particles(p, nullptr, 0, kLo, kHi, 0.0).unhealthy);
     }
   }
   omp_set_num_threads(1);

@@ -7,9 +7,7 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <pelletdem/thread_governor.hpp>
-#include <thread>
 
 using pelletdem::ThreadGovernor;
 
@@ -76,21 +74,6 @@ TEST_CASE("the governor keeps the team when one thread is faster by less than th
   step_for(g, 0.3, 115, 100);
   CHECK(g.threads() == 2);
   CHECK(g.report()["single_thread_step_share"].get<double>() < 0.2);
-  omp_set_num_threads(1);
-}
-
-TEST_CASE("the governor counts only the steps' time, not the wall time around them",
-          "[thread_governor]") {
-  if (one_core()) return;
-  // A run's set-up and its first VTK frame come before and between the first window's steps;
-  // they take wall time on one thread whatever the count, and must not make the team look slow.
-  ThreadGovernor g(2, true, kFast);
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));  // longer than a window
-  const std::uint64_t n = step_for(g, 0.01, 100, 130);
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));  // an output written mid-window
-  step_for(g, 0.04, 100, 130, n);
-  CHECK(g.report()["probes"].get<int>() == 1);
-  CHECK(g.threads() == 2);
   omp_set_num_threads(1);
 }
 

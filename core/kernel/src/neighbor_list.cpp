@@ -9,8 +9,8 @@
 namespace pelletdem {
 
 bool NeighborList::needs_rebuild(const ParticleStore& p) const {
-  if (reference_position_.size() != p.size()) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
+  if (stale(p)) return true;
+  const double limit2 = rebuild_distance2();
   const auto n = static_cast<std::ptrdiff_t>(p.size());
   // Every step scans all particles (a rebuild is rare), so the scan runs over the threads.
   // Branch-free (no early exit), so the scan vectorises.

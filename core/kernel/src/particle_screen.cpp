@@ -14,7 +14,7 @@ ParticleScreen screen_particles(const ParticleStore& p, const std::uint8_t* remo
   int outside = 0, unhealthy = 0;
 #pragma omp parallel for schedule(static) reduction(| : outside, unhealthy) if (n > 2048)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const int live = i >= counted || removed[i] == 0 ? 1 : 0;
+    const int live = static_cast<int>((i < counted ? removed[i] : 0) == 0);
     const Vec3& x = p.position[i];
     const Vec3& v = p.velocity[i];
     const Vec3& w = p.angular_velocity[i];

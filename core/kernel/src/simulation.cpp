@@ -103,14 +103,21 @@ void Simulation::initialize() {
 
 void Simulation::step() {
   auto t0 = Clock::now();
-  kick_drift(particles, dt, gravity);  // and the loads reset for compute_loads
+  // The drift also resets the loads for compute_loads and runs the neighbour list's
+  // displacement test (NeighborList::needs_rebuild) on the drifted positions.
+  const bool watched = !neighbors.stale(particles);
+  const bool moved =
+      kick_drift(particles, dt, gravity,
+                 DriftWatch{watched ? neighbors.reference_positions().data() : nullptr,
+                            neighbors.rebuild_distance2()});
   loads_reset_ = true;
   for (auto& g : geometry) g.advance(dt);
   phases_.integration += seconds_since(t0);
 
   if (bond_model && !bonds_created_ && time_ + dt >= bond_creation.time) create_bonds();
   t0 = Clock::now();
-  if (neighbors.needs_rebuild(particles)) neighbors.rebuild(particles, excluded_pairs_);
+  // Stale now (a bond creation invalidates the list) or moved: the test needs_rebuild makes.
+  if (moved || neighbors.stale(particles)) neighbors.rebuild(particles, excluded_pairs_);
   phases_.neighbor += seconds_since(t0);
 
   compute_loads(dt);

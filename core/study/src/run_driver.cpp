@@ -449,7 +449,7 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
   const StopDefinition& stop = scenario.definition.stop;
   DriverState d;
   d.planned_steps = check_run_plan(scenario, run).steps;
-  // Results do not depend on the thread count (no parallel reductions), so it may change.
+  // Results do not depend on the thread count (no floating-point reductions), so it may change.
   ThreadGovernor governor(options.threads, options.adaptive_threads);
   if (governor.max_threads() < options.threads && !options.quiet)
     spdlog::warn("--threads {}: this process may run on {} cores; using at most {} threads",
@@ -558,13 +558,17 @@ Json run_simulation(const Scenario& scenario, Run& run, const RunOptions& option
         stop_reason = "max_steps";
         break;
       }
-      // The governor compares thread counts by the steps' own time (not the outputs below).
-      const auto step_start = Clock::now();
       protocol.before_step(sim);
+      // The governor compares thread counts by the step's own time: not the protocol's samples
+      // (a CSV row, energy sums) nor the outputs below, which run on one thread either way.
+      const auto step_start = governor.adaptive() ? Clock::now() : Clock::time_point{};
       sim.step();
+      const double step_seconds =
+          governor.adaptive() ? std::chrono::duration<double>(Clock::now() - step_start).count()
+                              : 0.0;
       protocol.after_step(sim);
       const std::uint64_t n = sim.steps();
-      governor.after_step(n, std::chrono::duration<double>(Clock::now() - step_start).count());
+      governor.after_step(n, step_seconds);
       if (protocol.finished()) {
         status = protocol.status();
         stop_reason = protocol.stop_reason();

@@ -27,6 +27,16 @@ class NeighborList {
   void invalidate() { reference_position_.clear(); }
   /// True if some particle moved more than half the skin since the last build.
   bool needs_rebuild(const ParticleStore& particles) const;
+  /// True if the list has no reference position per particle (never built, invalidated, or the
+  /// particles changed in number): the displacement test cannot clear it.
+  bool stale(const ParticleStore& particles) const {
+    return reference_position_.size() != particles.size();
+  }
+  /// The positions of the last build, for a displacement test folded into the drift
+  /// (kick_drift's DriftWatch); needs_rebuild is that test when !stale.
+  const std::vector<Vec3>& reference_positions() const { return reference_position_; }
+  /// |x − x_ref|² above which a particle has moved more than half the skin.
+  double rebuild_distance2() const { return 0.25 * skin_ * skin_; }
   /// Adds the pairs of `keys` (i < j; e.g. bonds that just broke, which the list excluded) that
   /// it lacks, with fresh history, keeping it sorted and indexed; a pair already in it is left
   /// alone. Instead of a rebuild: the list stays a superset of the pairs within reach, and the

@@ -6,7 +6,7 @@
 /// 1-thread one. The governor times a short window of steps with `max_threads` and one with a
 /// single thread, keeps the faster for a period, and probes again, so a run is never much slower
 /// than its best thread count, on a quiet machine or a busy one. The results do not depend on it:
-/// every step's arithmetic is the same for any thread count (no parallel reductions).
+/// every step's arithmetic is the same for any thread count (no floating-point reductions).
 /// It counts only the steps' own time, which the caller measures: set-up, output writes and
 /// checkpoints run on one thread whatever the count, and a VTK frame written inside a window
 /// (tenths of a second for a 8 000-sphere pellet) would otherwise make that count look slow.
@@ -29,10 +29,12 @@ class ThreadGovernor {
   ThreadGovernor(int max_threads, bool adaptive, Settings settings);
   ThreadGovernor(int max_threads, bool adaptive) : ThreadGovernor(max_threads, adaptive, {}) {}
   /// Call after each step with the run's step count and the wall seconds that step took (the
-  /// step alone, not the outputs written after it); changes the OpenMP thread count when a
-  /// window or a period ends.
+  /// step alone, not the protocol's sampling or the outputs written after it); changes the
+  /// OpenMP thread count when a window or a period ends.
   void after_step(std::uint64_t steps, double step_seconds);
   int threads() const { return current_; }
+  /// False with the fixed policy or one core: after_step's step_seconds is then unused.
+  bool adaptive() const { return adaptive_; }
   /// The most threads it uses: the request, capped at the cores.
   int max_threads() const { return max_; }
   /// {"policy", "requested", "max", "cores", "current", "probes", "switches",
