@@ -22,6 +22,7 @@ add_executable(pelletdem_tests
   kernel/test_plate_detection.cpp
   kernel/test_pair_geometry.cpp
   kernel/test_particle_screen.cpp
+  kernel/test_kick_drift.cpp
   kernel/test_orientation.cpp
   study/test_schema_validation.cpp
   study/test_plugin_loading.cpp

@@ -98,7 +98,7 @@ TEST_CASE("The particle screen flags what the exact checks catch, and nothing el
       p.velocity[i] = (0.5 * r / kDt * (1.0 - 1e-3)) * dir;
       REQUIRE_FALSE(exact_fault(p, i));
       CHECK_FALSE(screen(p).unhealthy);
-      // With no step (dt = 0) no speed is too fast, as in the exact check.
+      // With no step (dt = 0) the speed rule does not apply (check_health's dt > 0 guard).
       p.velocity[i] *= 1e6;
       CHECK_FALSE(screen_particles(p, nullptr, 0, kLo, kHi, 0.0).unhealthy);
     }

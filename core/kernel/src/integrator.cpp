@@ -77,11 +77,12 @@ bool kick_drift(ParticleStore& p, double dt, const Vec3& gravity, const DriftWat
     const auto count = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel reduction(| : moved) if (count > 2048)
     {
-      // The static schedule's contiguous share of each thread.
+      // Each thread's contiguous share as schedule(static) deals it (the first n mod T threads
+      // one more), so the particles stay on the cores that kick and sum them.
       const auto threads = static_cast<std::size_t>(omp_get_num_threads());
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      const std::size_t share = (n + threads - 1) / threads;
-      const std::size_t begin = std::min(n, t * share), end = std::min(n, begin + share);
+      const std::size_t q = n / threads, r = n % threads;
+      const std::size_t begin = t * q + std::min(t, r), end = begin + q + (t < r ? 1 : 0);
       moved |= drift(p, begin, end, dt, gravity, watch);
     }
     return moved != 0;

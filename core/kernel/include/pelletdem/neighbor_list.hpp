@@ -27,8 +27,8 @@ class NeighborList {
   void invalidate() { reference_position_.clear(); }
   /// True if some particle moved more than half the skin since the last build.
   bool needs_rebuild(const ParticleStore& particles) const;
-  /// True if the list has no reference position per particle (never built, invalidated, or the
-  /// particles changed in number): the displacement test cannot clear it.
+  /// True if the list has no reference position per particle (with particles: never built,
+  /// invalidated, or the particles changed in number): the displacement test cannot clear it.
   bool stale(const ParticleStore& particles) const {
     return reference_position_.size() != particles.size();
   }
