@@ -59,7 +59,9 @@ std::filesystem::path scratch_dir(const std::string& name);
 /// Whether two arrays hold the same bits (not merely equal values).
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+  // memcmp may not be passed the null data() of an empty vector, even for zero bytes.
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 /// Entry k of an xyz-interleaved array (the kernels' layout).
