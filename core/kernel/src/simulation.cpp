@@ -93,7 +93,7 @@ void Simulation::initialize() {
   if (bond_model && bond_creation.time <= 0.0) create_bonds();
   neighbors.rebuild(particles, excluded_pairs_);
   // Loads of the initial state for the first half kick; no spring increment (dt = 0).
-  loads_reset_ = false;
+  reset_loads();
   compute_loads(0.0);
   remove_escaped_particles();
   limit_timestep_by_contacts();  // first: a step that fails it is the only cause of its error
@@ -110,7 +110,6 @@ void Simulation::step() {
       kick_drift(particles, dt, gravity,
                  DriftWatch{watched ? neighbors.reference_positions().data() : nullptr,
                             neighbors.rebuild_distance2()});
-  loads_reset_ = true;
   for (auto& g : geometry) g.advance(dt);
   phases_.integration += seconds_since(t0);
 
@@ -137,11 +136,8 @@ void Simulation::step() {
   }
 }
 
-void Simulation::compute_loads(double history_dt) {
-  auto t0 = Clock::now();
-  if (loads_reset_) {
-    loads_reset_ = false;  // kick_drift left F = m·g, T = 0
-  } else if (gravity.squaredNorm() > 0.0) {
+void Simulation::reset_loads() {
+  if (gravity.squaredNorm() > 0.0) {
     // The loads start from gravity (one pass: no zeroing first).
     const auto n = static_cast<std::ptrdiff_t>(particles.size());
 #pragma omp parallel for schedule(static) if (n > 2048)
@@ -152,6 +148,11 @@ void Simulation::compute_loads(double history_dt) {
   } else {
     particles.zero_loads();
   }
+}
+
+void Simulation::compute_loads(double history_dt) {
+  // The sums start from F = m·g, T = 0, set by kick_drift in a step and by reset_loads before.
+  auto t0 = Clock::now();
   for (std::size_t i = 0; i < applied_force.size(); ++i) particles.force[i] += applied_force[i];
   for (std::size_t i = 0; i < applied_torque.size(); ++i) particles.torque[i] += applied_torque[i];
   ++evaluation_;

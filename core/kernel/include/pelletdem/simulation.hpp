@@ -198,6 +198,9 @@ class Simulation {
  private:
   bool is_removed(Index i) const { return i < removed_flag_.size() && removed_flag_[i] != 0; }
   bool outside_domain(std::size_t i) const;
+  /// F = m·g (0 without gravity), T = 0 for every particle: where compute_loads' sums start
+  /// (in a step kick_drift sets the same values in its pass).
+  void reset_loads();
   void compute_loads(double history_dt);
   void gather_pairs();
   void gather_walls();
@@ -225,7 +228,6 @@ class Simulation {
   std::vector<std::uint32_t> lowest_bond_;
   void index_lowest_bonds();
   bool keep_bond_loads_ = false;
-  bool loads_reset_ = false;  // kick_drift has set F = m·g, T = 0 for this step's compute_loads
   std::uint64_t evaluation_ = 0;
   bool bonds_created_ = false;
   std::size_t removed_ = 0;
