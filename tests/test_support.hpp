@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -63,6 +65,22 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() &&
          (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
+
+/// A spring's response checked step by step against its law: the elastic ramp while that is below
+/// the limit, then the limit (a Coulomb-type cap). Worst relative errors over the steps; the
+/// steps within 1e-9 of the limit, where either may hold, are not judged.
+struct RampThenLimit {
+  double worst_ramp = 0.0, worst_limit = 0.0;
+  bool reached_limit = false;
+  void add(double value, double ramp, double limit) {
+    if (ramp < limit * (1.0 - 1e-9)) {
+      worst_ramp = std::max(worst_ramp, std::abs(value - ramp) / ramp);
+    } else if (ramp > limit * (1.0 + 1e-9)) {
+      reached_limit = true;
+      worst_limit = std::max(worst_limit, std::abs(value - limit) / limit);
+    }
+  }
+};
 
 /// Entry k of an xyz-interleaved array (the kernels' layout).
 inline Vec3 vec3_at(const std::vector<double>& v, std::size_t k) {

@@ -3,12 +3,27 @@
 // an unbonded particle is frozen where it left and counted.
 #include <catch2/catch.hpp>
 #include <limits>
+#include <optional>
 #include <pelletdem/error.hpp>
 
 #include "test_support.hpp"
 
 using namespace pelletdem;
 using test::sphere;
+
+namespace {
+
+/// The RunError that `steps` steps of `sim` throw; none if they all pass.
+std::optional<RunError> run_error_within(Simulation& sim, int steps) {
+  try {
+    for (int n = 0; n < steps; ++n) sim.step();
+  } catch (const RunError& e) {
+    return e;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 TEST_CASE("A particle leaving the domain: error by default, removal on request", "[domain]") {
   auto doc = test::minimal_scenario();
@@ -17,15 +32,12 @@ TEST_CASE("A particle leaving the domain: error by default, removal on request",
   doc["stop"] = {{"max_steps", 40000}};
   SECTION("error") {
     auto sim = test::build(doc);
-    try {
-      for (int n = 0; n < 40000; ++n) sim->step();
-      FAIL("the escape was not detected");
-    } catch (const RunError& e) {
-      CHECK_THAT(e.cause(), Catch::Contains("left the domain"));
-      CHECK(sim->particles.position[1].x() > 0.01);
-      CHECK(sim->particles.position[1].x() <
-            0.01 + 16 * 20.0 * sim->dt);  // found within one check interval
-    }
+    const auto error = run_error_within(*sim, 40000);
+    REQUIRE(error);
+    CHECK_THAT(error->cause(), Catch::Contains("left the domain"));
+    CHECK(sim->particles.position[1].x() > 0.01);
+    CHECK(sim->particles.position[1].x() <
+          0.01 + 16 * 20.0 * sim->dt);  // found within one check interval
   }
   SECTION("remove") {
     doc["domain"]["on_exit"] = "remove";
@@ -92,27 +104,21 @@ TEST_CASE("Bonds go with removed debris: counted as removed, not broken", "[doma
 
 TEST_CASE("A non-finite or too fast particle stops the run within one check interval", "[domain]") {
   // The checks run every 16 steps behind the particle screen (pelletdem/particle_screen.hpp);
-  // each fault must still reach its error.
+  // each fault must still reach its error, at the first check.
   auto sim = test::build(test::minimal_scenario());
   SECTION("non-finite") {
     sim->particles.angular_velocity[1].y() = std::numeric_limits<double>::quiet_NaN();
-    try {
-      for (int n = 0; n < 16; ++n) sim->step();
-      FAIL("the non-finite state was not detected");
-    } catch (const RunError& e) {
-      CHECK_THAT(e.cause(), Catch::Contains("non-finite"));
-      CHECK(e.step() == 16);
-    }
+    const auto error = run_error_within(*sim, 16);
+    REQUIRE(error);
+    CHECK_THAT(error->cause(), Catch::Contains("non-finite"));
+    CHECK(error->step() == 16);
   }
   SECTION("too fast") {
     // Away from the other sphere, 0.6 radius a step.
     sim->particles.velocity[1] = Vec3(0.6 * 1e-3 / sim->dt, 0.0, 0.0);
-    try {
-      for (int n = 0; n < 16; ++n) sim->step();
-      FAIL("the speed was not detected");
-    } catch (const RunError& e) {
-      CHECK_THAT(e.cause(), Catch::Contains("more than half its radius"));
-      CHECK(e.step() == 16);
-    }
+    const auto error = run_error_within(*sim, 16);
+    REQUIRE(error);
+    CHECK_THAT(error->cause(), Catch::Contains("more than half its radius"));
+    CHECK(error->step() == 16);
   }
 }

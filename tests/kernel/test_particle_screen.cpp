@@ -98,9 +98,11 @@ TEST_CASE("The particle screen flags what the exact checks catch, and nothing el
       p.velocity[i] = (0.5 * r / kDt * (1.0 - 1e-3)) * dir;
       REQUIRE_FALSE(exact_fault(p, i));
       CHECK_FALSE(screen(p).unhealthy);
-      // With no step (dt = 0) the speed rule does not apply (check_health's dt > 0 guard).
+      // Without a positive step the speed rule does not apply (check_health's dt > 0 guard),
+      // however fast the particle: with dt < 0, dt² > 0 would flag it.
       p.velocity[i] *= 1e6;
-      CHECK_FALSE(screen_particles(p, nullptr, 0, kLo, kHi, 0.0).unhealthy);
+      for (const double dt : {0.0, -kDt})
+        CHECK_FALSE(screen_particles(p, nullptr, 0, kLo, kHi, dt).unhealthy);
     }
   }
   omp_set_num_threads(1);

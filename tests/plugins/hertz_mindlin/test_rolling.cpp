@@ -36,24 +36,17 @@ double static_overlap(double force) {
 template <class EachStep>
 void check_epsd_moment(Simulation& sim, double k_r, double w, double dt, double m_max, int steps,
                        const EachStep& each_step) {
-  double worst_elastic = 0.0, worst_plateau = 0.0;
-  bool plateau = false;
+  test::RampThenLimit moment;
   for (int n = 1; n <= steps; ++n) {
     sim.step();
     const double m = -sim.particles.torque[0].x();
     each_step(m);
-    const double elastic = k_r * w * dt * n;
-    if (elastic < m_max * (1.0 - 1e-9)) {
-      worst_elastic = std::max(worst_elastic, std::abs(m - elastic) / elastic);
-    } else if (elastic > m_max * (1.0 + 1e-9)) {
-      plateau = true;
-      worst_plateau = std::max(worst_plateau, std::abs(m - m_max) / m_max);
-    }
+    moment.add(m, k_r * w * dt * n, m_max);
   }
-  INFO("elastic max rel error " << worst_elastic << ", plateau " << worst_plateau);
-  CHECK(plateau);
-  CHECK(worst_elastic < 1e-9);
-  CHECK(worst_plateau < 1e-9);
+  INFO("elastic max rel error " << moment.worst_ramp << ", plateau " << moment.worst_limit);
+  CHECK(moment.reached_limit);
+  CHECK(moment.worst_ramp < 1e-9);
+  CHECK(moment.worst_limit < 1e-9);
 }
 
 }  // namespace

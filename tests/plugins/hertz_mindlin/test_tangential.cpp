@@ -46,24 +46,18 @@ TEST_CASE("T3 tangential stiffness and Coulomb limit", "[hertz][T3]") {
   const double f_n = 4.0 / 3.0 * e_star * std::sqrt(r) * std::pow(delta, 1.5);
   const double cap = mu * f_n;
 
-  bool reached_plateau = false;
-  double worst_pre = 0.0, worst_plateau = 0.0;
+  test::RampThenLimit tangential;
   for (int n = 1; n <= 40000; ++n) {
     sim->step();
     const double f_t = -sim->particles.force[0].x();  // spring opposes the sliding
-    const double elastic = s_t * speed * dt * n;
-    if (elastic < cap * (1.0 - 1e-9)) {
-      worst_pre = std::max(worst_pre, std::abs(f_t - elastic) / elastic);
-    } else if (elastic > cap * (1.0 + 1e-9)) {
-      reached_plateau = true;
-      worst_plateau = std::max(worst_plateau, std::abs(f_t - cap) / cap);
-    }
+    tangential.add(f_t, s_t * speed * dt * n, cap);
     REQUIRE(sim->particles.force[0].z() == Approx(f_n).epsilon(1e-12));
   }
-  INFO("pre-slip max rel error " << worst_pre << ", plateau max rel error " << worst_plateau);
-  CHECK(reached_plateau);
-  CHECK(worst_pre < 1e-9);
-  CHECK(worst_plateau < 1e-9);
+  INFO("pre-slip max rel error " << tangential.worst_ramp << ", plateau max rel error "
+                                 << tangential.worst_limit);
+  CHECK(tangential.reached_limit);
+  CHECK(tangential.worst_ramp < 1e-9);
+  CHECK(tangential.worst_limit < 1e-9);
 }
 
 TEST_CASE("A plate keeps the tangential history of the spheres touching it, and only theirs",
