@@ -18,6 +18,7 @@ add_executable(pelletdem_tests
   kernel/test_domain.cpp
   kernel/test_spatial_order.cpp
   kernel/test_bond_loop.cpp
+  kernel/test_balanced_split.cpp
   kernel/test_bond_load_sums.cpp
   kernel/test_plate_detection.cpp
   kernel/test_pair_geometry.cpp

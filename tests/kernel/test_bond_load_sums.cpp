@@ -6,10 +6,12 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cstring>
 #include <limits>
 #include <pelletdem/bond_load_sums.hpp>
 #include <pelletdem/random.hpp>
+#include <stdexcept>
 #include <vector>
 
 #include "test_support.hpp"
@@ -158,4 +160,94 @@ TEST_CASE("Keeping the per-bond loads for output changes no particle's bits",
         largest = std::max(largest, kept->bonds.force_on_first[b].norm());
     CHECK(largest > 0.0);
   }
+}
+
+TEST_CASE("Bond loads keep the serial loop's bits while the split follows uneven ranges",
+          "[bond][determinism][threads]") {
+  // The first third of the bonds costs a microsecond each: the split moves from call to call
+  // (BalancedSplit), and each call must still give the serial bits.
+  const int threads_before = omp_get_max_threads();
+  const RandomBonds bonds(500, 1800, true, 12);
+  std::vector<Vec3> force_serial, torque_serial;
+  bonds.serial(force_serial, torque_serial);
+  omp_set_num_threads(2);
+  BondLoadSums sums;
+  std::size_t even = 0;
+  for (int call = 0; call < 30; ++call) {
+    std::vector<Vec3> force = bonds.force0, torque = bonds.torque0;
+    const BondLoadTarget target{force.data(), torque.data(), bonds.lowest_bond.data()};
+    sums.run(
+        target, bonds.first.size(), 16,
+        [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
+          for (std::size_t b = begin; b < end; ++b) {
+            if (b < 600) {
+              const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(1);
+              while (std::chrono::steady_clock::now() < until) {
+              }
+            }
+            if (bonds.adds(b))
+              writer.add(bonds.first[b], bonds.second[b], bonds.fa[b], bonds.ma[b], bonds.mb[b]);
+          }
+        });
+    if (call == 0) even = sums.split().begin(1);
+    INFO("call " << call);
+    REQUIRE(same_bits(force, force_serial));
+    REQUIRE(same_bits(torque, torque_serial));
+  }
+  omp_set_num_threads(threads_before);
+  CHECK(even == 16 * 57);  // 113 granules of 16: the first call split them 56.5 : 56.5, rounded up
+  // The first range holds the dear bonds: it ends with fewer (or, had the team been smaller
+  // than asked, with as many: such times move no boundary).
+  CHECK(sums.split().begin(1) <= even);
+}
+
+TEST_CASE(
+    "The work beside the bonds runs once a call, on the first thread, and its error "
+    "leaves run()",
+    "[bond][threads]") {
+  const int threads_before = omp_get_max_threads();
+  const RandomBonds bonds(500, 1800, true, 13);
+  std::vector<Vec3> force_serial, torque_serial;
+  bonds.serial(force_serial, torque_serial);
+  struct Beside {
+    int calls = 0;
+    int thread = -1;
+    bool fail = false;
+  };
+  const auto beside = [](void* data) {
+    auto* b = static_cast<Beside*>(data);
+    ++b->calls;
+    b->thread = omp_get_thread_num();
+    if (b->fail) throw std::runtime_error("the contacts failed");
+  };
+  BondLoadSums sums;
+  for (const int threads : {1, 2, 3}) {
+    INFO(threads << " threads");
+    omp_set_num_threads(threads);
+    Beside task;
+    for (int call = 0; call < 3; ++call) {
+      std::vector<Vec3> force = bonds.force0, torque = bonds.torque0;
+      const BondLoadTarget target{force.data(), torque.data(), bonds.lowest_bond.data(), beside,
+                                  &task};
+      sums.run(target, bonds.first.size(), 16,
+               [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
+                 for (std::size_t b = begin; b < end; ++b)
+                   if (bonds.adds(b))
+                     writer.add(bonds.first[b], bonds.second[b], bonds.fa[b], bonds.ma[b],
+                                bonds.mb[b]);
+               });
+      CHECK(same_bits(force, force_serial));
+      CHECK(same_bits(torque, torque_serial));
+    }
+    CHECK(task.calls == 3);
+    CHECK(task.thread == 0);
+    task.fail = true;
+    std::vector<Vec3> force = bonds.force0, torque = bonds.torque0;
+    const BondLoadTarget target{force.data(), torque.data(), bonds.lowest_bond.data(), beside,
+                                &task};
+    CHECK_THROWS_WITH(
+        sums.run(target, bonds.first.size(), 16, [](BondLoadWriter&, std::size_t, std::size_t) {}),
+        "the contacts failed");
+  }
+  omp_set_num_threads(threads_before);
 }

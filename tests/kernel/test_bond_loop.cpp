@@ -3,10 +3,13 @@
 // its analytic stability bound and break step; and the kernel's side of the bond interface:
 // it alone marks breaks, and refuses a model that reports an impossible break or declares
 // malformed failure modes.
+#include <omp.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_loop.hpp>
+#include <pelletdem/random.hpp>
 #include <pelletdem/simulation.hpp>
 
 #include "test_support.hpp"
@@ -120,7 +123,110 @@ class BreaksTwice final : public BondModel {
   void restore_state(const std::vector<double>&, const BondStore&) override {}
 };
 
+/// The spring loop, handing its ranges no beside work: as a model that sums its loads without
+/// BondLoadSums would, so the kernel runs the contact pipeline itself, after evaluate.
+class WithoutBeside final : public BondModel {
+ public:
+  explicit WithoutBeside(const nlohmann::json& params) { inner_.configure(params); }
+  void configure(const nlohmann::json& params) override { inner_.configure(params); }
+  std::vector<FailureMode> failure_modes() const override { return inner_.failure_modes(); }
+  void initialize(const ParticleStore& p, BondStore& bonds, std::uint64_t seed) override {
+    inner_.initialize(p, bonds, seed);
+  }
+  void evaluate(const BondContext& ctx, BondStore& bonds,
+                std::vector<BreakEvent>& breaks) override {
+    BondContext without = ctx;
+    without.loads.beside = nullptr;
+    without.loads.beside_data = nullptr;
+    inner_.evaluate(without, bonds, breaks);
+  }
+  double critical_timestep(const ParticleStore& p, const BondStore& bonds) const override {
+    return inner_.critical_timestep(p, bonds);
+  }
+  double strain_energy(const BondStore& bonds) const override {
+    return inner_.strain_energy(bonds);
+  }
+  void stress_ratios(const BondStore& bonds, std::size_t mode,
+                     std::vector<double>& out) const override {
+    inner_.stress_ratios(bonds, mode, out);
+  }
+  std::vector<double> save_state() const override { return inner_.save_state(); }
+  void restore_state(const std::vector<double>& state, const BondStore& bonds) override {
+    inner_.restore_state(state, bonds);
+  }
+
+ private:
+  BondLoop<SpringLaw> inner_;
+};
+
 }  // namespace
+
+TEST_CASE(
+    "Contacts evaluated beside the bond ranges give the bits of contacts evaluated after "
+    "them, on 1, 2 and 3 threads",
+    "[bond][kernel][determinism][threads]") {
+  // A bonded cube of overlapping spheres thrown inwards, on a plate: bonds break, pairs touch,
+  // and the plate touches the cube, so both contact batches are in use
+  // while the bonds are evaluated.
+  Rng rng(31);
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int k = 0; k < 216; ++k) {
+    const Vec3 pos = 0.395e-3 * Vec3(k % 6, (k / 6) % 6, k / 36) +
+                     1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const Vec3 inward = -1000.0 * (pos - Vec3::Constant(0.395e-3 * 2.5));
+    spheres.push_back(test::sphere(
+        pos, 0.2e-3,
+        inward + 0.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
+  }
+  auto doc = test::bonded_scenario(spheres, 1.2);
+  doc["bond"]["creation_time"] = 1e-12;  // at the first step, by the model set below
+  doc["domain"] = {{"min", {-0.1, -0.1, -0.1}}, {"max", {0.1, 0.1, 0.1}}};
+  doc["geometry"] = {{{"name", "floor"},
+                      {"model", "plane"},
+                      {"material", "grain"},
+                      {"params", {{"point", {0.0, 0.0, -0.205e-3}}, {"normal", {0.0, 0.0, 1.0}}}}}};
+  const nlohmann::json params{{"k", 2e4}, {"limit", 0.05}};
+  const int threads_before = omp_get_max_threads();
+  // With contact while bonded, the overlapping bonded pairs touch as well; without, the pairs
+  // of broken bonds join the neighbour list as they break.
+  for (const bool while_bonded : {true, false}) {
+    doc["bond"]["contact_while_bonded"] = while_bonded;
+    std::vector<Vec3> reference;
+    for (const bool beside : {true, false}) {
+      for (const int threads : {1, 2, 3}) {
+        INFO((while_bonded ? "contact while bonded, " : "contact once broken, ")
+             << (beside ? "beside" : "after") << ", " << threads << " threads");
+        omp_set_num_threads(threads);
+        auto sim = test::build(doc);
+        if (beside)
+          sim->bond_model = loop_of(params);
+        else
+          sim->bond_model =
+              PluginHandle<BondModel>(nullptr, std::make_unique<WithoutBeside>(params));
+        sim->bond_info.name = "spring";
+        std::size_t pairs = 0, walls = 0, slots = 0;
+        for (int n = 0; n < 2000; ++n) {
+          sim->step();
+          pairs = std::max(pairs, sim->pair_contacts().size());
+          walls = std::max(walls, sim->wall_contacts().size());
+          slots = std::max(slots, sim->neighbors.size());
+        }
+        CHECK(sim->breaks.size() > 10);
+        CHECK(pairs > 10);
+        CHECK(walls > 5);
+        CHECK(slots <= 4096);  // few enough for the contacts to run beside the bonds
+        CHECK(walls <= 1024);
+        std::vector<Vec3> state = sim->particles.position;
+        state.insert(state.end(), sim->particles.velocity.begin(), sim->particles.velocity.end());
+        state.insert(state.end(), sim->particles.angular_velocity.begin(),
+                     sim->particles.angular_velocity.end());
+        if (reference.empty()) reference = state;
+        CHECK(test::same_bits(state, reference));
+      }
+    }
+  }
+  omp_set_num_threads(threads_before);
+}
 
 TEST_CASE("The kernel marks breaks and refuses a bond model that reports a broken bond again",
           "[bond][kernel]") {

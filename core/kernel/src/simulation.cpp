@@ -2,6 +2,7 @@
 #include "pelletdem/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -150,23 +151,67 @@ void Simulation::reset_loads() {
   }
 }
 
+namespace {
+constexpr std::size_t kGatherChunk = 4096;           // slots per chunk: fixed, so the thread count
+                                                     // cannot change the batch order (slot order)
+constexpr std::size_t kParallelWallContacts = 1024;  // gather_walls: more run in parallel
+}  // namespace
+
 void Simulation::compute_loads(double history_dt) {
   // The sums start from F = m·g, T = 0, set by kick_drift in a step and by reset_loads before.
-  auto t0 = Clock::now();
+  // Then, per particle: the applied load, the bond loads in bond order, the pair contacts in
+  // neighbour-slot order, the wall contacts (docs/theory.md §1.5). The contact pipeline writes
+  // no particle sum, so where the contacts are few it runs beside the bonds.
   for (std::size_t i = 0; i < applied_force.size(); ++i) particles.force[i] += applied_force[i];
   for (std::size_t i = 0; i < applied_torque.size(); ++i) particles.torque[i] += applied_torque[i];
   ++evaluation_;
-  gather_pairs();
-  gather_walls();
-  contact_model->evaluate(context(history_dt), pairs_, walls_);
-  scatter();
-  phases_.contacts += seconds_since(t0);
+  contacts_history_dt_ = history_dt;
+  contacts_pending_ = true;
+  contacts_seconds_ = 0.0;
   if (bonds_created_) {
+    const auto t0 = Clock::now();
+    compute_bonds(history_dt, contacts_fit_beside());
+    phases_.bonds += seconds_since(t0) - contacts_seconds_;  // less the contacts run beside
+  }
+  const double beside_seconds = contacts_seconds_;
+  auto t0 = Clock::now();
+  if (contacts_pending_) {  // no bonds, or a model that ran no beside work
+    contacts_pending_ = false;
+    evaluate_contacts();
+  }
+  scatter();
+  phases_.contacts += seconds_since(t0) + beside_seconds;
+  // Broken bonds' pairs join the neighbour list as contact pairs after the scatter, which
+  // writes the contacts' history to the list's slots as they were gathered.
+  if (!unbonded_.empty()) {
     t0 = Clock::now();
-    compute_bonds(history_dt);
+    neighbors.insert(std::move(unbonded_));
+    unbonded_.clear();
     phases_.bonds += seconds_since(t0);
   }
   if (local_damping > 0.0) apply_local_damping();
+}
+
+bool Simulation::contacts_fit_beside() const {
+  // Few enough, at the last evaluation, that the gathers run serially anyway (one chunk of
+  // neighbour slots, no parallel wall pass); the contact model's own loops then run on the
+  // first thread only.
+  return neighbors.size() <= kGatherChunk && walls_.size() <= kParallelWallContacts;
+}
+
+void Simulation::evaluate_contacts() {
+  const auto t0 = Clock::now();
+  gather_pairs();
+  gather_walls();
+  contact_model->evaluate(context(contacts_history_dt_), pairs_, walls_);
+  contacts_seconds_ += seconds_since(t0);
+}
+
+void Simulation::evaluate_contacts_beside(void* self) {
+  // Once an evaluation, on whichever thread claims it first (a model may call it twice, or
+  // from several threads).
+  auto* sim = static_cast<Simulation*>(self);
+  if (std::atomic_ref<bool>(sim->contacts_pending_).exchange(false)) sim->evaluate_contacts();
 }
 
 void Simulation::create_bonds() {
@@ -237,11 +282,14 @@ void Simulation::create_bonds() {
   if (!fixed_dt) dt = std::min(dt, bond_fraction * dt_bond_limit_);
 }
 
-void Simulation::compute_bonds(double history_dt) {
+void Simulation::compute_bonds(double history_dt, bool contacts_beside) {
   new_breaks_.clear();
   // The model adds the loads of the bonds that hold straight into the particles' sums, each
-  // particle's in bond order (pelletdem/bond_load_sums.hpp): the bits of the serial loop.
-  const BondLoadTarget loads{particles.force.data(), particles.torque.data(), lowest_bond_.data()};
+  // particle's in bond order (pelletdem/bond_load_sums.hpp): the bits of the serial loop. It
+  // may run the contact pipeline on its first thread meanwhile.
+  const BondLoadTarget loads{particles.force.data(), particles.torque.data(), lowest_bond_.data(),
+                             contacts_beside ? &Simulation::evaluate_contacts_beside : nullptr,
+                             this};
   bond_model->evaluate(BondContext{particles, history_dt, time_ + history_dt, &materials, loads},
                        bonds, new_breaks_);
   // Only the kernel marks breaks: each reported bond must be intact, once, with a declared mode.
@@ -254,7 +302,7 @@ void Simulation::compute_bonds(double history_dt) {
                          std::to_string(e.bond) + ", modes " + std::to_string(e.modes) + ")");
     }
   }
-  std::vector<std::uint64_t> unbonded;  // pairs that become ordinary contact pairs
+  // unbonded_: the pairs that become ordinary contact pairs (compute_loads inserts them).
   for (const BreakEvent& e : new_breaks_) {
     const Index i = bonds.first[e.bond], j = bonds.second[e.bond];
     breaks.push_back(BreakRecord{e, time_ + history_dt, steps_ + (history_dt > 0.0 ? 1 : 0),
@@ -264,10 +312,10 @@ void Simulation::compute_bonds(double history_dt) {
     const auto key = NeighborList::key(std::min(i, j), std::max(i, j));
     const auto it = std::lower_bound(excluded_pairs_.begin(), excluded_pairs_.end(), key);
     if (it != excluded_pairs_.end() && *it == key) excluded_pairs_.erase(it);
-    unbonded.push_back(key);
+    unbonded_.push_back(key);
   }
-  // The neighbour list lacks them (it excluded bonded pairs): added, not rebuilt.
-  if (!unbonded.empty()) neighbors.insert(std::move(unbonded));
+  // The neighbour list lacks them (it excluded bonded pairs): compute_loads adds them, without
+  // a rebuild, once the contacts are scattered.
 }
 
 void Simulation::index_lowest_bonds() {
@@ -343,8 +391,6 @@ void sort_wall_history(GeometryEntry& g) {
   g.history_spring = std::move(spring);
   g.history_rolling = std::move(rolling);
 }
-constexpr std::size_t kGatherChunk = 4096;  // slots per chunk: fixed, so the thread count
-                                            // cannot change the batch order (slot order)
 }  // namespace
 
 void Simulation::gather_pairs() {
@@ -432,7 +478,8 @@ void Simulation::gather_walls() {
   // A contact that was there at the last evaluation continues with its history; a new one
   // starts from zero. (A geometry reports each touching particle once; should a plugin report
   // one twice, both entries continue from its history, and the later one's is kept.)
-#pragma omp parallel for schedule(static) if (contacts > 1024)
+#pragma omp parallel for schedule(static) if (contacts > \
+                                              static_cast <std::ptrdiff_t>(kParallelWallContacts))
   for (std::ptrdiff_t kk = 0; kk < contacts; ++kk) {
     const auto k = static_cast<std::size_t>(kk);
     const GeometryEntry& g = geometry[walls_.wall[k]];

@@ -228,11 +228,12 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
                   params_.breakage,
                   params_.moment,
                   params_.shear_stress_factor};
-  // One range of bonds per thread, in multiples of 512: each bond reads the particles and
-  // writes only its own state, every kernel clone computes the same IEEE operations, and the
-  // particles receive the loads in bond order (BondLoadSums), so neither the split nor the
-  // thread count changes the results.
-  constexpr std::size_t kChunk = 512;
+  // One range of bonds per thread, in multiples of 64 (whole cache lines of the per-bond break
+  // flags), its boundaries moved by the ranges' measured times (BalancedSplit): each bond reads
+  // the particles and writes only its own state, every kernel clone computes the same IEEE
+  // operations, and the particles receive the loads in bond order (BondLoadSums), so neither the
+  // split nor the thread count changes the results.
+  constexpr std::size_t kChunk = 64;
   load_sums_.run(ctx.loads, bonds.size(), kChunk,
                  [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
                    KernelArgs range_args = args;

@@ -61,6 +61,9 @@ struct GeometryEntry {
 };
 
 /// Wall-clock seconds spent per phase of the step.
+/// Seconds per phase of the steps so far. Where the contacts run beside the bonds (on the first
+/// thread, docs/theory.md §1.5), `contacts` holds that thread's contact time and `bonds` the
+/// bond evaluation's wall time less it.
 struct PhaseTimes {
   double neighbor = 0.0;
   double contacts = 0.0;
@@ -205,7 +208,13 @@ class Simulation {
   void gather_pairs();
   void gather_walls();
   void scatter();
-  void compute_bonds(double history_dt);
+  /// `contacts_beside`: the bond model may run evaluate_contacts on its first thread.
+  void compute_bonds(double history_dt, bool contacts_beside);
+  /// Gathers the pair and wall contacts and evaluates the contact model into the batches
+  /// (no particle sum is written: scatter() adds the loads).
+  void evaluate_contacts();
+  static void evaluate_contacts_beside(void* self);  // for BondLoadTarget::beside
+  bool contacts_fit_beside() const;
   void apply_local_damping();
   void limit_timestep_by_contacts();
   ContactContext context(double history_dt) const;
@@ -241,6 +250,13 @@ class Simulation {
   double dt_initial_ = 0.0;
   std::size_t bonds_initial_ = 0;
   std::vector<BreakEvent> new_breaks_;
+  std::vector<std::uint64_t> unbonded_;  // pairs of this evaluation's breaks, for the list
+  // The contact pipeline of the current evaluation: its history step, whether it has still to
+  // run (claimed atomically by the beside work), and its seconds (inside the bond phase's when
+  // it runs beside the bonds).
+  double contacts_history_dt_ = 0.0;
+  bool contacts_pending_ = false;
+  double contacts_seconds_ = 0.0;
   std::vector<FailureMode> failure_modes_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;

@@ -12,14 +12,17 @@
 /// of the particles whose bonds straddle a range boundary).
 #include <algorithm>
 #include <cassert>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <vector>
 
 #if defined(_OPENMP)
 #include <omp.h>
 #endif
 
+#include "pelletdem/balanced_split.hpp"
 #include "pelletdem/types.hpp"
 
 namespace pelletdem {
@@ -30,6 +33,14 @@ struct BondLoadTarget {
   Vec3* torque = nullptr;  ///< N·m, per particle (added to)
   /// Per particle: the lowest index among its bonds (never read for a particle without bonds).
   const std::uint32_t* lowest_bond = nullptr;
+  /// Work the kernel runs beside the bonds, or null: its contact pipeline, which reads the
+  /// particles and writes no particle sum (only the contact batches, the contact histories and
+  /// the plates' candidate lists). BondLoadSums::run calls beside(beside_data) on the first
+  /// thread before that thread's range, so the other threads start their ranges meanwhile. The
+  /// work runs once an evaluation: a later call (a model with two runs) does nothing; a model
+  /// that sums its loads otherwise never calls it, and the kernel then runs it after evaluate.
+  void (*beside)(void*) = nullptr;
+  void* beside_data = nullptr;
 };
 
 /// A load kept aside for a particle that an earlier range owns.
@@ -74,7 +85,7 @@ class BondLoadWriter {
     }
   }
 
-  BondLoadTarget target_;  // three pointers, by value
+  BondLoadTarget target_;  // five pointers, by value
   std::size_t begin_;
   std::vector<DeferredBondLoad>& deferred_;
 };
@@ -86,7 +97,8 @@ class BondLoadSums {
   /// Calls body(writer, begin, end) for one contiguous range per thread (one range for a
   /// single granule, or when called inside a parallel region), each range a multiple of
   /// `granule` bonds but the last; body adds the loads of its range's bonds through `writer`,
-  /// in bond order. Then adds the kept-aside loads, in range order.
+  /// in bond order. Then adds the kept-aside loads, in range order. The boundaries follow the
+  /// ranges' measured times from call to call (BalancedSplit), which changes no result.
   template <class Body>
   void run(const BondLoadTarget& target, std::size_t n, std::size_t granule, Body&& body) {
     const std::size_t g = std::max<std::size_t>(granule, 1), granules = (n + g - 1) / g;
@@ -96,25 +108,58 @@ class BondLoadSums {
       ranges = std::min(granules, static_cast<std::size_t>(omp_get_max_threads()));
 #endif
     if (deferred_.size() < ranges) deferred_.resize(ranges);
-    const auto run_range = [&](std::size_t r) {
-      const std::size_t begin = std::min(n, g * (granules * r / ranges));
-      const std::size_t end = std::min(n, g * (granules * (r + 1) / ranges));
-      deferred_[r].clear();
-      BondLoadWriter writer(target, begin, deferred_[r]);
-      if (begin < end) body(writer, begin, end);
-    };
     if (ranges == 1) {
-      run_range(0);
+      if (target.beside) target.beside(target.beside_data);
+      deferred_[0].clear();
+      BondLoadWriter writer(target, 0, deferred_[0]);
+      if (n > 0) body(writer, std::size_t{0}, n);
       return;  // one range owns every particle: nothing was kept aside
     }
 #if defined(_OPENMP)
+    split_.prepare(n, g, ranges);
+    started_.assign(ranges, 0.0);
+    finished_.assign(ranges, 0.0);
+    // Times on one clock for all threads (steady_clock is one clock for the whole process).
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point region_start = Clock::now();
+    const auto since_start = [&] {
+      return std::chrono::duration<double>(Clock::now() - region_start).count();
+    };
+    bool measured = true;
+    // Rethrown after the region, the beside work's first: no exception may leave the region.
+    std::exception_ptr beside_error;
+    errors_.assign(ranges, nullptr);
 #pragma omp parallel num_threads(static_cast <int>(ranges))
     {
-      // A team smaller than asked for runs the missing ranges on its threads, in turn.
+      // A team smaller than asked for runs the missing ranges on its threads, in turn (and
+      // their times, which then mix ranges, move no boundary).
       const auto team = static_cast<std::size_t>(omp_get_num_threads());
-      for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r < ranges; r += team)
-        run_range(r);
+      if (omp_get_thread_num() == 0) {
+        if (team < ranges) measured = false;
+        if (target.beside) {
+          try {
+            target.beside(target.beside_data);
+          } catch (...) {
+            beside_error = std::current_exception();
+          }
+        }
+      }
+      for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r < ranges; r += team) {
+        started_[r] = since_start();
+        try {
+          deferred_[r].clear();
+          BondLoadWriter writer(target, split_.begin(r), deferred_[r]);
+          if (split_.begin(r) < split_.end(r)) body(writer, split_.begin(r), split_.end(r));
+        } catch (...) {
+          errors_[r] = std::current_exception();
+        }
+        finished_[r] = since_start();
+      }
     }
+    if (beside_error) std::rethrow_exception(beside_error);
+    for (const std::exception_ptr& e : errors_)
+      if (e) std::rethrow_exception(e);
+    if (measured) split_.record(started_.data(), finished_.data());
 #endif
     for (std::size_t r = 1; r < ranges; ++r) {
       for (const DeferredBondLoad& d : deferred_[r]) {
@@ -124,8 +169,16 @@ class BondLoadSums {
     }
   }
 
+  /// The boundaries the last parallel call used (the next call's have moved by its times).
+  const BalancedSplit& split() const {
+    return split_;
+  }
+
  private:
   std::vector<std::vector<DeferredBondLoad>> deferred_;
+  BalancedSplit split_;
+  std::vector<double> started_, finished_;  // s, per range, from the start of the region
+  std::vector<std::exception_ptr> errors_;  // per range, what its body threw
 };
 
 }  // namespace pelletdem

@@ -102,7 +102,9 @@ struct BondContext {
   double dt;          ///< s; increments are dt·v½ and dt·w½ (0 for the initial evaluation)
   double time = 0.0;  ///< s, at the end of this step
   const MaterialTable* materials = nullptr;  ///< the scenario's materials (particles' `material`)
-  /// The particles' force and torque sums the bond loads are added to (BondLoadSums::run).
+  /// The particles' force and torque sums the bond loads are added to (BondLoadSums::run), and
+  /// the kernel's contact pipeline, which BondLoadSums::run runs on its first thread while the
+  /// other threads evaluate their bonds (BondLoadTarget::beside).
   BondLoadTarget loads;
 };
 
