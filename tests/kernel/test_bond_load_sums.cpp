@@ -24,7 +24,7 @@ namespace {
 struct RandomBonds {
   std::vector<Index> first, second;
   std::vector<Vec3> fa, ma, mb;
-  std::vector<Vec3> force0, torque0;  // the particles' sums before the bonds (contacts, gravity)
+  std::vector<Vec3> force0, torque0;  // the particles' sums before the bonds (body loads)
   std::vector<std::uint32_t> lowest_bond;
 
   /// `local`: bonds between nearby indices in ascending order of the lower end, as bonds of a
@@ -196,14 +196,13 @@ TEST_CASE("Bond loads keep the serial loop's bits while the split follows uneven
   }
   omp_set_num_threads(threads_before);
   CHECK(even == 16 * 57);  // 113 granules of 16: the first call split them 56.5 : 56.5, rounded up
-  // The first range holds the dear bonds: it ends with fewer (or, had the team been smaller
-  // than asked, with as many: such times move no boundary).
-  CHECK(sums.split().begin(1) <= even);
+  // Where the split went depends on the machine's load (a descheduled thread looks slow), so
+  // only the bits are checked here; test_balanced_split.cpp checks the moves on given times.
 }
 
 TEST_CASE(
-    "The work beside the bonds runs once a call, on the first thread, and its error "
-    "leaves run()",
+    "The work beside the bonds runs once a call, on the first thread, and its error and a "
+    "range's leave run()",
     "[bond][threads]") {
   const int threads_before = omp_get_max_threads();
   const RandomBonds bonds(500, 1800, true, 13);
@@ -248,6 +247,15 @@ TEST_CASE(
     CHECK_THROWS_WITH(
         sums.run(target, bonds.first.size(), 16, [](BondLoadWriter&, std::size_t, std::size_t) {}),
         "the contacts failed");
+    // A range's own error, on a thread other than the first, leaves run() as well.
+    if (threads > 1) {
+      task.fail = false;
+      CHECK_THROWS_WITH(sums.run(target, bonds.first.size(), 16,
+                                 [](BondLoadWriter&, std::size_t begin, std::size_t) {
+                                   if (begin > 0) throw std::runtime_error("a range failed");
+                                 }),
+                        "a range failed");
+    }
   }
   omp_set_num_threads(threads_before);
 }

@@ -193,9 +193,10 @@ void Simulation::compute_loads(double history_dt) {
 }
 
 bool Simulation::contacts_fit_beside() const {
-  // Few enough, at the last evaluation, that the gathers run serially anyway (one chunk of
-  // neighbour slots, no parallel wall pass); the contact model's own loops then run on the
-  // first thread only.
+  // Few enough (the neighbour list's slots now, the last evaluation's wall contacts) that the
+  // gathers run serially anyway (one chunk of slots, no parallel wall pass); the contact
+  // model's own loops then run on the first thread only (nested regions are inactive by
+  // default; with OMP_MAX_ACTIVE_LEVELS > 1 they would add threads beside the bond ranges).
   return neighbors.size() <= kGatherChunk && walls_.size() <= kParallelWallContacts;
 }
 

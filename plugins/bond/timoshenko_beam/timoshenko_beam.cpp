@@ -228,9 +228,9 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
                   params_.breakage,
                   params_.moment,
                   params_.shear_stress_factor};
-  // One range of bonds per thread, in multiples of 64 (whole cache lines of the per-bond break
-  // flags), its boundaries moved by the ranges' measured times (BalancedSplit): each bond reads
-  // the particles and writes only its own state, every kernel clone computes the same IEEE
+  // One range of bonds per thread, in multiples of 64 (about 1.5 µs of work, fine enough for
+  // the balance), its boundaries moved by the ranges' measured times (BalancedSplit): each bond
+  // reads the particles and writes only its own state, every kernel clone computes the same IEEE
   // operations, and the particles receive the loads in bond order (BondLoadSums), so neither the
   // split nor the thread count changes the results.
   constexpr std::size_t kChunk = 64;

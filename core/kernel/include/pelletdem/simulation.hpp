@@ -60,10 +60,9 @@ struct GeometryEntry {
   }
 };
 
-/// Wall-clock seconds spent per phase of the step.
-/// Seconds per phase of the steps so far. Where the contacts run beside the bonds (on the first
-/// thread, docs/theory.md §1.5), `contacts` holds that thread's contact time and `bonds` the
-/// bond evaluation's wall time less it.
+/// Wall-clock seconds spent per phase of the steps so far. Where the contacts run beside the bonds
+/// (on the first thread, docs/theory.md §1.5), `contacts` holds that thread's contact time and
+/// `bonds` the bond evaluation's wall time less it.
 struct PhaseTimes {
   double neighbor = 0.0;
   double contacts = 0.0;

@@ -9,10 +9,11 @@
 ///
 /// The update is a damped integral step: each range gives or takes granules in proportion to
 /// how much later (or earlier) than the mean it finished, priced at its own measured cost per
-/// granule (at least a sixteenth of the mean, so a range of cheap or broken bonds does not
-/// swing). A range keeps at least one granule (so that it is measured again), and no range
-/// grows or shrinks by more than a sixteenth of the granules in one call (a thread descheduled
-/// once does not empty its range).
+/// granule (at least a quarter of the mean, so a range of cheap or broken bonds does not
+/// swing). A range keeps at least one granule (so that it is measured again), and no range's
+/// step is more than a sixteenth of the granules (a thread descheduled once does not empty its
+/// range); the counts are then rescaled to cover every granule, which may stretch a step by a
+/// little where the steps do not cancel (three or more ranges, or one at its floor).
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -70,8 +71,10 @@ class BalancedSplit {
     const double max_shift = granules / 16.0;
     double above = 0.0;  // granules above the one each range keeps
     for (std::size_t r = 0; r < ranges; ++r) {
+      // Priced per granule of the range's actual size (its last granule may be short).
+      const double size = static_cast<double>(bound_[r + 1] - bound_[r]) / static_cast<double>(g_);
       const double own_cost =
-          std::max(std::max(finished[r] - started[r], 0.0) / count_[r], mean_cost / 16.0);
+          std::max(std::max(finished[r] - started[r], 0.0) / std::max(size, 1.0), mean_cost / 4.0);
       const double shift =
           std::clamp(-kGain * (finished[r] - mean_finish) / own_cost, -max_shift, max_shift);
       count_[r] = std::max(count_[r] + shift, 1.0);

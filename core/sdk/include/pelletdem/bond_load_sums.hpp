@@ -36,9 +36,10 @@ struct BondLoadTarget {
   /// Work the kernel runs beside the bonds, or null: its contact pipeline, which reads the
   /// particles and writes no particle sum (only the contact batches, the contact histories and
   /// the plates' candidate lists). BondLoadSums::run calls beside(beside_data) on the first
-  /// thread before that thread's range, so the other threads start their ranges meanwhile. The
-  /// work runs once an evaluation: a later call (a model with two runs) does nothing; a model
-  /// that sums its loads otherwise never calls it, and the kernel then runs it after evaluate.
+  /// thread before that thread's range, so the other threads start their ranges meanwhile; it
+  /// calls it on every run, and the kernel's does its work once an evaluation (a model with two
+  /// runs, or one calling from several threads, gets it done once). A model that sums its loads
+  /// otherwise never calls it, and the kernel then runs the work after evaluate.
   void (*beside)(void*) = nullptr;
   void* beside_data = nullptr;
 };
@@ -101,7 +102,8 @@ class BondLoadSums {
   /// ranges' measured times from call to call (BalancedSplit), which changes no result.
   template <class Body>
   void run(const BondLoadTarget& target, std::size_t n, std::size_t granule, Body&& body) {
-    const std::size_t g = std::max<std::size_t>(granule, 1), granules = (n + g - 1) / g;
+    const std::size_t g = std::max<std::size_t>(granule, 1);
+    [[maybe_unused]] const std::size_t granules = (n + g - 1) / g;
     std::size_t ranges = 1;
 #if defined(_OPENMP)
     if (granules > 1 && !omp_in_parallel())

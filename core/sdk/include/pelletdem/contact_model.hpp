@@ -33,7 +33,9 @@ class ContactModel : public PluginObject {
   virtual void configure(const nlohmann::json& params) = 0;
   /// Precomputes per-material-pair constants (called once before the run).
   virtual void prepare(const MaterialTable& materials) = 0;
-  /// Computes loads and updates history for the whole batch.
+  /// Computes loads and updates history for the whole batch. It may run on one thread while
+  /// other threads add bond loads into the particles' force and torque sums (docs/theory.md
+  /// §1.5), so it must not read ctx.particles.force or .torque.
   virtual void evaluate(const ContactContext& ctx, PairContactBatch& pairs,
                         WallContactBatch& walls) = 0;
   /// Largest stable time step of the current contacts, s: the smallest over the batch of each

@@ -40,7 +40,9 @@ class Geometry : public PluginObject {
   /// The plugin kind of this interface (the registry deduces it from the type).
   static constexpr PluginKind kind = PluginKind::geometry;
   virtual void configure(const nlohmann::json& params) = 0;
-  /// Appends every particle that touches this geometry (one call per geometry per step).
+  /// Appends every particle that touches this geometry (one call per geometry per step). It
+  /// may run while other threads add bond loads into the particles' force and torque sums
+  /// (docs/theory.md §1.5), so it must not read particles.force or .torque.
   virtual void detect(const ParticleStore& particles, Index wall_index,
                       WallContactBatch& out) const = 0;
   /// A plane returns its Plane, and the kernel then finds its contacts itself among the
