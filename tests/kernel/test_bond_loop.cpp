@@ -163,7 +163,7 @@ class WithoutBeside final : public BondModel {
 
 TEST_CASE(
     "Contacts evaluated beside the bond ranges give the bits of contacts evaluated after "
-    "them, on 1, 2 and 3 threads",
+    "them, and of a neighbour list rebuilt every step, on 1, 2 and 3 threads",
     "[bond][kernel][determinism][threads]") {
   // A bonded cube of overlapping spheres thrown inwards, on a plate: bonds break, pairs touch,
   // and the plate touches the cube, so both contact batches are in use
@@ -188,14 +188,17 @@ TEST_CASE(
   const nlohmann::json params{{"k", 2e4}, {"limit", 0.05}};
   const int threads_before = omp_get_max_threads();
   // With contact while bonded, the overlapping bonded pairs touch as well; without, the pairs
-  // of broken bonds join the neighbour list as they break.
+  // of broken bonds join the neighbour list as they break (after the scatter), and must give
+  // the contacts of a list rebuilt at every step.
   for (const bool while_bonded : {true, false}) {
     doc["bond"]["contact_while_bonded"] = while_bonded;
     std::vector<Vec3> reference;
-    for (const bool beside : {true, false}) {
+    for (const int mode : {0, 1, 2}) {  // beside; after; beside, the list rebuilt every step
+      const bool beside = mode != 1, rebuilt = mode == 2;
       for (const int threads : {1, 2, 3}) {
         INFO((while_bonded ? "contact while bonded, " : "contact once broken, ")
-             << (beside ? "beside" : "after") << ", " << threads << " threads");
+             << (beside ? "beside" : "after") << (rebuilt ? ", rebuilt every step" : "") << ", "
+             << threads << " threads");
         omp_set_num_threads(threads);
         auto sim = test::build(doc);
         if (beside)
@@ -206,6 +209,7 @@ TEST_CASE(
         sim->bond_info.name = "spring";
         std::size_t pairs = 0, walls = 0, slots = 0;
         for (int n = 0; n < 2000; ++n) {
+          if (rebuilt) sim->neighbors.invalidate();
           sim->step();
           pairs = std::max(pairs, sim->pair_contacts().size());
           walls = std::max(walls, sim->wall_contacts().size());
