@@ -34,6 +34,17 @@ nlohmann::json sphere(const Vec3& x, double r, const Vec3& v, const Vec3& w, boo
           {"kinematic", kinematic}};
 }
 
+nlohmann::json jittered_cube(int side, double spacing, double r, Rng& rng,
+                             const std::function<Vec3(const Vec3&)>& velocity) {
+  nlohmann::json spheres = nlohmann::json::array();
+  for (int k = 0; k < side * side * side; ++k) {
+    const Vec3 pos = spacing * Vec3(k % side, (k / side) % side, k / (side * side)) +
+                     1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    spheres.push_back(sphere(pos, r, velocity(pos)));
+  }
+  return spheres;
+}
+
 nlohmann::json minimal_scenario() {
   return nlohmann::json::parse(R"({
     "name": "minimal",

@@ -10,6 +10,7 @@
 /// minimal valid scenario document to modify.
 #include <nlohmann/json.hpp>
 #include <pelletdem/plugin_registry.hpp>
+#include <pelletdem/random.hpp>
 #include <pelletdem/scenario.hpp>
 
 namespace pelletdem::test {
@@ -98,5 +99,11 @@ std::string input_error_pointer(const std::function<void()>& f);
 /// Inline sphere entry.
 nlohmann::json sphere(const Vec3& x, double r, const Vec3& v = Vec3::Zero(),
                       const Vec3& w = Vec3::Zero(), bool kinematic = false);
+
+/// side³ inline spheres of radius r on a cubic lattice of `spacing` from the origin (x fastest),
+/// each moved off its node by up to 1e-5 m per axis; `velocity(position)` gives each sphere its
+/// velocity and is called after its jitter is drawn, so it may draw from `rng` too.
+nlohmann::json jittered_cube(int side, double spacing, double r, Rng& rng,
+                             const std::function<Vec3(const Vec3&)>& velocity);
 
 }  // namespace pelletdem::test

@@ -205,18 +205,11 @@ TEST_CASE("A scene above every OpenMP threshold is bit-identical for 1, 2 and 3 
   // parallel contact loops (> 64 contacts) are compared by the next test's loose lattice, the
   // contact gather's several chunks (> 4096 neighbour slots) by test_contact_scatter.cpp.
   Rng rng(5);
-  nlohmann::json spheres = nlohmann::json::array();
   constexpr int kSide = 14;
-  for (int z = 0; z < kSide; ++z)
-    for (int y = 0; y < kSide; ++y)
-      for (int x = 0; x < kSide; ++x) {
-        const Vec3 pos = 0.42e-3 * Vec3(x, y, z) +
-                         1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-        const Vec3 inward = -1000.0 * (pos - Vec3::Constant(0.42e-3 * (kSide - 1) / 2.0));
-        spheres.push_back(sphere(
-            pos, 0.2e-3,
-            inward + 0.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
-      }
+  const auto spheres = test::jittered_cube(kSide, 0.42e-3, 0.2e-3, rng, [&](const Vec3& pos) {
+    const Vec3 inward = -1000.0 * (pos - Vec3::Constant(0.42e-3 * (kSide - 1) / 2.0));
+    return Vec3(inward + 0.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
+  });
   const auto doc = test::bonded_scenario(spheres, 1.2, {{"breakage", true}});
   std::vector<std::uint64_t> hashes;
   std::size_t breaks = 0, bonds = 0, particles = 0;
@@ -241,15 +234,9 @@ TEST_CASE("A scene above every OpenMP threshold is bit-identical for 1, 2 and 3 
 TEST_CASE("State after a breaking, colliding run is bit-identical for 1 and 2 threads",
           "[determinism][threads]") {
   Rng rng(21);
-  nlohmann::json spheres = nlohmann::json::array();
-  for (int z = 0; z < 6; ++z)
-    for (int y = 0; y < 6; ++y)
-      for (int x = 0; x < 6; ++x) {
-        const Vec3 pos = 0.42e-3 * Vec3(x, y, z) +
-                         1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-        spheres.push_back(sphere(
-            pos, 0.2e-3, 1.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
-      }
+  const auto spheres = test::jittered_cube(6, 0.42e-3, 0.2e-3, rng, [&](const Vec3&) {
+    return Vec3(1.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
+  });
   const auto bonded = test::bonded_scenario(spheres, 1.2, {{"breakage", true}});
   // An unbonded, initially overlapping lattice with friction and rolling friction: many contacts.
   auto loose = test::minimal_scenario();

@@ -11,6 +11,7 @@
 #include <limits>
 #include <pelletdem/bond_load_sums.hpp>
 #include <pelletdem/random.hpp>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -128,13 +129,9 @@ TEST_CASE("Bond loads summed in ranges have the serial loop's bits for any threa
 TEST_CASE("Keeping the per-bond loads for output changes no particle's bits",
           "[bond][determinism]") {
   Rng rng(8);
-  nlohmann::json spheres = nlohmann::json::array();
-  for (int k = 0; k < 343; ++k) {
-    const Vec3 pos = 0.42e-3 * Vec3(k % 7, (k / 7) % 7, k / 49) +
-                     1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-    spheres.push_back(test::sphere(
-        pos, 0.2e-3, 2.0 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
-  }
+  const auto spheres = test::jittered_cube(7, 0.42e-3, 0.2e-3, rng, [&](const Vec3&) {
+    return Vec3(2.0 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
+  });
   for (const std::string model : {"timoshenko_beam", "parallel_bond"}) {
     INFO("bond model " << model);
     const auto doc = test::bonded_scenario(spheres, 1.2, {{"breakage", true}}, model);
@@ -172,6 +169,7 @@ TEST_CASE("Bond loads keep the serial loop's bits while the split follows uneven
   bonds.serial(force_serial, torque_serial);
   omp_set_num_threads(2);
   BondLoadSums sums;
+  std::set<std::size_t> splits;  // where range 1 began, over the calls
   std::size_t even = 0;
   for (int call = 0; call < 30; ++call) {
     std::vector<Vec3> force = bonds.force0, torque = bonds.torque0;
@@ -190,14 +188,19 @@ TEST_CASE("Bond loads keep the serial loop's bits while the split follows uneven
           }
         });
     if (call == 0) even = sums.split().begin(1);
+    splits.insert(sums.split().begin(1));
     INFO("call " << call);
     REQUIRE(same_bits(force, force_serial));
     REQUIRE(same_bits(torque, torque_serial));
   }
   omp_set_num_threads(threads_before);
   CHECK(even == 16 * 57);  // 113 granules of 16: the first call split them 56.5 : 56.5, rounded up
-  // Where the split went depends on the machine's load (a descheduled thread looks slow), so
-  // only the bits are checked here; test_balanced_split.cpp checks the moves on given times.
+  // Which way the split went depends on the machine's load (a descheduled thread looks slow);
+  // test_balanced_split.cpp checks the moves on given times. That it moved, so that the bits
+  // above held under more than one split, does not: from the even split the first call's ranges
+  // hold about 600 µs and 0 of work. (A runtime that gives a smaller team than asked moves
+  // nothing: its times mix ranges.)
+  if (!omp_get_dynamic()) CHECK(splits.size() > 1);
 }
 
 TEST_CASE(

@@ -169,15 +169,10 @@ TEST_CASE(
   // and the plate touches the cube, so both contact batches are in use
   // while the bonds are evaluated.
   Rng rng(31);
-  nlohmann::json spheres = nlohmann::json::array();
-  for (int k = 0; k < 216; ++k) {
-    const Vec3 pos = 0.395e-3 * Vec3(k % 6, (k / 6) % 6, k / 36) +
-                     1e-5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  const auto spheres = test::jittered_cube(6, 0.395e-3, 0.2e-3, rng, [&](const Vec3& pos) {
     const Vec3 inward = -1000.0 * (pos - Vec3::Constant(0.395e-3 * 2.5));
-    spheres.push_back(test::sphere(
-        pos, 0.2e-3,
-        inward + 0.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))));
-  }
+    return Vec3(inward + 0.5 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
+  });
   auto doc = test::bonded_scenario(spheres, 1.2);
   doc["bond"]["creation_time"] = 1e-12;  // at the first step, by the model set below
   doc["domain"] = {{"min", {-0.1, -0.1, -0.1}}, {"max", {0.1, 0.1, 0.1}}};

@@ -173,14 +173,10 @@ void Simulation::compute_loads(double history_dt) {
     compute_bonds(history_dt, contacts_fit_beside());
     phases_.bonds += seconds_since(t0) - contacts_seconds_;  // less the contacts run beside
   }
-  const double beside_seconds = contacts_seconds_;
+  evaluate_contacts_once();  // here if no bond model ran it beside its bonds
   auto t0 = Clock::now();
-  if (contacts_pending_) {  // no bonds, or a model that ran no beside work
-    contacts_pending_ = false;
-    evaluate_contacts();
-  }
   scatter();
-  phases_.contacts += seconds_since(t0) + beside_seconds;
+  phases_.contacts += seconds_since(t0) + contacts_seconds_;
   // Broken bonds' pairs join the neighbour list as contact pairs after the scatter, which
   // writes the contacts' history to the list's slots as they were gathered.
   if (!unbonded_.empty()) {
@@ -200,19 +196,19 @@ bool Simulation::contacts_fit_beside() const {
   return neighbors.size() <= kGatherChunk && walls_.size() <= kParallelWallContacts;
 }
 
-void Simulation::evaluate_contacts() {
+void Simulation::evaluate_contacts_once() {
+  // Once an evaluation, on whichever thread claims it first (a bond model may call the beside
+  // work twice, or from several threads).
+  if (!std::atomic_ref<bool>(contacts_pending_).exchange(false)) return;
   const auto t0 = Clock::now();
   gather_pairs();
   gather_walls();
   contact_model->evaluate(context(contacts_history_dt_), pairs_, walls_);
-  contacts_seconds_ += seconds_since(t0);
+  contacts_seconds_ = seconds_since(t0);
 }
 
 void Simulation::evaluate_contacts_beside(void* self) {
-  // Once an evaluation, on whichever thread claims it first (a model may call it twice, or
-  // from several threads).
-  auto* sim = static_cast<Simulation*>(self);
-  if (std::atomic_ref<bool>(sim->contacts_pending_).exchange(false)) sim->evaluate_contacts();
+  static_cast<Simulation*>(self)->evaluate_contacts_once();
 }
 
 void Simulation::create_bonds() {

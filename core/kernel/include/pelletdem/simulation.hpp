@@ -207,11 +207,11 @@ class Simulation {
   void gather_pairs();
   void gather_walls();
   void scatter();
-  /// `contacts_beside`: the bond model may run evaluate_contacts on its first thread.
+  /// `contacts_beside`: the bond model may run evaluate_contacts_once on its first thread.
   void compute_bonds(double history_dt, bool contacts_beside);
-  /// Gathers the pair and wall contacts and evaluates the contact model into the batches
-  /// (no particle sum is written: scatter() adds the loads).
-  void evaluate_contacts();
+  /// Gathers the pair and wall contacts and evaluates the contact model into the batches, if
+  /// this evaluation has not yet (no particle sum is written: scatter() adds the loads).
+  void evaluate_contacts_once();
   static void evaluate_contacts_beside(void* self);  // for BondLoadTarget::beside
   bool contacts_fit_beside() const;
   void apply_local_damping();

@@ -58,9 +58,10 @@ class BalancedSplit {
   void record(const double* started, const double* finished) {
     const std::size_t ranges = ranges_;
     if (ranges < 2) return;
+    const auto busy_of = [&](std::size_t r) { return std::max(finished[r] - started[r], 0.0); };
     double busy = 0.0, mean_finish = 0.0;
     for (std::size_t r = 0; r < ranges; ++r) {
-      busy += std::max(finished[r] - started[r], 0.0);
+      busy += busy_of(r);
       mean_finish += finished[r];
     }
     mean_finish /= static_cast<double>(ranges);
@@ -73,8 +74,7 @@ class BalancedSplit {
     for (std::size_t r = 0; r < ranges; ++r) {
       // Priced per granule of the range's actual size (its last granule may be short).
       const double size = static_cast<double>(bound_[r + 1] - bound_[r]) / static_cast<double>(g_);
-      const double own_cost =
-          std::max(std::max(finished[r] - started[r], 0.0) / std::max(size, 1.0), mean_cost / 4.0);
+      const double own_cost = std::max(busy_of(r) / std::max(size, 1.0), mean_cost / 4.0);
       const double shift =
           std::clamp(-kGain * (finished[r] - mean_finish) / own_cost, -max_shift, max_shift);
       count_[r] = std::max(count_[r] + shift, 1.0);

@@ -128,27 +128,18 @@ class BondLoadSums {
       return std::chrono::duration<double>(Clock::now() - region_start).count();
     };
     bool measured = true;
-    // Rethrown after the region, the beside work's first: no exception may leave the region.
-    std::exception_ptr beside_error;
-    errors_.assign(ranges, nullptr);
+    errors_.assign(ranges, nullptr);  // rethrown after the region: none may leave it
 #pragma omp parallel num_threads(static_cast <int>(ranges))
     {
       // A team smaller than asked for runs the missing ranges on its threads, in turn (and
       // their times, which then mix ranges, move no boundary).
       const auto team = static_cast<std::size_t>(omp_get_num_threads());
-      if (omp_get_thread_num() == 0) {
-        if (team < ranges) measured = false;
-        if (target.beside) {
-          try {
-            target.beside(target.beside_data);
-          } catch (...) {
-            beside_error = std::current_exception();
-          }
-        }
-      }
+      if (omp_get_thread_num() == 0 && team < ranges) measured = false;
       for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r < ranges; r += team) {
-        started_[r] = since_start();
         try {
+          // The first range starts after the beside work, whose time its finish then holds.
+          if (r == 0 && target.beside) target.beside(target.beside_data);
+          started_[r] = since_start();
           deferred_[r].clear();
           BondLoadWriter writer(target, split_.begin(r), deferred_[r]);
           if (split_.begin(r) < split_.end(r)) body(writer, split_.begin(r), split_.end(r));
@@ -158,7 +149,6 @@ class BondLoadSums {
         finished_[r] = since_start();
       }
     }
-    if (beside_error) std::rethrow_exception(beside_error);
     for (const std::exception_ptr& e : errors_)
       if (e) std::rethrow_exception(e);
     if (measured) split_.record(started_.data(), finished_.data());
