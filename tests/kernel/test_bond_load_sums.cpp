@@ -13,6 +13,7 @@
 #include <pelletdem/random.hpp>
 #include <set>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "test_support.hpp"
@@ -258,6 +259,56 @@ TEST_CASE(
                                    if (begin > 0) throw std::runtime_error("a range failed");
                                  }),
                         "a range failed");
+    }
+  }
+  omp_set_num_threads(threads_before);
+}
+
+TEST_CASE("The ranges that note a break are visited in order, with the bounds they ran",
+          "[bond][threads]") {
+  const int threads_before = omp_get_max_threads();
+  const RandomBonds bonds(500, 1800, true, 17);
+  const std::vector<Vec3> force0 = bonds.force0, torque0 = bonds.torque0;
+  BondLoadSums sums;
+  // Bonds that "break" in a call: none, one near the start, one near the end, and a few spread
+  // out (each range that holds one notes it; the others must not be visited).
+  const std::vector<std::vector<std::size_t>> breaking = {{}, {5}, {1790}, {3, 700, 1201, 1799}};
+  for (const int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    for (const auto& broken : breaking) {
+      INFO(threads << " threads, " << broken.size() << " breaks");
+      std::vector<Vec3> force = force0, torque = torque0;
+      const BondLoadTarget target{force.data(), torque.data(), bonds.lowest_bond.data()};
+      std::vector<std::pair<std::size_t, std::size_t>> ran;  // the ranges the bodies got
+      sums.run(target, bonds.first.size(), 16,
+               [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
+#pragma omp critical
+                 ran.emplace_back(begin, end);
+                 for (const std::size_t b : broken)
+                   if (b >= begin && b < end) writer.note_break();
+               });
+      std::vector<std::size_t> visited;
+      std::size_t last_end = 0;
+      sums.for_each_range_with_breaks([&](std::size_t begin, std::size_t end) {
+        CHECK(begin >= last_end);  // in range order
+        last_end = end;
+        // A range the bodies ran, holding at least one of the breaking bonds.
+        CHECK(std::find(ran.begin(), ran.end(), std::make_pair(begin, end)) != ran.end());
+        for (const std::size_t b : broken)
+          if (b >= begin && b < end) visited.push_back(b);
+      });
+      // Every breaking bond lies in a visited range, and no range without one was visited.
+      CHECK(visited.size() == broken.size());
+      std::size_t ranges_with_breaks = 0;
+      for (const auto& [begin, end] : ran) {
+        bool has = false;
+        for (const std::size_t b : broken) has = has || (b >= begin && b < end);
+        ranges_with_breaks += has ? 1 : 0;
+      }
+      if (threads > 1) CHECK(ran.size() > 1);  // the ranges really split the bonds
+      std::size_t visits = 0;
+      sums.for_each_range_with_breaks([&](std::size_t, std::size_t) { ++visits; });
+      CHECK(visits == ranges_with_breaks);
     }
   }
   omp_set_num_threads(threads_before);

@@ -141,6 +141,7 @@ template <BendingMoment kMoment>
   // The flags in and out as 64-bit lanes: a byte in the main loops would set their vector length
   // by the byte (64 lanes) and stop GCC vectorising them.
   alignas(64) std::uint64_t live_block[kBlock], broke_block[kBlock];
+  std::uint64_t any_broke = 0;
   for (std::size_t b0 = begin; b0 < end; b0 += kBlock) {
     const std::size_t b1 = std::min(b0 + kBlock, end);
     for (std::size_t b = b0; b < b1; ++b) live_block[b - b0] = live_mask_of(intact[b]);
@@ -252,7 +253,10 @@ template <BendingMoment kMoment>
       }
     }
 
-    for (std::size_t b = b0; b < b1; ++b) broke[b] = static_cast<std::uint8_t>(broke_block[b - b0]);
+    for (std::size_t b = b0; b < b1; ++b) {
+      broke[b] = static_cast<std::uint8_t>(broke_block[b - b0]);
+      any_broke |= broke_block[b - b0];
+    }
     if (keep) {
       for (std::size_t b = b0; b < b1; ++b) {
         for (int c = 0; c < 3; ++c) {
@@ -289,6 +293,8 @@ template <BendingMoment kMoment>
       }
     }
   }
+  // The serial break scan (TimoshenkoBeam::evaluate) visits only the ranges that note one.
+  if (any_broke != 0) a.loads->note_break();
 }
 
 /// One inlined copy of the body per bending-moment definition.

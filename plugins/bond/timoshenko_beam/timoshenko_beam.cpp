@@ -241,9 +241,9 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
                    update_bonds(isa_, range_args, begin, end);
                  });
   // Break records in bond order, from the loads of the breaking step; no load is applied
-  // in the breaking step (LAMMPS behaviour).
+  // in the breaking step (LAMMPS behaviour). Only the ranges that noted a break are scanned.
   const Columns s{bonds.state.data(), bonds.size()};
-  for_each_set_flag(broke_now_.data(), bonds.size(), [&](std::size_t b) {
+  const auto record = [&](std::size_t b) {
     const Vec12 f = loads_of(s, b);
     const BeamStresses st =
         beam_stresses(f.data(), s(kRb, b), params_.moment, params_.shear_stress_factor);
@@ -254,6 +254,10 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
     e.limit = {s(kLimitT, b), s(kLimitC, b), s(kLimitS, b)};
     e.released_energy = strain_energy_of_loads(stiffness_of(params_, s, b), f.data());
     breaks.push_back(e);
+  };
+  load_sums_.for_each_range_with_breaks([&](std::size_t begin, std::size_t end) {
+    for_each_set_flag(broke_now_.data() + begin, end - begin,
+                      [&](std::size_t k) { record(begin + k); });
   });
 }
 

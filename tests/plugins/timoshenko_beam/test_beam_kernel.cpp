@@ -93,18 +93,21 @@ struct KernelCase {
   }
 
   /// Runs the kernel on [b0, b1) as one range of BondLoadSums would, keeping aside in
-  /// `deferred` the loads of the particles an earlier range owns.
-  void update(KernelIsa isa, BendingMoment moment, double shear_factor, std::size_t b0,
-              std::size_t b1, std::vector<DeferredBondLoad>& deferred) {
+  /// `deferred` the loads of the particles an earlier range owns. Returns the range's break
+  /// note (BondLoadWriter::note_break).
+  std::uint8_t update(KernelIsa isa, BendingMoment moment, double shear_factor, std::size_t b0,
+                      std::size_t b1, std::vector<DeferredBondLoad>& deferred) {
     const BondLoadTarget target{particle_force.data(), particle_torque.data(), lowest_bond.data()};
-    BondLoadWriter writer(target, b0, deferred);
+    std::uint8_t noted = 0;
+    BondLoadWriter writer(target, b0, deferred, noted);
     KernelArgs a = args(moment, shear_factor);
     a.loads = &writer;
     update_bonds(isa, a, b0, b1);
+    return noted;
   }
   void update_all(KernelIsa isa, BendingMoment moment, double shear_factor) {
     std::vector<DeferredBondLoad> deferred;
-    update(isa, moment, shear_factor, 0, kBonds, deferred);
+    CHECK(update(isa, moment, shear_factor, 0, kBonds, deferred) == 1);  // bonds break
     REQUIRE(deferred.empty());  // one range owns every particle
   }
   void add_deferred(const std::vector<DeferredBondLoad>& deferred) {
@@ -230,11 +233,28 @@ void check_kernel_identity(BendingMoment moment, double shear_factor) {
   // the particles it owns, so the order the ranges run in does not matter.
   KernelCase split = initial;
   const KernelIsa best = best_kernel_isa();
+  // The one-bond range holds a bond that does not break (so one range has no break to note).
+  std::size_t holds = 260;
+  while (reference.broke[holds] != 0) ++holds;
+  REQUIRE(holds + 1 < 640);
   const std::vector<std::pair<std::size_t, std::size_t>> ranges = {
-      {0, 3}, {3, 260}, {260, 261}, {261, 640}, {640, KernelCase::kBonds}};
+      {0, 3}, {3, holds}, {holds, holds + 1}, {holds + 1, 640}, {640, KernelCase::kBonds}};
   std::vector<std::vector<DeferredBondLoad>> deferred(ranges.size());
-  for (std::size_t r = ranges.size(); r-- > 0;)
-    split.update(best, moment, shear_factor, ranges[r].first, ranges[r].second, deferred[r]);
+  std::size_t ranges_breaking = 0;
+  for (std::size_t r = ranges.size(); r-- > 0;) {
+    const std::uint8_t noted =
+        split.update(best, moment, shear_factor, ranges[r].first, ranges[r].second, deferred[r]);
+    // A range notes a break exactly when one of its bonds breaks (the break scan visits only
+    // the ranges that note one).
+    bool breaks = false;
+    for (std::size_t b = ranges[r].first; b < ranges[r].second; ++b)
+      breaks = breaks || reference.broke[b] != 0;
+    INFO("range " << r);
+    CHECK(noted == (breaks ? 1 : 0));
+    ranges_breaking += breaks ? 1 : 0;
+  }
+  CHECK(ranges_breaking >= 2);
+  CHECK(ranges_breaking < ranges.size());  // some range without a break, to be left unnoted
   CHECK(deferred[0].empty());
   CHECK(deferred[4].size() > 40);  // the random bonds straddle the ranges
   for (const auto& d : deferred) split.add_deferred(d);

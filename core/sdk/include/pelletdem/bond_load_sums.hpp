@@ -10,6 +10,10 @@
 /// whatever the number of ranges, with no shared writes and no atomics, and no bond needs a
 /// load slot of its own. With the particles in spatial order, few loads are kept aside (those
 /// of the particles whose bonds straddle a range boundary).
+///
+/// A range also notes whether one of its bonds broke (BondLoadWriter::note_break), so that the
+/// model's serial scan for break records visits only those ranges: a scan over every bond's
+/// flag would read, on the first thread, the lines the other threads wrote.
 #include <algorithm>
 #include <cassert>
 #include <chrono>
@@ -54,8 +58,13 @@ struct DeferredBondLoad {
 class BondLoadWriter {
  public:
   BondLoadWriter(const BondLoadTarget& target, std::size_t range_begin,
-                 std::vector<DeferredBondLoad>& deferred)
-      : target_(target), begin_(range_begin), deferred_(deferred) {}
+                 std::vector<DeferredBondLoad>& deferred, std::uint8_t& broke)
+      : target_(target), begin_(range_begin), deferred_(deferred), broke_(broke) {}
+
+  /// Notes that a bond of this range breaks in this call (its loads are not added):
+  /// BondLoadSums::for_each_range_with_breaks then visits the range. Once a range or once a
+  /// bond, either way.
+  void note_break() { broke_ = 1; }
 
   /// The loads of one intact bond between α = i and β = j: force fa and torque ma on α,
   /// −fa and mb on β (an exact negation). Inlined into the bond loops (it runs once a bond).
@@ -89,6 +98,7 @@ class BondLoadWriter {
   BondLoadTarget target_;  // five pointers, by value
   std::size_t begin_;
   std::vector<DeferredBondLoad>& deferred_;
+  std::uint8_t& broke_;  // this range's flag in BondLoadSums (cleared before the ranges start)
 };
 
 /// The split of [0, n) into ranges and the loads kept aside; a bond model keeps one, so the
@@ -110,15 +120,20 @@ class BondLoadSums {
       ranges = std::min(granules, static_cast<std::size_t>(omp_get_max_threads()));
 #endif
     if (deferred_.size() < ranges) deferred_.resize(ranges);
+    // Cleared here, on one thread: a range writes its flag only where a bond breaks.
+    broke_.assign(ranges, 0);
+    bounds_.assign(ranges + 1, n);
+    bounds_[0] = 0;
     if (ranges == 1) {
       if (target.beside) target.beside(target.beside_data);
       deferred_[0].clear();
-      BondLoadWriter writer(target, 0, deferred_[0]);
+      BondLoadWriter writer(target, 0, deferred_[0], broke_[0]);
       if (n > 0) body(writer, std::size_t{0}, n);
       return;  // one range owns every particle: nothing was kept aside
     }
 #if defined(_OPENMP)
     split_.prepare(n, g, ranges);
+    for (std::size_t r = 1; r < ranges; ++r) bounds_[r] = split_.begin(r);
     started_.assign(ranges, 0.0);
     finished_.assign(ranges, 0.0);
     // Times on one clock for all threads (steady_clock is one clock for the whole process).
@@ -141,7 +156,7 @@ class BondLoadSums {
           if (r == 0 && target.beside) target.beside(target.beside_data);
           started_[r] = since_start();
           deferred_[r].clear();
-          BondLoadWriter writer(target, split_.begin(r), deferred_[r]);
+          BondLoadWriter writer(target, split_.begin(r), deferred_[r], broke_[r]);
           if (split_.begin(r) < split_.end(r)) body(writer, split_.begin(r), split_.end(r));
         } catch (...) {
           errors_[r] = std::current_exception();
@@ -166,11 +181,21 @@ class BondLoadSums {
     return split_;
   }
 
+  /// Calls visit(begin, end) for each range of the last run() whose body called note_break, in
+  /// range order (so a scan of each visited range in ascending order visits bonds in order).
+  template <class Visit>
+  void for_each_range_with_breaks(Visit&& visit) const {
+    for (std::size_t r = 0; r < broke_.size(); ++r)
+      if (broke_[r] != 0) visit(bounds_[r], bounds_[r + 1]);
+  }
+
  private:
   std::vector<std::vector<DeferredBondLoad>> deferred_;
   BalancedSplit split_;
   std::vector<double> started_, finished_;  // s, per range, from the start of the region
   std::vector<std::exception_ptr> errors_;  // per range, what its body threw
+  std::vector<std::uint8_t> broke_;         // per range of the last run: a bond broke
+  std::vector<std::size_t> bounds_;         // the last run's ranges: [bounds_[r], bounds_[r + 1])
 };
 
 }  // namespace pelletdem

@@ -105,12 +105,15 @@ class BondLoop : public BondModel {
                 std::vector<BreakEvent>& breaks) override {
     const ParticleStore& p = ctx.particles;
     const std::vector<std::uint8_t>& intact = bonds.intact();
-    broke_.assign(bonds.size(), 0);
+    broke_.resize(bonds.size());
     measured_.resize(bonds.size());
     const bool keep = bonds.loads_kept();
-    // One range of bonds per thread; each particle receives its loads in bond order.
+    // One range of bonds per thread; each particle receives its loads in bond order. Each range
+    // clears its own break flags, and the scan below reads only the ranges that noted a break.
     sums_.run(ctx.loads, bonds.size(), 64,
               [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
+                std::fill(broke_.begin() + static_cast<std::ptrdiff_t>(begin),
+                          broke_.begin() + static_cast<std::ptrdiff_t>(end), std::uint8_t{0});
                 for (std::size_t b = begin; b < end; ++b) {
                   if (!intact[b]) continue;
                   double* s = &bonds.state[b * kStride];
@@ -127,6 +130,7 @@ class BondLoop : public BondModel {
                   if (flags != 0 && breakage()) {
                     broke_[b] = flags;
                     measured_[b] = m;
+                    writer.note_break();
                     continue;
                   }
                   writer.add(i, j, l.fa, l.ma, l.mb);
@@ -137,9 +141,12 @@ class BondLoop : public BondModel {
                   }
                 }
               });
-    for_each_set_flag(broke_.data(), bonds.size(), [&](std::size_t b) {
-      breaks.push_back(BreakEvent{b, broke_[b], measured_[b].value, measured_[b].limit,
-                                  law_.energy(&bonds.state[b * kStride])});
+    sums_.for_each_range_with_breaks([&](std::size_t begin, std::size_t end) {
+      for_each_set_flag(broke_.data() + begin, end - begin, [&](std::size_t k) {
+        const std::size_t b = begin + k;
+        breaks.push_back(BreakEvent{b, broke_[b], measured_[b].value, measured_[b].limit,
+                                    law_.energy(&bonds.state[b * kStride])});
+      });
     });
   }
 
