@@ -5,16 +5,19 @@
 ///
 /// The bonds are split into contiguous ranges, one per thread, in order. A particle belongs to
 /// the range that holds its lowest-numbered bond: that range adds its loads in place; a later
-/// range that meets the particle keeps the load aside, and after the ranges the kept loads are
-/// added in range order. Each particle therefore receives its bonds' loads in bond order,
-/// whatever the number of ranges, with no shared writes and no atomics, and no bond needs a
-/// load slot of its own. With the particles in spatial order, few loads are kept aside (those
-/// of the particles whose bonds straddle a range boundary).
+/// range that meets the particle keeps the load aside, and adds its kept loads itself once the
+/// range before it has added its own (a chain in range order: range r waits for range r − 1).
+/// Each particle therefore receives its bonds' loads in bond order, whatever the number of
+/// ranges, with no shared writes and no atomic sums, and no bond needs a load slot of its own.
+/// With the particles in spatial order, few loads are kept aside (those of the particles whose
+/// bonds straddle a range boundary), and they stay in the cache of the thread that kept them
+/// (read on another core, their lines would travel there and back each step).
 ///
 /// A range also notes whether one of its bonds broke (BondLoadWriter::note_break), so that the
 /// model's serial scan for break records visits only those ranges: a scan over every bond's
 /// flag would read, on the first thread, the lines the other threads wrote.
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <chrono>
 #include <cstddef>
@@ -108,8 +111,9 @@ class BondLoadSums {
   /// Calls body(writer, begin, end) for one contiguous range per thread (one range for a
   /// single granule, or when called inside a parallel region), each range a multiple of
   /// `granule` bonds but the last; body adds the loads of its range's bonds through `writer`,
-  /// in bond order. Then adds the kept-aside loads, in range order. The boundaries follow the
-  /// ranges' measured times from call to call (BalancedSplit), which changes no result.
+  /// in bond order. Each range then adds its kept-aside loads, after the range before it has
+  /// added its own. The boundaries follow the ranges' bond times (the kept loads not included)
+  /// from call to call (BalancedSplit), which changes no result.
   template <class Body>
   void run(const BondLoadTarget& target, std::size_t n, std::size_t granule, Body&& body) {
     const std::size_t g = std::max<std::size_t>(granule, 1);
@@ -144,10 +148,13 @@ class BondLoadSums {
     };
     bool measured = true;
     errors_.assign(ranges, nullptr);  // rethrown after the region: none may leave it
+    added_.assign(kFlagStride * ranges, 0);
 #pragma omp parallel num_threads(static_cast <int>(ranges))
     {
       // A team smaller than asked for runs the missing ranges on its threads, in turn (and
-      // their times, which then mix ranges, move no boundary).
+      // their times, which then mix ranges, move no boundary). Each thread takes its ranges in
+      // ascending order and a range waits only for the one before it, so the chain below cannot
+      // deadlock.
       const auto team = static_cast<std::size_t>(omp_get_num_threads());
       if (omp_get_thread_num() == 0 && team < ranges) measured = false;
       for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r < ranges; r += team) {
@@ -162,18 +169,27 @@ class BondLoadSums {
           errors_[r] = std::current_exception();
         }
         finished_[r] = since_start();
+        // The kept loads go to particles of earlier ranges: added once range r − 1 has added
+        // its own (after its bonds), so in range order. Flagged even after an error (which
+        // run() rethrows), so that no later range waits forever.
+        if (r > 0) {
+          std::atomic_ref<std::uint32_t> before(added_[kFlagStride * (r - 1)]);
+          while (before.load(std::memory_order_acquire) == 0)
+            before.wait(0, std::memory_order_acquire);
+          for (const DeferredBondLoad& d : deferred_[r]) {
+            target.force[d.particle] += d.force;
+            target.torque[d.particle] += d.torque;
+          }
+        }
+        std::atomic_ref<std::uint32_t> done(added_[kFlagStride * r]);
+        done.store(1, std::memory_order_release);
+        done.notify_all();
       }
     }
     for (const std::exception_ptr& e : errors_)
       if (e) std::rethrow_exception(e);
     if (measured) split_.record(started_.data(), finished_.data());
 #endif
-    for (std::size_t r = 1; r < ranges; ++r) {
-      for (const DeferredBondLoad& d : deferred_[r]) {
-        target.force[d.particle] += d.force;
-        target.torque[d.particle] += d.torque;
-      }
-    }
   }
 
   /// The boundaries the last parallel call used (the next call's have moved by its times).
@@ -194,6 +210,10 @@ class BondLoadSums {
   BalancedSplit split_;
   std::vector<double> started_, finished_;  // s, per range, from the start of the region
   std::vector<std::exception_ptr> errors_;  // per range, what its body threw
+  // Per range, set once it has added its kept loads; kFlagStride apart, so that no two share a
+  // cache line.
+  static constexpr std::size_t kFlagStride = 64 / sizeof(std::uint32_t);
+  std::vector<std::uint32_t> added_;
   std::vector<std::uint8_t> broke_;         // per range of the last run: a bond broke
   std::vector<std::size_t> bounds_;         // the last run's ranges: [bounds_[r], bounds_[r + 1])
 };
