@@ -214,8 +214,8 @@ class BondLoadSums {
   // cache line.
   static constexpr std::size_t kFlagStride = 64 / sizeof(std::uint32_t);
   std::vector<std::uint32_t> added_;
-  std::vector<std::uint8_t> broke_;         // per range of the last run: a bond broke
-  std::vector<std::size_t> bounds_;         // the last run's ranges: [bounds_[r], bounds_[r + 1])
+  std::vector<std::uint8_t> broke_;  // per range of the last run: a bond broke
+  std::vector<std::size_t> bounds_;  // the last run's ranges: [bounds_[r], bounds_[r + 1])
 };
 
 }  // namespace pelletdem
