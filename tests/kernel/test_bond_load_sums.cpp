@@ -268,16 +268,15 @@ TEST_CASE("The ranges that note a break are visited in order, with the bounds th
           "[bond][threads]") {
   const int threads_before = omp_get_max_threads();
   const RandomBonds bonds(500, 1800, true, 17);
-  const std::vector<Vec3> force0 = bonds.force0, torque0 = bonds.torque0;
   BondLoadSums sums;
   // Bonds that "break" in a call: none, one near the start, one near the end, and a few spread
   // out (each range that holds one notes it; the others must not be visited).
   const std::vector<std::vector<std::size_t>> breaking = {{}, {5}, {1790}, {3, 700, 1201, 1799}};
-  for (const int threads : {1, 2, 3}) {
+  for (const int threads : {1, 2, 3, 2, 1}) {  // down again: the bounds must shrink too
     omp_set_num_threads(threads);
     for (const auto& broken : breaking) {
       INFO(threads << " threads, " << broken.size() << " breaks");
-      std::vector<Vec3> force = force0, torque = torque0;
+      std::vector<Vec3> force = bonds.force0, torque = bonds.torque0;
       const BondLoadTarget target{force.data(), torque.data(), bonds.lowest_bond.data()};
       std::vector<std::pair<std::size_t, std::size_t>> ran;  // the ranges the bodies got
       sums.run(target, bonds.first.size(), 16,
@@ -310,6 +309,50 @@ TEST_CASE("The ranges that note a break are visited in order, with the bounds th
       sums.for_each_range_with_breaks([&](std::size_t, std::size_t) { ++visits; });
       CHECK(visits == ranges_with_breaks);
     }
+  }
+  omp_set_num_threads(threads_before);
+}
+
+TEST_CASE("Kept-aside loads keep the serial bits when the later ranges finish first",
+          "[bond][determinism][threads]") {
+  // Bonds between any two particles, so that a particle receives kept loads from several later
+  // ranges; each range is held back by a time that falls with its position, so the later ranges
+  // finish their bonds first and must wait their turn (range r adds its kept loads after r − 1).
+  const int threads_before = omp_get_max_threads();
+  const RandomBonds bonds(300, 2400, false, 23);
+  std::vector<Vec3> force_serial, torque_serial;
+  bonds.serial(force_serial, torque_serial);
+  const auto n = static_cast<double>(bonds.first.size());
+  for (const int threads : {3, 5}) {
+    omp_set_num_threads(threads);
+    BondLoadSums sums;
+    std::vector<int> ranges_of_thread(static_cast<std::size_t>(threads), 0);
+    for (int call = 0; call < 20; ++call) {
+      INFO(threads << " threads, call " << call);
+      std::vector<Vec3> force = bonds.force0, torque = bonds.torque0;
+      const BondLoadTarget target{force.data(), torque.data(), bonds.lowest_bond.data()};
+      sums.run(target, bonds.first.size(), 16,
+               [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
+                 if (call == 0) {
+#pragma omp atomic
+                   ++ranges_of_thread[static_cast<std::size_t>(omp_get_thread_num())];
+                 }
+                 const auto hold = std::chrono::microseconds(
+                     static_cast<long>(400.0 * (1.0 - static_cast<double>(begin) / n)));
+                 const auto until = std::chrono::steady_clock::now() + hold;
+                 while (std::chrono::steady_clock::now() < until) {
+                 }
+                 for (std::size_t b = begin; b < end; ++b)
+                   if (bonds.adds(b))
+                     writer.add(bonds.first[b], bonds.second[b], bonds.fa[b], bonds.ma[b],
+                                bonds.mb[b]);
+               });
+      REQUIRE(same_bits(force, force_serial));
+      REQUIRE(same_bits(torque, torque_serial));
+    }
+    // Under a thread limit (the bond_ranges_small_team test), a thread ran several ranges.
+    if (omp_get_thread_limit() < threads)
+      CHECK(*std::max_element(ranges_of_thread.begin(), ranges_of_thread.end()) > 1);
   }
   omp_set_num_threads(threads_before);
 }

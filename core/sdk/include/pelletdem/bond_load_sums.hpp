@@ -170,20 +170,23 @@ class BondLoadSums {
         }
         finished_[r] = since_start();
         // The kept loads go to particles of earlier ranges: added once range r − 1 has added
-        // its own (after its bonds), so in range order. Flagged even after an error (which
-        // run() rethrows), so that no later range waits forever.
+        // its own (after its bonds), so in range order. Flagged even after an error, so that no
+        // later range waits forever (run() then rethrows, and the sums are left part-added, as
+        // an error in a body leaves them anyway).
         if (r > 0) {
-          std::atomic_ref<std::uint32_t> before(added_[kFlagStride * (r - 1)]);
-          while (before.load(std::memory_order_acquire) == 0)
-            before.wait(0, std::memory_order_acquire);
+          // wait() returns once the flag is no longer 0 (it re-checks after a spurious wake).
+          std::atomic_ref<std::uint32_t>(added_[kFlagStride * (r - 1)])
+              .wait(0, std::memory_order_acquire);
           for (const DeferredBondLoad& d : deferred_[r]) {
             target.force[d.particle] += d.force;
             target.torque[d.particle] += d.torque;
           }
         }
-        std::atomic_ref<std::uint32_t> done(added_[kFlagStride * r]);
-        done.store(1, std::memory_order_release);
-        done.notify_all();
+        if (r + 1 < ranges) {  // the last range's flag has no waiter
+          std::atomic_ref<std::uint32_t> done(added_[kFlagStride * r]);
+          done.store(1, std::memory_order_release);
+          done.notify_all();
+        }
       }
     }
     for (const std::exception_ptr& e : errors_)

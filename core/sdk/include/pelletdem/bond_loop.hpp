@@ -114,6 +114,7 @@ class BondLoop : public BondModel {
               [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
                 std::fill(broke_.begin() + static_cast<std::ptrdiff_t>(begin),
                           broke_.begin() + static_cast<std::ptrdiff_t>(end), std::uint8_t{0});
+                bool any_broke = false;  // noted once a range (the notes share a cache line)
                 for (std::size_t b = begin; b < end; ++b) {
                   if (!intact[b]) continue;
                   double* s = &bonds.state[b * kStride];
@@ -130,7 +131,7 @@ class BondLoop : public BondModel {
                   if (flags != 0 && breakage()) {
                     broke_[b] = flags;
                     measured_[b] = m;
-                    writer.note_break();
+                    any_broke = true;
                     continue;
                   }
                   writer.add(i, j, l.fa, l.ma, l.mb);
@@ -140,6 +141,7 @@ class BondLoop : public BondModel {
                     bonds.torque_on_second[b] = l.mb;
                   }
                 }
+                if (any_broke) writer.note_break();
               });
     sums_.for_each_range_with_breaks([&](std::size_t begin, std::size_t end) {
       for_each_set_flag(broke_.data() + begin, end - begin, [&](std::size_t k) {

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Visiting the few set entries of a long byte column (the bonds that break in a step): the
-/// break-record scans of the bond plugins run over every bond each step, and almost every flag
-/// is clear, so eight are tested at a time.
+/// break-record scans of the bond plugins run over every bond of each range that noted a break
+/// (BondLoadSums::for_each_range_with_breaks), and almost every flag is clear, so eight are
+/// tested at a time.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
