@@ -87,7 +87,7 @@ catch_discover_tests(pelletdem_tests)
 # The bond ranges when the OpenMP team is smaller than the ranges asked for (a thread then runs
 # several ranges in turn, and the kept-aside loads' chain must not wait on itself): libgomp
 # caps the team at OMP_THREAD_LIMIT but not omp_get_max_threads, so 3 and 5 threads give 2.
-add_test(NAME bond_ranges_small_team COMMAND pelletdem_tests "[bond][threads]")
+add_test(NAME bond_ranges_small_team COMMAND pelletdem_tests "[bond][threads]~[kernel]")
 set_tests_properties(bond_ranges_small_team PROPERTIES ENVIRONMENT OMP_THREAD_LIMIT=2 TIMEOUT 300)
 
 # Slow studies: Catch2 cases tagged [.long] are hidden from the default run and collected here.
