@@ -74,6 +74,11 @@ struct RandomBonds {
     }
   }
 
+  /// Adds bond b's loads through the writer of its range, if it holds.
+  void add(BondLoadWriter& writer, std::size_t b) const {
+    if (adds(b)) writer.add(first[b], second[b], fa[b], ma[b], mb[b]);
+  }
+
   void in_ranges(BondLoadSums& sums, std::size_t granule, std::vector<Vec3>& force,
                  std::vector<Vec3>& torque) const {
     force = force0;
@@ -81,11 +86,17 @@ struct RandomBonds {
     const BondLoadTarget target{force.data(), torque.data(), lowest_bond.data()};
     sums.run(target, first.size(), granule,
              [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
-               for (std::size_t b = begin; b < end; ++b)
-                 if (adds(b)) writer.add(first[b], second[b], fa[b], ma[b], mb[b]);
+               for (std::size_t b = begin; b < end; ++b) add(writer, b);
              });
   }
 };
+
+/// Busy for the given time (a range's body made slow, without sleeping).
+void spin_for(std::chrono::microseconds time) {
+  const auto until = std::chrono::steady_clock::now() + time;
+  while (std::chrono::steady_clock::now() < until) {
+  }
+}
 
 }  // namespace
 
@@ -175,19 +186,13 @@ TEST_CASE("Bond loads keep the serial loop's bits while the split follows uneven
   for (int call = 0; call < 30; ++call) {
     std::vector<Vec3> force = bonds.force0, torque = bonds.torque0;
     const BondLoadTarget target{force.data(), torque.data(), bonds.lowest_bond.data()};
-    sums.run(
-        target, bonds.first.size(), 16,
-        [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
-          for (std::size_t b = begin; b < end; ++b) {
-            if (b < 600) {
-              const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(1);
-              while (std::chrono::steady_clock::now() < until) {
-              }
-            }
-            if (bonds.adds(b))
-              writer.add(bonds.first[b], bonds.second[b], bonds.fa[b], bonds.ma[b], bonds.mb[b]);
-          }
-        });
+    sums.run(target, bonds.first.size(), 16,
+             [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
+               for (std::size_t b = begin; b < end; ++b) {
+                 if (b < 600) spin_for(std::chrono::microseconds(1));
+                 bonds.add(writer, b);
+               }
+             });
     if (call == 0) even = sums.split().begin(1);
     splits.insert(sums.split().begin(1));
     INFO("call " << call);
@@ -234,10 +239,7 @@ TEST_CASE(
                                   &task};
       sums.run(target, bonds.first.size(), 16,
                [&](BondLoadWriter& writer, std::size_t begin, std::size_t end) {
-                 for (std::size_t b = begin; b < end; ++b)
-                   if (bonds.adds(b))
-                     writer.add(bonds.first[b], bonds.second[b], bonds.fa[b], bonds.ma[b],
-                                bonds.mb[b]);
+                 for (std::size_t b = begin; b < end; ++b) bonds.add(writer, b);
                });
       CHECK(same_bits(force, force_serial));
       CHECK(same_bits(torque, torque_serial));
@@ -337,15 +339,9 @@ TEST_CASE("Kept-aside loads keep the serial bits when the later ranges finish fi
 #pragma omp atomic
                    ++ranges_of_thread[static_cast<std::size_t>(omp_get_thread_num())];
                  }
-                 const auto hold = std::chrono::microseconds(
-                     static_cast<long>(400.0 * (1.0 - static_cast<double>(begin) / n)));
-                 const auto until = std::chrono::steady_clock::now() + hold;
-                 while (std::chrono::steady_clock::now() < until) {
-                 }
-                 for (std::size_t b = begin; b < end; ++b)
-                   if (bonds.adds(b))
-                     writer.add(bonds.first[b], bonds.second[b], bonds.fa[b], bonds.ma[b],
-                                bonds.mb[b]);
+                 spin_for(std::chrono::microseconds(
+                     static_cast<long>(400.0 * (1.0 - static_cast<double>(begin) / n))));
+                 for (std::size_t b = begin; b < end; ++b) bonds.add(writer, b);
                });
       REQUIRE(same_bits(force, force_serial));
       REQUIRE(same_bits(torque, torque_serial));
