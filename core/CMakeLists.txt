@@ -19,9 +19,11 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/study/src/build_info.cpp.in ${CMAKE_C
 set(PELLETDEM_SDK_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/sdk/include)
 
 # The SDK hash in every plugin's build stamp: a digest of the SDK headers, so a plugin compiled
-# against other headers is refused at load. Editing an SDK header re-runs this step.
+# against other headers is refused at load. Editing an SDK header re-runs this step (the headers
+# are configure dependencies: the glob alone would re-check only which files exist).
 file(GLOB PELLETDEM_SDK_HEADERS CONFIGURE_DEPENDS ${PELLETDEM_SDK_INCLUDE}/pelletdem/*.hpp)
 list(SORT PELLETDEM_SDK_HEADERS)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PELLETDEM_SDK_HEADERS})
 set(sdk_digest_input "")
 foreach(header IN LISTS PELLETDEM_SDK_HEADERS)
   file(SHA256 ${header} header_digest)

@@ -82,12 +82,13 @@ target_compile_definitions(pelletdem_tests PRIVATE
 set_target_properties(pelletdem_tests PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
 pelletdem_target_warnings(pelletdem_tests)
 add_dependencies(pelletdem_tests pelletdem_cylinder_packing pelletdem_parallel_bond pelletdem_timoshenko_beam pelletdem_hertz_mindlin pelletdem_plane pelletdem_lattice pelletdem_test_fixtures)
-catch_discover_tests(pelletdem_tests)
+# A case that hangs (a deadlock) fails after 30 minutes instead of stalling the run.
+catch_discover_tests(pelletdem_tests PROPERTIES TIMEOUT 1800)
 
 # The bond ranges when the OpenMP team is smaller than the ranges asked for (a thread then runs
 # several ranges in turn, and the kept-aside loads' chain must not wait on itself): libgomp
 # caps the team at OMP_THREAD_LIMIT but not omp_get_max_threads, so 3 and 5 threads give 2.
-add_test(NAME bond_ranges_small_team COMMAND pelletdem_tests "[bond][threads]~[kernel]")
+add_test(NAME bond_ranges_small_team COMMAND pelletdem_tests "[bond][threads]~[kernel]" --warn NoTests)
 set_tests_properties(bond_ranges_small_team PROPERTIES ENVIRONMENT OMP_THREAD_LIMIT=2 TIMEOUT 300)
 
 # Slow studies: Catch2 cases tagged [.long] are hidden from the default run and collected here.

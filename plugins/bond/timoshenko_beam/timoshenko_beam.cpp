@@ -33,6 +33,7 @@
 // with lumped mass shares m/z, I/z (z = bonds of the particle), times sqrt(1+ξ²) − ξ.
 #include "timoshenko_beam.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -255,10 +256,16 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
     e.released_energy = strain_energy_of_loads(stiffness_of(params_, s, b), f.data());
     breaks.push_back(e);
   };
+  [[maybe_unused]] const std::size_t before = breaks.size();
   load_sums_.for_each_range_with_breaks([&](std::size_t begin, std::size_t end) {
     for_each_set_flag(broke_now_.data() + begin, end - begin,
                       [&](std::size_t k) { record(begin + k); });
   });
+#ifndef NDEBUG
+  std::size_t flagged = 0;  // every flagged bond lies in a range that noted a break
+  for_each_set_flag(broke_now_.data(), bonds.size(), [&](std::size_t) { ++flagged; });
+  assert(flagged == breaks.size() - before);
+#endif
 }
 
 double TimoshenkoBeam::strain_energy(const BondStore& bonds) const {

@@ -229,7 +229,7 @@ void check_kernel_identity(BendingMoment moment, double shear_factor) {
     require_identical(reference, other);
   }
   // Ranges that cut vectors and blocks anywhere, their kept-aside loads added in range order
-  // afterwards (as BondLoadSums does), run here in reverse order: in place, a range touches only
+  // afterwards (BondLoadSums chains them in range order too), run here in reverse order: in place, a range touches only
   // the particles it owns, so the order the ranges run in does not matter.
   KernelCase split = initial;
   const KernelIsa best = best_kernel_isa();

@@ -8,10 +8,12 @@
 /// range that meets the particle keeps the load aside, and adds its kept loads itself once the
 /// range before it has added its own (a chain in range order: range r waits for range r − 1).
 /// Each particle therefore receives its bonds' loads in bond order, whatever the number of
-/// ranges, with no shared writes and no atomic sums, and no bond needs a load slot of its own.
+/// ranges, with no two ranges writing a particle at the same time and no atomic sums (one flag
+/// per range orders the chain), and no bond needs a load slot of its own.
 /// With the particles in spatial order, few loads are kept aside (those of the particles whose
 /// bonds straddle a range boundary), and they stay in the cache of the thread that kept them
-/// (read on another core, their lines would travel there and back each step).
+/// (read on another core, their lines would travel there and back each step). The chain was
+/// measured on 2 threads only: with many ranges, a late first range wakes the others in turn.
 ///
 /// A range also notes whether one of its bonds broke (BondLoadWriter::note_break), so that the
 /// model's serial scan for break records visits only those ranges: a scan over every bond's

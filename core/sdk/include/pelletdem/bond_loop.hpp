@@ -24,6 +24,7 @@
 /// do not depend on the thread count.
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
@@ -143,6 +144,7 @@ class BondLoop : public BondModel {
                 }
                 if (any_broke) writer.note_break();
               });
+    [[maybe_unused]] const std::size_t before = breaks.size();
     sums_.for_each_range_with_breaks([&](std::size_t begin, std::size_t end) {
       for_each_set_flag(broke_.data() + begin, end - begin, [&](std::size_t k) {
         const std::size_t b = begin + k;
@@ -150,6 +152,11 @@ class BondLoop : public BondModel {
                                     law_.energy(&bonds.state[b * kStride])});
       });
     });
+#ifndef NDEBUG
+    std::size_t flagged = 0;  // every flagged bond lies in a range that noted a break
+    for_each_set_flag(broke_.data(), bonds.size(), [&](std::size_t) { ++flagged; });
+    assert(flagged == breaks.size() - before);
+#endif
   }
 
   double critical_timestep(const ParticleStore&, const BondStore&) const override {
