@@ -261,11 +261,8 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
     for_each_set_flag(broke_now_.data() + begin, end - begin,
                       [&](std::size_t k) { record(begin + k); });
   });
-#ifndef NDEBUG
-  std::size_t flagged = 0;  // every flagged bond lies in a range that noted a break
-  for_each_set_flag(broke_now_.data(), bonds.size(), [&](std::size_t) { ++flagged; });
-  assert(flagged == breaks.size() - before);
-#endif
+  // Every flagged bond lies in a range that noted a break.
+  assert(count_set_flags(broke_now_.data(), bonds.size()) == breaks.size() - before);
 }
 
 double TimoshenkoBeam::strain_energy(const BondStore& bonds) const {

@@ -229,8 +229,8 @@ void check_kernel_identity(BendingMoment moment, double shear_factor) {
     require_identical(reference, other);
   }
   // Ranges that cut vectors and blocks anywhere, their kept-aside loads added in range order
-  // afterwards (BondLoadSums chains them in range order too), run here in reverse order: in place, a range touches only
-  // the particles it owns, so the order the ranges run in does not matter.
+  // afterwards (BondLoadSums chains them in range order too), run here in reverse order: in place,
+  // a range touches only the particles it owns, so the order the ranges run in does not matter.
   KernelCase split = initial;
   const KernelIsa best = best_kernel_isa();
   // The one-bond range holds a bond that does not break (so one range has no break to note).

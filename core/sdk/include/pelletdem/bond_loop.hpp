@@ -152,11 +152,8 @@ class BondLoop : public BondModel {
                                     law_.energy(&bonds.state[b * kStride])});
       });
     });
-#ifndef NDEBUG
-    std::size_t flagged = 0;  // every flagged bond lies in a range that noted a break
-    for_each_set_flag(broke_.data(), bonds.size(), [&](std::size_t) { ++flagged; });
-    assert(flagged == breaks.size() - before);
-#endif
+    // Every flagged bond lies in a range that noted a break.
+    assert(count_set_flags(broke_.data(), bonds.size()) == breaks.size() - before);
   }
 
   double critical_timestep(const ParticleStore&, const BondStore&) const override {

@@ -25,4 +25,11 @@ void for_each_set_flag(const std::uint8_t* flags, std::size_t n, Visit&& visit) 
     if (flags[i] != 0) visit(i);
 }
 
+/// The number of i < n with flags[i] != 0 (a check of the scans above).
+inline std::size_t count_set_flags(const std::uint8_t* flags, std::size_t n) {
+  std::size_t count = 0;
+  for_each_set_flag(flags, n, [&](std::size_t) { ++count; });
+  return count;
+}
+
 }  // namespace pelletdem
