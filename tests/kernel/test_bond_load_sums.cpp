@@ -310,6 +310,12 @@ TEST_CASE("The ranges that note a break are visited in order, with the bounds th
       std::size_t visits = 0;
       sums.for_each_range_with_breaks([&](std::size_t, std::size_t) { ++visits; });
       CHECK(visits == ranges_with_breaks);
+      // The flagged bonds of those ranges, in bond order: exactly the breaking ones.
+      std::vector<std::uint8_t> flags(bonds.first.size(), 0);
+      for (const std::size_t b : broken) flags[b] = 1;
+      std::vector<std::size_t> flagged;
+      sums.for_each_flagged_bond(flags.data(), [&](std::size_t b) { flagged.push_back(b); });
+      CHECK(flagged == broken);
     }
   }
   omp_set_num_threads(threads_before);

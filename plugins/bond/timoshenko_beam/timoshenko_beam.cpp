@@ -33,12 +33,10 @@
 // with lumped mass shares m/z, I/z (z = bonds of the particle), times sqrt(1+ξ²) − ξ.
 #include "timoshenko_beam.hpp"
 
-#include <cassert>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <pelletdem/bond_stability.hpp>
-#include <pelletdem/set_flags.hpp>
 #include <stdexcept>
 
 #include "beam_kernel.hpp"
@@ -244,7 +242,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
   // Break records in bond order, from the loads of the breaking step; no load is applied
   // in the breaking step (LAMMPS behaviour). Only the ranges that noted a break are scanned.
   const Columns s{bonds.state.data(), bonds.size()};
-  const auto record = [&](std::size_t b) {
+  load_sums_.for_each_flagged_bond(broke_now_.data(), [&](std::size_t b) {
     const Vec12 f = loads_of(s, b);
     const BeamStresses st =
         beam_stresses(f.data(), s(kRb, b), params_.moment, params_.shear_stress_factor);
@@ -255,14 +253,7 @@ void TimoshenkoBeam::evaluate(const BondContext& ctx, BondStore& bonds,
     e.limit = {s(kLimitT, b), s(kLimitC, b), s(kLimitS, b)};
     e.released_energy = strain_energy_of_loads(stiffness_of(params_, s, b), f.data());
     breaks.push_back(e);
-  };
-  [[maybe_unused]] const std::size_t before = breaks.size();
-  load_sums_.for_each_range_with_breaks([&](std::size_t begin, std::size_t end) {
-    for_each_set_flag(broke_now_.data() + begin, end - begin,
-                      [&](std::size_t k) { record(begin + k); });
   });
-  // Every flagged bond lies in a range that noted a break.
-  assert(count_set_flags(broke_now_.data(), bonds.size()) == breaks.size() - before);
 }
 
 double TimoshenkoBeam::strain_energy(const BondStore& bonds) const {

@@ -32,6 +32,7 @@
 #endif
 
 #include "pelletdem/balanced_split.hpp"
+#include "pelletdem/set_flags.hpp"
 #include "pelletdem/types.hpp"
 
 namespace pelletdem {
@@ -208,6 +209,21 @@ class BondLoadSums {
   void for_each_range_with_breaks(Visit&& visit) const {
     for (std::size_t r = 0; r < broke_.size(); ++r)
       if (broke_[r] != 0) visit(bounds_[r], bounds_[r + 1]);
+  }
+
+  /// Calls visit(b), in bond order, for each bond b of the last run() whose flag is set
+  /// (`flags`: one per bond of that run), scanning only the ranges that noted a break. Debug
+  /// builds check that no set flag lies in a range that did not note one.
+  template <class Visit>
+  void for_each_flagged_bond(const std::uint8_t* flags, Visit&& visit) const {
+    [[maybe_unused]] std::size_t visited = 0;
+    for_each_range_with_breaks([&](std::size_t begin, std::size_t end) {
+      for_each_set_flag(flags + begin, end - begin, [&](std::size_t k) {
+        ++visited;
+        visit(begin + k);
+      });
+    });
+    assert(visited == count_set_flags(flags, bounds_.back()));
   }
 
  private:

@@ -24,7 +24,6 @@
 /// do not depend on the thread count.
 #include <algorithm>
 #include <array>
-#include <cassert>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
@@ -39,7 +38,6 @@
 #include "pelletdem/bond_stability.hpp"
 #include "pelletdem/bond_strength.hpp"
 #include "pelletdem/error.hpp"
-#include "pelletdem/set_flags.hpp"
 
 namespace pelletdem {
 
@@ -144,16 +142,10 @@ class BondLoop : public BondModel {
                 }
                 if (any_broke) writer.note_break();
               });
-    [[maybe_unused]] const std::size_t before = breaks.size();
-    sums_.for_each_range_with_breaks([&](std::size_t begin, std::size_t end) {
-      for_each_set_flag(broke_.data() + begin, end - begin, [&](std::size_t k) {
-        const std::size_t b = begin + k;
-        breaks.push_back(BreakEvent{b, broke_[b], measured_[b].value, measured_[b].limit,
-                                    law_.energy(&bonds.state[b * kStride])});
-      });
+    sums_.for_each_flagged_bond(broke_.data(), [&](std::size_t b) {
+      breaks.push_back(BreakEvent{b, broke_[b], measured_[b].value, measured_[b].limit,
+                                  law_.energy(&bonds.state[b * kStride])});
     });
-    // Every flagged bond lies in a range that noted a break.
-    assert(count_set_flags(broke_.data(), bonds.size()) == breaks.size() - before);
   }
 
   double critical_timestep(const ParticleStore&, const BondStore&) const override {

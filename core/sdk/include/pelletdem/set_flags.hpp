@@ -2,7 +2,7 @@
 #pragma once
 /// Visiting the few set entries of a long byte column (the bonds that break in a step): the
 /// break-record scans of the bond plugins run over every bond of each range that noted a break
-/// (BondLoadSums::for_each_range_with_breaks), and almost every flag is clear, so eight are
+/// (BondLoadSums::for_each_flagged_bond), and almost every flag is clear, so eight are
 /// tested at a time.
 #include <cstddef>
 #include <cstdint>
